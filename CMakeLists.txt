@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(Decant VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Planning liquid manipulation with learned model preconditions")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DECANT_WERROR "Treat compiler warnings as errors" OFF)
+option(DECANT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DECANT_BUILD_TESTS "Build the test suite" ON)
+option(DECANT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+
+# Plugins are installed in (and found in) this folder, relative to the binary's prefix.
+set(DECANT_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/decant/plugins")
+# In the build tree every plugin lands next to the decant binary, in plugins/.
+set(DECANT_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/bin/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Project-wide warnings and sanitizers, applied through one interface target.
+add_library(decant_options INTERFACE)
+target_compile_options(decant_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
+if(DECANT_WERROR)
+  target_compile_options(decant_options INTERFACE -Werror)
+endif()
+if(DECANT_SANITIZE)
+  target_compile_options(decant_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(decant_options INTERFACE -fsanitize=address,undefined)
+endif()
+target_include_directories(decant_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+add_subdirectory(engine)
+add_subdirectory(models)
+add_subdirectory(plugins)
+add_subdirectory(planners)
+add_subdirectory(render)
+add_subdirectory(apps)
+
+if(DECANT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DECANT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(engine/sdk/DecantInstall.cmake)

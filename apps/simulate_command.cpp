@@ -1,0 +1,98 @@
+// `decant simulate`: steps a scene (optionally driven by an actions CSV), exports frames,
+// and prints the water accounting and the solver's stage profile.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "apps/cli.hpp"
+#include "apps/commands.hpp"
+#include "engine/actions.hpp"
+#include "engine/csv.hpp"
+#include "engine/frames.hpp"
+#include "engine/simulation.hpp"
+
+namespace decant::cli {
+
+namespace {
+bool is_input_error(const std::exception& e) {
+  return dynamic_cast<const SceneError*>(&e) || dynamic_cast<const CsvError*>(&e);
+}
+
+void print_accounting(const Simulation& sim) {
+  const Measurement m = sim.measure();
+  std::printf("water accounting after %lld steps (%.3f s), %zu particles:\n", static_cast<long long>(m.step), m.time,
+              sim.state().size());
+  const auto& containers = sim.model().containers();
+  for (std::size_t c = 0; c < containers.size(); ++c)
+    std::printf("  in %-16s %7.3f %%\n", containers[c].name().c_str(), 100.0 * m.fraction_in[c]);
+  std::printf("  spilled             %7.3f %%\n", 100.0 * m.spilled);
+  if (sim.model().controllable_index() >= 0)
+    std::printf("  %s pose: x %.4f m, z %.4f m, theta %.4f rad\n",
+                containers[sim.model().controllable_index()].name().c_str(), m.controllable_pose.x,
+                m.controllable_pose.z, m.controllable_pose.theta);
+}
+}  // namespace
+
+int simulate_command(int argc, char** argv) {
+  return run_guarded("simulate", [&] {
+    std::string scene_path, actions_path, export_dir;
+    int steps = 200, threads = 0, export_every = 10;
+    bool quiet = false;
+    ArgParser args("simulate", "Steps SCENE and prints where the water is: the fraction inside each container and\n"
+                               "the fraction spilled.");
+    args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
+        .option("steps", "N", "time steps to run (default 200, or the last step of --actions if later)", &steps)
+        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("actions", "FILE", "CSV step,dx,dz,dtheta: pose increments of the controllable container", &actions_path)
+        .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv", &export_dir)
+        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .flag("quiet", "no progress bar", &quiet)
+        .epilog("Step k of --actions moves the state from step k-1 to step k (steps count from 1).\n"
+                "Increments are limited to 1 m/s and 3 rad/s; steps without a row hold the pose.\n"
+                "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, actions, options).");
+    if (!args.parse(argc, argv)) return kExitOk;
+    if (steps < 0) throw UsageError("--steps must not be negative");
+    if (threads < 0) throw UsageError("--threads must be positive");
+    if (export_every < 1) throw UsageError("--export-every must be at least 1");
+
+    Simulation sim(load_scene_file(scene_path), threads);
+    std::optional<ActionSchedule> actions;
+    if (!actions_path.empty()) {
+      actions = load_actions_csv(actions_path, sim.model());
+      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step()));
+    }
+    std::optional<FrameExporter> exporter;
+    if (!export_dir.empty()) {
+      exporter.emplace(export_dir, sim.model(), export_every);
+      exporter->maybe_export(sim.state());
+    }
+
+    Progress progress("simulate", steps, false);
+    const auto start = std::chrono::steady_clock::now();
+    long long rejected = 0;
+    for (int k = 1; k <= steps; ++k) {
+      const PoseIncrement inc = actions ? actions->at(k) : PoseIncrement{};
+      if (!sim.step(inc)) ++rejected;
+      if (exporter) exporter->maybe_export(sim.state());
+      if (!quiet) progress.update(k);
+    }
+    if (!quiet) progress.finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    print_accounting(sim);
+    if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
+    const double rate = seconds > 0 ? static_cast<double>(sim.state().size()) * steps / seconds : 0;
+    std::printf("%d steps in %.2f s on %d threads: %.3g particle-steps/s\n", steps, seconds, sim.threads(), rate);
+    const StageProfile& p = sim.profile();
+    std::printf("stage profile:");
+    for (int s = 0; s < static_cast<int>(Stage::Count); ++s)
+      std::printf(" %s %.1f%%", std::string(stage_name(static_cast<Stage>(s))).c_str(),
+                  p.total() > 0 ? 100.0 * p.seconds[s] / p.total() : 0.0);
+    std::printf("\n");
+    if (exporter) std::printf("exported %d frames to %s\n", exporter->frames_written(), export_dir.c_str());
+    return kExitOk;
+  }, is_input_error);
+}
+
+}  // namespace decant::cli

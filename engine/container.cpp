@@ -1,0 +1,137 @@
+#include "engine/container.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "engine/embree_mesh.hpp"
+#include "engine/kernels.hpp"
+#include "engine/local_grid.hpp"
+
+namespace decant {
+namespace {
+
+struct Quad {
+  std::array<std::uint32_t, 4> v;
+  Vec3 normal;
+};
+
+// Samples the axis-aligned rectangle spanned by corner + u and corner + v on a lattice
+// whose step is at most `spacing`, edges included.
+void sample_rectangle(const Vec3& corner, const Vec3& u, const Vec3& v, float spacing,
+                      std::vector<Vec3>& out) {
+  const int nu = std::max(1, static_cast<int>(std::ceil(length(u) / spacing - 1e-4f)));
+  const int nv = std::max(1, static_cast<int>(std::ceil(length(v) / spacing - 1e-4f)));
+  for (int i = 0; i <= nu; ++i)
+    for (int j = 0; j <= nv; ++j)
+      out.push_back(corner + u * (static_cast<float>(i) / nu) + v * (static_cast<float>(j) / nv));
+}
+
+}  // namespace
+
+ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spacing,
+                                     float smoothing_radius)
+    : name_(def.name),
+      controllable_(def.controllable),
+      inner_size_(def.inner_size),
+      wall_thickness_(def.wall_thickness) {
+  const float a = def.inner_size.x / 2, b = def.inner_size.y / 2, H = def.inner_size.z;
+  const float t = def.wall_thickness, A = a + t, B = b + t;
+  inner_ = {{-a, -b, 0}, {a, b, H}};
+  outer_ = {{-A, -B, -t}, {A, B, H}};
+  walls_ = {Box{{-A, -B, -t}, {A, B, 0}}, Box{{-A, -B, 0}, {-a, B, H}}, Box{{a, -B, 0}, {A, B, H}},
+            Box{{-a, -B, 0}, {a, -b, H}}, Box{{-a, b, 0}, {a, B, H}}};
+
+  vertices_ = {{-A, -B, -t}, {A, -B, -t}, {A, B, -t}, {-A, B, -t},  // outer bottom 0-3
+               {-A, -B, H},  {A, -B, H},  {A, B, H},  {-A, B, H},   // outer top 4-7
+               {-a, -b, H},  {a, -b, H},  {a, b, H},  {-a, b, H},   // inner top 8-11
+               {-a, -b, 0},  {a, -b, 0},  {a, b, 0},  {-a, b, 0}};  // inner floor 12-15
+  const std::array<Quad, 14> quads{{
+      {{0, 1, 2, 3}, {0, 0, -1}},     // outer bottom
+      {{0, 3, 7, 4}, {-1, 0, 0}},     // outer -x
+      {{1, 2, 6, 5}, {1, 0, 0}},      // outer +x
+      {{0, 1, 5, 4}, {0, -1, 0}},     // outer -y
+      {{3, 2, 6, 7}, {0, 1, 0}},      // outer +y
+      {{4, 8, 11, 7}, {0, 0, 1}},     // rim -x
+      {{5, 6, 10, 9}, {0, 0, 1}},     // rim +x
+      {{4, 5, 9, 8}, {0, 0, 1}},      // rim -y
+      {{7, 11, 10, 6}, {0, 0, 1}},    // rim +y
+      {{12, 15, 11, 8}, {1, 0, 0}},   // inner -x wall, facing the cavity
+      {{13, 14, 10, 9}, {-1, 0, 0}},  // inner +x wall
+      {{12, 13, 9, 8}, {0, 1, 0}},    // inner -y wall
+      {{15, 14, 10, 11}, {0, -1, 0}}, // inner +y wall
+      {{12, 13, 14, 15}, {0, 0, 1}},  // inner floor
+  }};
+  for (const Quad& q : quads) {
+    for (const auto& tri : {Triangle{{q.v[0], q.v[1], q.v[2]}}, Triangle{{q.v[0], q.v[2], q.v[3]}}}) {
+      Triangle oriented = tri;
+      const Vec3 n = cross(vertices_[tri.v[1]] - vertices_[tri.v[0]], vertices_[tri.v[2]] - vertices_[tri.v[0]]);
+      if (dot(n, q.normal) < 0) std::swap(oriented.v[1], oriented.v[2]);
+      triangles_.push_back(oriented);
+      triangle_normals_.push_back(q.normal);
+    }
+  }
+  embree_ = std::make_unique<EmbreeMesh>(vertices_, triangles_, triangle_normals_);
+
+  // Boundary samples: every face of the solid, rim as four strips; shared edges once.
+  std::vector<Vec3> raw;
+  const float s = sample_spacing;
+  sample_rectangle({-A, -B, -t}, {2 * A, 0, 0}, {0, 2 * B, 0}, s, raw);      // outer bottom
+  sample_rectangle({-A, -B, -t}, {0, 2 * B, 0}, {0, 0, H + t}, s, raw);      // outer -x
+  sample_rectangle({A, -B, -t}, {0, 2 * B, 0}, {0, 0, H + t}, s, raw);       // outer +x
+  sample_rectangle({-A, -B, -t}, {2 * A, 0, 0}, {0, 0, H + t}, s, raw);      // outer -y
+  sample_rectangle({-A, B, -t}, {2 * A, 0, 0}, {0, 0, H + t}, s, raw);       // outer +y
+  sample_rectangle({-A, -B, H}, {t, 0, 0}, {0, 2 * B, 0}, s, raw);           // rim -x
+  sample_rectangle({a, -B, H}, {t, 0, 0}, {0, 2 * B, 0}, s, raw);            // rim +x
+  sample_rectangle({-a, -B, H}, {2 * a, 0, 0}, {0, t, 0}, s, raw);           // rim -y
+  sample_rectangle({-a, b, H}, {2 * a, 0, 0}, {0, t, 0}, s, raw);            // rim +y
+  sample_rectangle({-a, -b, 0}, {0, 2 * b, 0}, {0, 0, H}, s, raw);           // inner -x
+  sample_rectangle({a, -b, 0}, {0, 2 * b, 0}, {0, 0, H}, s, raw);            // inner +x
+  sample_rectangle({-a, -b, 0}, {2 * a, 0, 0}, {0, 0, H}, s, raw);           // inner -y
+  sample_rectangle({-a, b, 0}, {2 * a, 0, 0}, {0, 0, H}, s, raw);            // inner +y
+  sample_rectangle({-a, -b, 0}, {2 * a, 0, 0}, {0, 2 * b, 0}, s, raw);       // inner floor
+  const float quantum = s * 1e-3f;
+  std::set<std::tuple<long, long, long>> seen;
+  for (const Vec3& p : raw) {
+    const auto key = std::make_tuple(std::lround(p.x / quantum), std::lround(p.y / quantum),
+                                     std::lround(p.z / quantum));
+    if (seen.insert(key).second) samples_.push_back(p);
+  }
+
+  // Order samples by grid cell, then give each its volume 1 / sum_k W(x_b - x_k).
+  LocalGrid grid(outer_.expanded(smoothing_radius), smoothing_radius);
+  grid.build(samples_);
+  samples_ = grid.reorder(samples_);
+  grid.build(samples_);
+  const Kernels kernels(smoothing_radius);
+  volumes_.resize(samples_.size());
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    float sum = 0;
+    grid.for_each_near(samples_[i], [&](std::uint32_t k) {
+      sum += kernels.poly6(length_squared(samples_[i] - samples_[k]));
+    });
+    volumes_[i] = 1.0f / sum;
+  }
+  grid_ = std::make_unique<LocalGrid>(std::move(grid));
+}
+
+ContainerGeometry::~ContainerGeometry() = default;
+ContainerGeometry::ContainerGeometry(ContainerGeometry&&) noexcept = default;
+ContainerGeometry& ContainerGeometry::operator=(ContainerGeometry&&) noexcept = default;
+
+bool ContainerGeometry::inside_solid(const Vec3& local) const {
+  for (const Box& w : walls_)
+    if (w.contains(local)) return true;
+  return false;
+}
+
+std::optional<SurfaceHit> ContainerGeometry::first_hit(const Vec3& from, const Vec3& to) const {
+  return embree_->first_hit(from, to);
+}
+
+std::optional<ClosestPoint> ContainerGeometry::closest_point(const Vec3& p, float max_distance) const {
+  return embree_->closest_point(p, max_distance);
+}
+
+}  // namespace decant

@@ -1,0 +1,91 @@
+// Engine: the geometry of an open-topped thin-walled container in its own frame: the
+// wall solids, the closed triangle mesh Embree collides against, and boundary samples.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/scene.hpp"
+#include "engine/vec3.hpp"
+
+namespace decant {
+
+struct Triangle {
+  std::array<std::uint32_t, 3> v;
+};
+
+struct SurfaceHit {
+  float distance = 0;  // along the segment
+  Vec3 point;
+  Vec3 normal;  // unit, pointing out of the solid
+};
+
+struct ClosestPoint {
+  Vec3 point;
+  Vec3 normal;  // unit outward normal of the closest triangle
+  float distance = 0;
+};
+
+class EmbreeMesh;  // engine/embree_mesh.hpp
+class LocalGrid;   // engine/local_grid.hpp
+
+// Local frame: origin at the centre of the inner floor surface, z up. The inner volume is
+// [-sx/2, sx/2] x [-sy/2, sy/2] x [0, sz]; walls of thickness t grow outwards and the floor
+// downwards, so the solid is the outer box [-sx/2-t, sx/2+t] x ... x [-t, sz] minus the
+// inner volume.
+class ContainerGeometry {
+ public:
+  ContainerGeometry(const ContainerDef& def, float sample_spacing, float smoothing_radius);
+  ~ContainerGeometry();
+  ContainerGeometry(ContainerGeometry&&) noexcept;
+  ContainerGeometry& operator=(ContainerGeometry&&) noexcept;
+
+  const std::string& name() const { return name_; }
+  bool controllable() const { return controllable_; }
+  Vec3 inner_size() const { return inner_size_; }
+  float wall_thickness() const { return wall_thickness_; }
+  const Box& inner_box() const { return inner_; }
+  const Box& outer_box() const { return outer_; }
+  // The five wall solids (floor, -x, +x, -y, +y); they do not overlap and their union is
+  // the container's solid.
+  const std::array<Box, 5>& walls() const { return walls_; }
+
+  bool inside_inner_volume(const Vec3& local) const { return inner_.contains(local); }
+  bool inside_solid(const Vec3& local) const;
+
+  // Closed, consistently oriented (outward) surface mesh of the solid.
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const std::vector<Triangle>& triangles() const { return triangles_; }
+  const std::vector<Vec3>& triangle_normals() const { return triangle_normals_; }
+
+  // Embree queries in the local frame (thread-safe).
+  std::optional<SurfaceHit> first_hit(const Vec3& from, const Vec3& to) const;
+  std::optional<ClosestPoint> closest_point(const Vec3& p, float max_distance) const;
+
+  // Boundary samples on the surface (Akinci et al. 2012) with their volumes
+  // V_b = 1 / sum_k W(x_b - x_k); a sample acts on the fluid with mass rho0 * V_b.
+  const std::vector<Vec3>& boundary_samples() const { return samples_; }
+  const std::vector<float>& boundary_volumes() const { return volumes_; }
+  const LocalGrid& boundary_grid() const { return *grid_; }
+
+ private:
+  std::string name_;
+  bool controllable_ = false;
+  Vec3 inner_size_;
+  float wall_thickness_ = 0;
+  Box inner_, outer_;
+  std::array<Box, 5> walls_{};
+  std::vector<Vec3> vertices_;
+  std::vector<Triangle> triangles_;
+  std::vector<Vec3> triangle_normals_;
+  std::vector<Vec3> samples_;
+  std::vector<float> volumes_;
+  std::unique_ptr<EmbreeMesh> embree_;
+  std::unique_ptr<LocalGrid> grid_;
+};
+
+}  // namespace decant

@@ -1,0 +1,140 @@
+#include "engine/csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "engine/atomic_file.hpp"
+
+namespace decant {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const auto end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+std::vector<std::string> split_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') cells.push_back("");
+  return cells;
+}
+
+}  // namespace
+
+std::size_t CsvTable::column_index(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return i;
+  throw CsvError(source + ": missing column '" + name + "'");
+}
+
+bool CsvTable::has_column(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c == name) return true;
+  return false;
+}
+
+std::vector<double> CsvTable::select(const std::vector<std::string>& names) const {
+  std::vector<std::size_t> index;
+  for (const auto& n : names) index.push_back(column_index(n));
+  std::vector<double> out;
+  out.reserve(rows.size() * names.size());
+  for (const auto& row : rows)
+    for (std::size_t k : index) out.push_back(row[k]);
+  return out;
+}
+
+CsvTable parse_csv(const std::string& text, const std::string& source) {
+  CsvTable table;
+  table.source = source;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_number = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    std::vector<std::string> cells = split_line(line);
+    if (!have_header) {
+      std::set<std::string> seen;
+      for (const auto& c : cells) {
+        if (c.empty()) throw CsvError(source + ": line 1: empty column name in the header");
+        if (!seen.insert(c).second) throw CsvError(source + ": duplicate column '" + c + "'");
+      }
+      table.columns = cells;
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != table.columns.size())
+      throw CsvError(source + ": row " + std::to_string(line_number) + ": expected " +
+                     std::to_string(table.columns.size()) + " values, found " + std::to_string(cells.size()));
+    std::vector<double> row(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string& cell = cells[c];
+      double value = 0;
+      const char* begin = cell.data();
+      const char* end = begin + cell.size();
+      if (!cell.empty() && *begin == '+') ++begin;
+      auto [ptr, ec] = std::from_chars(begin, end, value);
+      if (cell.empty() || ec != std::errc() || ptr != end)
+        throw CsvError(source + ": row " + std::to_string(line_number) + ", column '" + table.columns[c] +
+                       "': not a number: '" + cell + "'");
+      if (!std::isfinite(value))
+        throw CsvError(source + ": row " + std::to_string(line_number) + ", column '" + table.columns[c] +
+                       "': value is " + cell + " (NaN and infinity are not allowed)");
+      row[c] = value;
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (!have_header) throw CsvError(source + ": empty file (a header row is required)");
+  return table;
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CsvError(path + ": cannot open the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_csv(buffer.str(), path);
+}
+
+std::string format_csv(const CsvTable& table) {
+  std::string out;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) out += (c ? "," : "") + table.columns[c];
+  out += "\n";
+  char buffer[32];
+  for (const auto& row : table.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      std::snprintf(buffer, sizeof buffer, "%.17g", row[c]);
+      if (c) out += ",";
+      out += buffer;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void write_csv(const std::string& path, const CsvTable& table) { write_file_atomically(path, format_csv(table)); }
+
+std::vector<std::string> split_names(const std::string& list) {
+  std::vector<std::string> names;
+  std::string name;
+  std::istringstream in(list);
+  while (std::getline(in, name, ',')) {
+    name = trim(name);
+    if (name.empty()) throw CsvError("empty name in the list '" + list + "'");
+    names.push_back(name);
+  }
+  if (names.empty()) throw CsvError("empty list of names");
+  return names;
+}
+
+}  // namespace decant

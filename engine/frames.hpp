@@ -1,0 +1,57 @@
+// Engine: rollout frames on disk: binary little-endian PLY point clouds (x y z, velocity,
+// id) whose header comments carry the containers' geometry and poses, and measure.csv.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "engine/measure.hpp"
+#include "engine/model.hpp"
+
+namespace decant {
+
+struct FrameContainer {
+  std::string name;
+  Vec3 inner_size;
+  float wall_thickness = 0;
+  Pose pose;
+  bool controllable = false;
+};
+
+// One frame as read back from a PLY file (the renderer's input).
+struct Frame {
+  std::int64_t step = 0;
+  double time = 0;
+  std::vector<float> x, y, z, vx, vy, vz;
+  std::vector<std::uint32_t> id;
+  std::vector<FrameContainer> containers;
+};
+
+// Writes atomically (a temporary file renamed into place). Throws std::runtime_error.
+void write_ply_frame(const std::string& path, const Model& model, const State& state);
+// Reads a frame written by write_ply_frame; any PLY with float x y z vertices is accepted.
+Frame read_ply_frame(const std::string& path);
+
+// Writes DIR/frame_<step>.ply every `every` steps (and the initial state), and one row per
+// frame to DIR/measure.csv: step,time,x,z,theta,in_<name>...,spilled.
+class FrameExporter {
+ public:
+  FrameExporter(std::string directory, const Model& model, int every);
+  // Exports if state.step is 0 or a multiple of `every`.
+  void maybe_export(const State& state);
+  void export_frame(const State& state);
+  int frames_written() const { return frames_; }
+
+ private:
+  std::string directory_;
+  const Model& model_;
+  int every_ = 1;
+  int frames_ = 0;
+  std::ofstream csv_;
+};
+
+std::string frame_file_name(std::int64_t step);
+
+}  // namespace decant

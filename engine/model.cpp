@@ -1,0 +1,122 @@
+#include "engine/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <random>
+
+namespace decant {
+namespace {
+
+// Kernel sums of a particle in the middle of the seeding lattice: its density and the
+// lambda denominator sum_k |grad_k C|^2 (with unit rest density and unit mass).
+struct LatticeSums {
+  double kernel_sum = 0;
+  double gradient_sum = 0;
+};
+
+LatticeSums lattice_sums(const Kernels& k, float spacing) {
+  LatticeSums sums;
+  const int n = static_cast<int>(std::ceil(k.h / spacing)) + 1;
+  Vec3 grad_i{};
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int l = -n; l <= n; ++l) {
+        const Vec3 r{i * spacing, j * spacing, l * spacing};
+        const float r2 = length_squared(r);
+        sums.kernel_sum += k.poly6(r2);
+        const Vec3 g = r * k.spiky_gradient_scale(r2);
+        grad_i += g;
+        sums.gradient_sum += length_squared(g);
+      }
+  sums.gradient_sum += length_squared(grad_i);
+  return sums;
+}
+
+}  // namespace
+
+Model::Model(const SceneDef& scene) : scene_(scene), kernels_(scene.solver.smoothing_radius) {
+  validate_scene(scene_);
+  const SolverSettings& s = scene_.solver;
+  bounds_ = {scene_.bounds.min, scene_.bounds.max};
+  for (const ContainerDef& c : scene_.containers)
+    containers_.emplace_back(c, s.particle_spacing, s.smoothing_radius);
+  controllable_ = scene_.controllable_index();
+  target_ = scene_.target_index();
+
+  mass_ = s.rest_density * s.particle_spacing * s.particle_spacing * s.particle_spacing;
+  const LatticeSums sums = lattice_sums(kernels_, s.particle_spacing);
+  rest_density_ = static_cast<float>(mass_ * sums.kernel_sum);
+  // With mass m and rest density rho0 the denominator scales by (m / rho0)^2.
+  const double ratio = mass_ / rest_density_;
+  const double gradient_sum = sums.gradient_sum * ratio * ratio;
+  lambda_epsilon_ = static_cast<float>(s.relaxation * gradient_sum);
+  tensile_scale_ = static_cast<float>(s.tensile_k / gradient_sum);
+  const float dq = s.tensile_dq * s.smoothing_radius;
+  tensile_w_dq_ = kernels_.poly6(dq * dq);
+}
+
+int Model::container_index(const std::string& name) const {
+  for (std::size_t i = 0; i < containers_.size(); ++i)
+    if (containers_[i].name() == name) return static_cast<int>(i);
+  return -1;
+}
+
+State make_initial_state(const Model& model) {
+  State state;
+  const SolverSettings& s = model.solver();
+  const float d = s.particle_spacing;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<float> jitter(-s.jitter, s.jitter);
+  for (const FluidBlockDef& block : model.scene().fluid_blocks) {
+    // Lattice points at half a spacing inside the block, so a block tiles its box.
+    const int nx = std::max(1, static_cast<int>(std::floor((block.max.x - block.min.x) / d + 1e-4f)));
+    const int ny = std::max(1, static_cast<int>(std::floor((block.max.y - block.min.y) / d + 1e-4f)));
+    const int nz = std::max(1, static_cast<int>(std::floor((block.max.z - block.min.z) / d + 1e-4f)));
+    const Vec3 start{block.min.x + 0.5f * ((block.max.x - block.min.x) - (nx - 1) * d),
+                     block.min.y + 0.5f * ((block.max.y - block.min.y) - (ny - 1) * d),
+                     block.min.z + 0.5f * ((block.max.z - block.min.z) - (nz - 1) * d)};
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const float jx = s.jitter > 0 ? jitter(rng) : 0.0f;
+          const float jy = s.jitter > 0 ? jitter(rng) : 0.0f;
+          const float jz = s.jitter > 0 ? jitter(rng) : 0.0f;
+          state.x.push_back(start.x + i * d + jx);
+          state.y.push_back(start.y + j * d + jy);
+          state.z.push_back(start.z + k * d + jz);
+        }
+  }
+  const std::size_t n = state.x.size();
+  state.vx.assign(n, 0.0f);
+  state.vy.assign(n, 0.0f);
+  state.vz.assign(n, 0.0f);
+  state.id.resize(n);
+  std::iota(state.id.begin(), state.id.end(), 0u);
+  for (const ContainerDef& c : model.scene().containers)
+    state.container_poses.push_back({c.position.x, c.position.y, c.position.z, c.angle});
+  return state;
+}
+
+std::uint64_t state_hash(const State& state) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  };
+  std::vector<std::uint32_t> order(state.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return state.id[a] < state.id[b]; });
+  for (std::uint32_t i : order) {
+    const float values[6] = {state.x[i], state.y[i], state.z[i], state.vx[i], state.vy[i], state.vz[i]};
+    mix(values, sizeof values);
+  }
+  for (const Pose& p : state.container_poses) mix(&p, sizeof p);
+  return h;
+}
+
+}  // namespace decant

@@ -1,0 +1,44 @@
+#include "engine/simulation.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace decant {
+
+struct Simulation::Arena {
+  tbb::task_arena arena;
+  explicit Arena(int threads) : arena(threads) {}
+};
+
+Simulation::Simulation(const SceneDef& scene, int threads)
+    : model_(std::make_unique<Model>(scene)),
+      state_(make_initial_state(*model_)),
+      workspace_(make_workspace(*model_)),
+      threads_(threads > 0 ? threads : scene.solver.threads),
+      arena_(std::make_unique<Arena>(threads_)) {}
+
+Simulation::~Simulation() = default;
+
+void Simulation::check_increment(const PoseIncrement& d) const {
+  const float tolerance = 1e-6f;
+  const float translation = std::hypot(d.dx, d.dz);
+  if (translation > model_->max_step_translation() * (1 + tolerance) ||
+      std::abs(d.dtheta) > model_->max_step_rotation() * (1 + tolerance)) {
+    std::ostringstream msg;
+    msg << "pose increment (" << d.dx << ", " << d.dz << ", " << d.dtheta << ") exceeds the limits of "
+        << model_->max_step_translation() << " m and " << model_->max_step_rotation()
+        << " rad per step (1 m/s, 3 rad/s)";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+bool Simulation::step(const PoseIncrement& increment) {
+  bool accepted = true;
+  arena_->arena.execute([&] { accepted = decant::step(*model_, state_, *workspace_, increment); });
+  return accepted;
+}
+
+}  // namespace decant

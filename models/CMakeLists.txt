@@ -1,0 +1,1 @@
+# models: see the module's README

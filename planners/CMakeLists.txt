@@ -1,0 +1,1 @@
+# planners: see the module's README

@@ -43,6 +43,16 @@ if(DECANT_SANITIZE)
 endif()
 target_include_directories(decant_options INTERFACE ${PROJECT_SOURCE_DIR})
 
+# A plugin: a MODULE library named after its target, built into the plugin folder next
+# to the decant binary and installed into the plugin folder of the prefix.
+function(decant_add_plugin target)
+  add_library(${target} MODULE ${ARGN})
+  target_link_libraries(${target} PRIVATE decant_plugin_sdk decant_options)
+  set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${DECANT_BUILD_PLUGIN_DIR}"
+                        CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  install(TARGETS ${target} LIBRARY DESTINATION ${DECANT_PLUGIN_SUBDIR})
+endfunction()
+
 add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(plugins)

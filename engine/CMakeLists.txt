@@ -15,3 +15,5 @@ target_link_libraries(decant_engine
   PUBLIC decant_options nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
   PRIVATE embree)
 
+
+add_subdirectory(plugin)

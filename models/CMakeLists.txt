@@ -1,1 +1,2 @@
-# models: see the module's README
+# Effect models and MDEs (placeholder until the learned-models work lands).
+add_library(decant_models INTERFACE)

@@ -1,1 +1,2 @@
-# planners: see the module's README
+# Planning module (placeholder until the planner lands).
+add_library(decant_planners INTERFACE)

@@ -1,1 +1,1 @@
-# plugins: see the module's README
+# Skill plugins, one folder each.

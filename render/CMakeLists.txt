@@ -1,1 +1,2 @@
-# render: see the module's README
+# Off-screen renderer (placeholder until the renderer lands).
+add_library(decant_render INTERFACE)

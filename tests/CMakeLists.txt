@@ -1,1 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every test binary: GoogleTest, run from the source tree so scenes/ and data paths resolve.
+function(decant_add_test target)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main decant_options)
+  gtest_discover_tests(${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "DECANT_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
 add_subdirectory(engine)
+add_subdirectory(models)
+add_subdirectory(render)
+add_subdirectory(plugins)
+add_subdirectory(planners)

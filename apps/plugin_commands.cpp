@@ -1,19 +1,245 @@
-// `decant plugins` and `decant run-skill`: placeholders until the plugin host lands.
+// `decant plugins` lists the skills and effect models the plugin host finds; `decant
+// run-skill` runs one skill closed-loop from a scene's initial state and prints (s, params, s').
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "engine/frames.hpp"
+#include "engine/plugin/registry.hpp"
+#include "engine/plugin/scene_info.hpp"
+#include "engine/plugin/skill_runner.hpp"
+#include "engine/simulation.hpp"
 
 namespace decant::cli {
 
-int plugins_command(int, char**) {
-  std::cerr << "decant plugins: not available in this build yet\n";
-  return kExitFailure;
+namespace {
+
+using json = nlohmann::ordered_json;
+using plugin::ModelType;
+using plugin::PluginRegistry;
+using plugin::Skill;
+
+constexpr const char* kPluginOptionHelp = "also load this plugin library (or every *.so in this folder); repeatable";
+constexpr const char* kSearchEpilog =
+    "Plugins are loaded from the folder next to the decant binary (plugins/, or\n"
+    "lib/decant/plugins/ when installed), then from each folder of DECANT_PLUGIN_PATH\n"
+    "(colon-separated), then from every --plugin PATH.\n";
+
+bool is_bad_input(const std::exception& e) {
+  if (dynamic_cast<const SceneError*>(&e)) return true;
+  const auto* p = dynamic_cast<const plugin::PluginError*>(&e);
+  return p && p->status() == DECANT_INVALID_ARGUMENT;
 }
 
-int run_skill_command(int, char**) {
-  std::cerr << "decant run-skill: not available in this build yet\n";
-  return kExitFailure;
+PluginRegistry load_registry(const std::vector<std::string>& extra) {
+  PluginRegistry registry = PluginRegistry::with_default_plugins(extra);
+  for (const plugin::LoadError& e : registry.errors()) std::cerr << "plugin load error: " << e.message() << "\n";
+  return registry;
+}
+
+json state_json(const HighLevelState& s) {
+  return {{"x", s.x}, {"z", s.z}, {"theta", s.theta}, {"w_cc", s.w_cc}, {"w_tc", s.w_tc}};
+}
+
+json skill_json(const Skill& s) {
+  json params = json::array();
+  for (const plugin::ParamSpec& p : s.params())
+    params.push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}, {"description", p.description}});
+  return {{"name", s.name()},        {"version", s.version()},     {"description", s.description()},
+          {"library", s.library()},  {"max_steps", s.max_steps()}, {"params", params}};
+}
+
+json model_json(const ModelType& m) {
+  return {{"name", m.name()},   {"version", m.version()}, {"description", m.description()},
+          {"library", m.library()}, {"kind", m.kind() == plugin::ModelKind::Effect ? "effect" : "deviation"},
+          {"skill", m.skill()}, {"cost", m.cost()},       {"needs_fit", m.needs_fit()}};
+}
+
+void print_listing(const PluginRegistry& registry) {
+  for (const std::string& library : registry.libraries()) {
+    std::printf("%s\n", library.c_str());
+    for (const Skill& s : registry.skills()) {
+      if (s.library() != library) continue;
+      std::printf("  skill %s %s: %s\n    step limit %u", s.name().c_str(), s.version().c_str(),
+                  s.description().c_str(), s.max_steps());
+      for (const plugin::ParamSpec& p : s.params())
+        std::printf("; %s in [%g, %g]", p.name.c_str(), p.lower, p.upper);
+      std::printf("\n");
+    }
+    for (const ModelType& m : registry.model_types()) {
+      if (m.library() != library) continue;
+      std::printf("  %s %s %s for skill %s: %s\n    cost %g, %s\n", plugin::model_kind_name(m.kind()),
+                  m.name().c_str(), m.version().c_str(), m.skill().c_str(), m.description().c_str(), m.cost(),
+                  m.needs_fit() ? "needs fit or load" : "analytic (usable at once)");
+    }
+  }
+  std::printf("%zu skills, %zu model types from %zu libraries; %zu load errors\n", registry.skills().size(),
+              registry.model_types().size(), registry.libraries().size(), registry.errors().size());
+}
+
+// "name=value" pairs into the skill's parameter order; unnamed ones stay unset.
+std::vector<std::optional<double>> parse_params(const Skill& skill, const std::vector<std::string>& pairs) {
+  std::vector<std::optional<double>> values(skill.num_params());
+  for (const std::string& pair : pairs) {
+    const std::size_t eq = pair.find('=');
+    if (eq == std::string::npos) throw UsageError("--param expects NAME=VALUE, got '" + pair + "'");
+    std::size_t index = 0;
+    try {
+      index = skill.param_index(pair.substr(0, eq));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--param: ") + e.what());
+    }
+    const std::string text = pair.substr(eq + 1);
+    std::size_t used = 0;
+    double value = NAN;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (text.empty() || used != text.size() || !std::isfinite(value))
+      throw UsageError("--param " + pair.substr(0, eq) + ": expected a number, got '" + text + "'");
+    if (values[index]) throw UsageError("--param " + pair.substr(0, eq) + " given twice");
+    values[index] = value;
+  }
+  return values;
+}
+
+// The given values, the others from the skill's sampler: the first of 100 seeded samples
+// for which the precondition holds (or the first sample if none does).
+std::vector<double> complete_params(const Skill& skill, const std::vector<std::optional<double>>& given,
+                                    const decant_scene_info& scene, const HighLevelState& s, std::uint64_t seed) {
+  std::vector<double> params(given.size());
+  for (std::size_t i = 0; i < given.size(); ++i) params[i] = given[i].value_or(0);
+  if (std::all_of(given.begin(), given.end(), [](const auto& v) { return v.has_value(); })) return params;
+  const std::uint32_t tries = 100;
+  const std::vector<double> samples = skill.sample(scene, s, seed, tries);
+  std::optional<std::vector<double>> first;
+  for (std::uint32_t t = 0; t < tries; ++t) {
+    std::vector<double> candidate = params;
+    for (std::size_t i = 0; i < given.size(); ++i)
+      if (!given[i]) candidate[i] = samples[t * given.size() + i];
+    if (!first) first = candidate;
+    if (skill.precondition(scene, s, candidate)) return candidate;
+  }
+  return *first;
+}
+
+}  // namespace
+
+int plugins_command(int argc, char** argv) {
+  return run_guarded("plugins", [&] {
+    std::vector<std::string> extra;
+    bool as_json = false;
+    ArgParser args("plugins", "Lists every skill and effect model found as a plugin: library, version,\n"
+                              "parameters with bounds and step limits, models by kind and skill served.");
+    args.repeated("plugin", "PATH", kPluginOptionHelp, &extra)
+        .flag("json", "print one JSON object instead of the listing", &as_json)
+        .epilog(std::string(kSearchEpilog) +
+                "Libraries that fail to load are reported on stderr; the listing still succeeds (exit 0).");
+    if (!args.parse(argc, argv)) return kExitOk;
+    const PluginRegistry registry = load_registry(extra);
+    if (!as_json) {
+      print_listing(registry);
+      return kExitOk;
+    }
+    json out = {{"libraries", registry.libraries()}, {"skills", json::array()}, {"models", json::array()},
+                {"errors", json::array()}};
+    for (const Skill& s : registry.skills()) out["skills"].push_back(skill_json(s));
+    for (const ModelType& m : registry.model_types()) out["models"].push_back(model_json(m));
+    for (const plugin::LoadError& e : registry.errors())
+      out["errors"].push_back({{"library", e.library}, {"reason", e.reason}});
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }, is_bad_input);
+}
+
+int run_skill_command(int argc, char** argv) {
+  return run_guarded("run-skill", [&] {
+    std::string scene_path, skill_name, export_dir;
+    std::vector<std::string> extra, param_pairs;
+    long long seed = 0;
+    int threads = 0, export_every = 10;
+    bool ignore_precondition = false, quiet = false;
+    ArgParser args("run-skill", "Runs one skill closed-loop from SCENE's initial state to its termination (or step\n"
+                                "limit) and prints s, the parameters and s' as one JSON object.");
+    args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
+        .option("skill", "NAME", "the skill to run (see 'decant plugins')", &skill_name)
+        .repeated("param", "NAME=VALUE", "a parameter of the skill; repeatable. Parameters not given are sampled",
+                  &param_pairs)
+        .option("seed", "S", "seed of the skill's sampler for parameters not given (default 0)", &seed)
+        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv, as 'decant simulate' does",
+                &export_dir)
+        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &extra)
+        .flag("ignore-precondition", "run even when the skill's precondition does not hold", &ignore_precondition)
+        .flag("quiet", "no progress bar", &quiet)
+        .epilog(std::string(kSearchEpilog) +
+                "Missing parameters take the first of 100 seeded samples whose precondition holds.\n"
+                "Increments beyond 1 m/s and 3 rad/s are scaled down to those limits.\n"
+                "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
+    if (!args.parse(argc, argv)) return kExitOk;
+    if (skill_name.empty()) throw UsageError("--skill is required");
+    if (seed < 0) throw UsageError("--seed must not be negative");
+    if (threads < 0) throw UsageError("--threads must be positive");
+    if (export_every < 1) throw UsageError("--export-every must be at least 1");
+
+    const PluginRegistry registry = load_registry(extra);
+    const Skill& skill = registry.skill(skill_name);
+    const std::vector<std::optional<double>> given = parse_params(skill, param_pairs);
+    Simulation sim(load_scene_file(scene_path), threads);
+    const decant_scene_info scene = plugin::make_scene_info(sim.model());
+    const HighLevelState s0 = sim.high_level_state();
+    const std::vector<double> params = complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
+    skill.check_params(params);
+    const bool holds = skill.precondition(scene, s0, params);
+    if (!holds && !ignore_precondition)
+      throw std::invalid_argument("the precondition of skill '" + skill.name() + "' does not hold in s = " +
+                                  state_json(s0).dump() + " with these parameters (--ignore-precondition runs anyway)");
+
+    std::optional<FrameExporter> exporter;
+    if (!export_dir.empty()) {
+      exporter.emplace(export_dir, sim.model(), export_every);
+      exporter->maybe_export(sim.state());
+    }
+    Progress progress("run-skill " + skill.name(), skill.max_steps(), false);
+    const plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, params, [&](const Simulation& s, const plugin::SkillStep& step) {
+      if (exporter) exporter->maybe_export(s.state());
+      if (!quiet) progress.update(step.index + 1);
+    });
+    if (exporter && sim.state().step % export_every != 0) exporter->export_frame(sim.state());  // the final state
+    if (!quiet) progress.finish();
+
+    json named_params = json::object();
+    for (std::size_t i = 0; i < params.size(); ++i) named_params[skill.params()[i].name] = params[i];
+    json sampled = json::array();
+    for (std::size_t i = 0; i < given.size(); ++i)
+      if (!given[i]) sampled.push_back(skill.params()[i].name);
+    json out = {{"skill", skill.name()},
+                {"version", skill.version()},
+                {"library", skill.library()},
+                {"scene", scene_path},
+                {"s", state_json(outcome.s)},
+                {"params", named_params},
+                {"s_next", state_json(outcome.s_next)},
+                {"steps", outcome.steps},
+                {"terminated", outcome.terminated},
+                {"spilled", outcome.spilled},
+                {"rejected_moves", outcome.rejected_moves},
+                {"precondition", holds},
+                {"sampled_params", sampled},
+                {"seed", seed}};
+    if (exporter) out["exported_frames"] = exporter->frames_written();
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }, is_bad_input);
 }
 
 }  // namespace decant::cli

@@ -3,3 +3,30 @@ add_library(decant_plugin_sdk INTERFACE)
 target_include_directories(decant_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/decant>)
+# Installed plugins are compiled with hidden visibility, like the in-tree ones.
+target_compile_options(decant_plugin_sdk INTERFACE $<INSTALL_INTERFACE:-fvisibility=hidden -fvisibility-inlines-hidden>)
+target_compile_features(decant_plugin_sdk INTERFACE cxx_std_20)
+set_target_properties(decant_plugin_sdk PROPERTIES EXPORT_NAME plugin)
+
+# The host: loads plugin libraries and runs skills in the engine (used by the planner and
+# the command line; never links a plugin).
+add_library(decant_plugin_host
+  effect_model.cpp
+  plugin_error.cpp
+  registry.cpp
+  scene_info.cpp
+  skill.cpp
+  skill_runner.cpp
+)
+file(RELATIVE_PATH decant_plugin_dir_from_bindir "/${CMAKE_INSTALL_BINDIR}" "/${DECANT_PLUGIN_SUBDIR}")
+target_compile_definitions(decant_plugin_host PRIVATE DECANT_PLUGIN_DIR_FROM_BINDIR="${decant_plugin_dir_from_bindir}")
+target_link_libraries(decant_plugin_host PUBLIC decant_engine decant_plugin_sdk PRIVATE ${CMAKE_DL_LIBS})
+
+# The decant binary lists and runs plugins (apps/plugin_commands.cpp). Linked from here,
+# once every target exists, until apps/CMakeLists.txt names decant_plugin_host itself.
+function(decant_link_cli_to_plugin_host)
+  if(TARGET decant)
+    target_link_libraries(decant PRIVATE decant_plugin_host)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL decant_link_cli_to_plugin_host)

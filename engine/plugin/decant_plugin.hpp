@@ -1,7 +1,8 @@
-// Decant plugin SDK (C++ side): helpers that keep exceptions from crossing the C ABI of
-// decant_plugin.h. Header-only; plugin authors include this instead of the C header.
+// Decant plugin SDK (C++ side): keeps exceptions from crossing the C ABI of decant_plugin.h,
+// a seeded random source, the registrar and the entry-point macro. Header-only.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -45,4 +46,60 @@ decant_status guarded(decant_error* error, F&& f) noexcept {
   }
 }
 
+// A small seeded random source for samplers: splitmix64, so one seed gives the same
+// numbers with every compiler and standard library.
+class Random {
+ public:
+  explicit Random(uint64_t seed) : state_(seed) {}
+  uint64_t next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double uniform(double lower, double upper) { return lower + (upper - lower) * uniform(); }
+
+ private:
+  uint64_t state_;
+};
+
+// The host's registrar seen from C++: add() throws with the host's reason when it refuses.
+class Registrar {
+ public:
+  explicit Registrar(const decant_registrar* registrar) : registrar_(registrar) {
+    if (!registrar || registrar->abi_version != DECANT_PLUGIN_ABI_VERSION ||
+        registrar->struct_size < sizeof(decant_registrar))
+      throw std::runtime_error("the host speaks another plugin ABI version than this plugin's SDK (" +
+                               std::to_string(DECANT_PLUGIN_ABI_VERSION) + ")");
+  }
+  void add(const decant_skill& skill) const {
+    decant_error error{};
+    if (registrar_->register_skill(registrar_->host, &skill, &error) != DECANT_OK)
+      throw std::runtime_error(error.message);
+  }
+  void add(const decant_model_type& model) const {
+    decant_error error{};
+    if (registrar_->register_model(registrar_->host, &model, &error) != DECANT_OK)
+      throw std::runtime_error(error.message);
+  }
+
+ private:
+  const decant_registrar* registrar_;
+};
+
 }  // namespace decant::sdk
+
+// Defines a library's two exported entry points; the body that follows registers its
+// skills and models, and any exception it throws becomes the library's load error:
+//   DECANT_PLUGIN(registrar) { registrar.add(decant::sdk::make_skill<Tilt>()); }
+#define DECANT_PLUGIN(registrar)                                                                       \
+  static void decant_plugin_register_body(const ::decant::sdk::Registrar& registrar);                  \
+  extern "C" DECANT_PLUGIN_EXPORT uint32_t decant_plugin_abi_version(void) {                           \
+    return DECANT_PLUGIN_ABI_VERSION;                                                                  \
+  }                                                                                                    \
+  extern "C" DECANT_PLUGIN_EXPORT decant_status decant_plugin_register(const decant_registrar* host,   \
+                                                                       decant_error* error) {          \
+    return ::decant::sdk::guarded(error, [&] { decant_plugin_register_body(::decant::sdk::Registrar(host)); }); \
+  }                                                                                                    \
+  static void decant_plugin_register_body(const ::decant::sdk::Registrar& registrar)

@@ -1,0 +1,306 @@
+#include "engine/plugin/registry.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace decant::plugin {
+
+// What one library registers while its entry point runs; committed only if all is well.
+struct PendingLibrary {
+  const PluginRegistry& registry;
+  std::string library;
+  std::vector<Skill> skills;
+  std::vector<ModelType> models;
+  std::string refusal;  // the first registration the host refused
+
+  decant_status refuse(const std::string& reason, decant_error* error) {
+    if (refusal.empty()) refusal = reason;
+    if (error) std::snprintf(error->message, sizeof error->message, "%s", reason.c_str());
+    return DECANT_INVALID_ARGUMENT;
+  }
+};
+
+namespace {
+
+bool valid_name(const char* name) {
+  if (!name || !*name) return false;
+  for (const char* c = name; *c; ++c)
+    if (!(std::isalnum(static_cast<unsigned char>(*c)) || *c == '_' || *c == '-' || *c == '.')) return false;
+  return true;
+}
+
+std::string quoted(const char* name) {
+  if (!name) return "(null name)";
+  std::string text = "'";
+  text.append(name).push_back('\'');
+  return text;
+}
+
+// The ABI version and struct size every registered struct starts with.
+template <class Struct>
+std::string header_problem(const Struct& s, const char* struct_name) {
+  if (s.abi_version != DECANT_PLUGIN_ABI_VERSION)
+    return std::string(struct_name) + " has ABI version " + std::to_string(s.abi_version) + ", this host speaks " +
+           std::to_string(DECANT_PLUGIN_ABI_VERSION) + " (rebuild the plugin against this SDK)";
+  if (s.struct_size < sizeof(Struct))
+    return std::string(struct_name) + " has struct_size " + std::to_string(s.struct_size) + ", smaller than this host's " +
+           std::to_string(sizeof(Struct)) + " bytes (rebuild the plugin against this SDK)";
+  return {};
+}
+
+std::string skill_problem(const decant_skill& s) {
+  if (std::string why = header_problem(s, "decant_skill"); !why.empty()) return why;
+  if (!valid_name(s.name)) return "skill name " + quoted(s.name) + " is empty or has characters other than A-Z a-z 0-9 _ - .";
+  const std::string skill = "skill " + quoted(s.name) + ": ";
+  if (!s.version) return skill + "no version";
+  if (s.num_params > 0 && !s.params) return skill + "num_params is " + std::to_string(s.num_params) + " but params is NULL";
+  std::set<std::string> names;
+  for (std::uint32_t i = 0; i < s.num_params; ++i) {
+    const decant_param_spec& p = s.params[i];
+    if (!valid_name(p.name)) return skill + "parameter " + std::to_string(i) + " has an invalid name";
+    if (!names.insert(p.name).second) return skill + "parameter '" + p.name + "' appears twice";
+    if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || p.lower > p.upper)
+      return skill + "parameter '" + p.name + "' has bounds that are not finite or not lower <= upper";
+  }
+  if (s.max_steps == 0) return skill + "max_steps is 0";
+  if (!s.sample_params || !s.precondition || !s.controller_create || !s.controller_step || !s.controller_destroy)
+    return skill + "a callback is NULL (all five are required)";
+  return {};
+}
+
+std::string model_problem(const decant_model_type& m) {
+  if (std::string why = header_problem(m, "decant_model_type"); !why.empty()) return why;
+  if (!valid_name(m.name)) return "model name " + quoted(m.name) + " is empty or has characters other than A-Z a-z 0-9 _ - .";
+  const std::string model = "model " + quoted(m.name) + ": ";
+  if (!m.version) return model + "no version";
+  if (m.kind != DECANT_MODEL_EFFECT && m.kind != DECANT_MODEL_DEVIATION)
+    return model + "kind " + std::to_string(static_cast<int>(m.kind)) + " is neither effect (1) nor deviation (2)";
+  if (!m.skill || !(std::string(m.skill) == "*" || valid_name(m.skill))) return model + "the skill it serves is not a name or \"*\"";
+  if (!std::isfinite(m.cost) || m.cost < 0) return model + "cost must be finite and not negative";
+  if (!m.create || !m.destroy) return model + "create and destroy are required";
+  if (m.kind == DECANT_MODEL_EFFECT && !m.predict) return model + "an effect model needs predict";
+  if (m.kind == DECANT_MODEL_DEVIATION && !m.predict_deviation) return model + "a deviation estimator needs predict_deviation";
+  if (!m.save != !m.load) return model + "save and load come together (both or neither)";
+  if (m.needs_fit && (!m.fit || !m.save)) return model + "a model that needs fitting needs fit, save and load";
+  return {};
+}
+
+decant_status register_skill(void* host, const decant_skill* skill, decant_error* error) noexcept {
+  auto& pending = *static_cast<PendingLibrary*>(host);
+  try {
+    if (!skill) return pending.refuse("register_skill was given NULL", error);
+    if (std::string why = skill_problem(*skill); !why.empty()) return pending.refuse(why, error);
+    const std::string name = skill->name;
+    if (const Skill* other = pending.registry.find_skill(name))
+      return pending.refuse("skill '" + name + "' is already registered by " + other->library(), error);
+    for (const Skill& other : pending.skills)
+      if (other.name() == name) return pending.refuse("skill '" + name + "' is registered twice by this library", error);
+    pending.skills.emplace_back(*skill, pending.library);
+    return DECANT_OK;
+  } catch (const std::exception& e) {
+    return pending.refuse(std::string("cannot register a skill: ") + e.what(), error);
+  }
+}
+
+decant_status register_model(void* host, const decant_model_type* model, decant_error* error) noexcept {
+  auto& pending = *static_cast<PendingLibrary*>(host);
+  try {
+    if (!model) return pending.refuse("register_model was given NULL", error);
+    if (std::string why = model_problem(*model); !why.empty()) return pending.refuse(why, error);
+    const std::string name = model->name;
+    if (const ModelType* other = pending.registry.find_model_type(name))
+      return pending.refuse("model '" + name + "' is already registered by " + other->library(), error);
+    for (const ModelType& other : pending.models)
+      if (other.name() == name) return pending.refuse("model '" + name + "' is registered twice by this library", error);
+    pending.models.emplace_back(*model, pending.library);
+    return DECANT_OK;
+  } catch (const std::exception& e) {
+    return pending.refuse(std::string("cannot register a model: ") + e.what(), error);
+  }
+}
+
+std::string dl_error() {
+  const char* e = dlerror();
+  return e ? e : "unknown dlopen error";
+}
+
+fs::path running_binary_folder() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_plugin_folders() {
+  std::vector<std::string> folders;
+  const fs::path bin = running_binary_folder();
+  if (bin.empty()) return folders;
+  for (const fs::path& candidate : {bin / "plugins", bin / DECANT_PLUGIN_DIR_FROM_BINDIR}) {
+    std::error_code ec;
+    const fs::path folder = fs::weakly_canonical(candidate, ec);
+    if (!ec && fs::is_directory(folder, ec) &&
+        std::find(folders.begin(), folders.end(), folder.string()) == folders.end())
+      folders.push_back(folder.string());
+  }
+  return folders;
+}
+
+std::vector<std::string> plugin_path_from_environment() {
+  std::vector<std::string> folders;
+  const char* value = std::getenv("DECANT_PLUGIN_PATH");
+  if (!value) return folders;
+  const std::string text = value;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(':', begin), text.size());
+    if (end > begin) folders.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return folders;
+}
+
+PluginRegistry PluginRegistry::with_default_plugins(const std::vector<std::string>& extra_paths) {
+  PluginRegistry registry;
+  for (const std::string& folder : builtin_plugin_folders()) registry.load(folder);
+  for (const std::string& folder : plugin_path_from_environment()) registry.load(folder);
+  for (const std::string& path : extra_paths) registry.load(path);
+  return registry;
+}
+
+void PluginRegistry::fail(const std::string& library, const std::string& reason) {
+  errors_.push_back({library, reason});
+}
+
+bool PluginRegistry::load(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) return load_library(path);
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& entry : fs::directory_iterator(path, ec))
+    if (entry.path().extension() == ".so" && !entry.is_directory()) files.push_back(entry.path());
+  if (ec) {
+    fail(path, "cannot list the folder: " + ec.message());
+    return false;
+  }
+  std::sort(files.begin(), files.end());
+  bool all_loaded = true;
+  for (const fs::path& file : files) all_loaded = load_library(file.string()) && all_loaded;
+  return all_loaded;
+}
+
+bool PluginRegistry::load_library(const std::string& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    fail(file, "no such file or folder");
+    return false;
+  }
+  const std::string path = fs::canonical(file, ec).string();
+  if (std::find(attempted_.begin(), attempted_.end(), path) != attempted_.end())
+    return std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end();
+  attempted_.push_back(path);
+
+  // Never dlclose'd: handles, strings and callbacks of the library stay valid.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    fail(path, "cannot load the library: " + dl_error());
+    return false;
+  }
+  auto abi_version = reinterpret_cast<decant_plugin_abi_version_fn>(dlsym(handle, DECANT_PLUGIN_ABI_VERSION_SYMBOL));
+  auto register_fn = reinterpret_cast<decant_plugin_register_fn>(dlsym(handle, DECANT_PLUGIN_REGISTER_SYMBOL));
+  if (!abi_version || !register_fn) {
+    fail(path, std::string("not a Decant plugin: no '") +
+                   (abi_version ? DECANT_PLUGIN_REGISTER_SYMBOL : DECANT_PLUGIN_ABI_VERSION_SYMBOL) +
+                   "' entry point (declare it with DECANT_PLUGIN from decant_plugin.hpp)");
+    return false;
+  }
+  const std::uint32_t version = abi_version();
+  if (version != DECANT_PLUGIN_ABI_VERSION) {
+    fail(path, "built for plugin ABI version " + std::to_string(version) + ", this host speaks version " +
+                   std::to_string(DECANT_PLUGIN_ABI_VERSION) + " (rebuild the plugin against this SDK)");
+    return false;
+  }
+
+  PendingLibrary pending{*this, path, {}, {}, {}};
+  const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending, &register_skill,
+                                   &register_model};
+  decant_error error{};
+  decant_status status = DECANT_ERROR;
+  try {
+    status = register_fn(&registrar, &error);
+  } catch (const std::exception& e) {
+    fail(path, std::string(DECANT_PLUGIN_REGISTER_SYMBOL) + " threw a C++ exception across the C ABI: " + e.what());
+    return false;
+  } catch (...) {
+    fail(path, std::string(DECANT_PLUGIN_REGISTER_SYMBOL) + " threw an exception across the C ABI");
+    return false;
+  }
+  error.message[sizeof error.message - 1] = '\0';
+  if (!pending.refusal.empty()) {
+    fail(path, pending.refusal);
+    return false;
+  }
+  if (status != DECANT_OK) {
+    fail(path, std::string(DECANT_PLUGIN_REGISTER_SYMBOL) + " failed: " + (*error.message ? error.message : "(no message)"));
+    return false;
+  }
+  if (pending.skills.empty() && pending.models.empty()) {
+    fail(path, "registered no skill and no model");
+    return false;
+  }
+  libraries_.push_back(path);
+  skills_.insert(skills_.end(), pending.skills.begin(), pending.skills.end());
+  model_types_.insert(model_types_.end(), pending.models.begin(), pending.models.end());
+  return true;
+}
+
+const Skill* PluginRegistry::find_skill(const std::string& name) const {
+  for (const Skill& s : skills_)
+    if (s.name() == name) return &s;
+  return nullptr;
+}
+
+const Skill& PluginRegistry::skill(const std::string& name) const {
+  if (const Skill* s = find_skill(name)) return *s;
+  std::string known;
+  for (const Skill& s : skills_) known += (known.empty() ? "" : ", ") + s.name();
+  throw std::invalid_argument("no skill named '" + name + "' (loaded: " + (known.empty() ? "none" : known) +
+                              "; see 'decant plugins')");
+}
+
+const ModelType* PluginRegistry::find_model_type(const std::string& name) const {
+  for (const ModelType& m : model_types_)
+    if (m.name() == name) return &m;
+  return nullptr;
+}
+
+const ModelType& PluginRegistry::model_type(const std::string& name) const {
+  if (const ModelType* m = find_model_type(name)) return *m;
+  std::string known;
+  for (const ModelType& m : model_types_) known += (known.empty() ? "" : ", ") + m.name();
+  throw std::invalid_argument("no model named '" + name + "' (loaded: " + (known.empty() ? "none" : known) +
+                              "; see 'decant plugins')");
+}
+
+std::vector<ModelType> PluginRegistry::model_types_for(const std::string& skill_name, ModelKind kind) const {
+  std::vector<ModelType> out;
+  for (const ModelType& m : model_types_)
+    if (m.kind() == kind && m.serves(skill_name)) out.push_back(m);
+  std::stable_sort(out.begin(), out.end(), [](const ModelType& a, const ModelType& b) {
+    const bool a_generic = a.skill() == "*", b_generic = b.skill() == "*";
+    return a_generic != b_generic ? !a_generic : a.cost() < b.cost();
+  });
+  return out;
+}
+
+}  // namespace decant::plugin

@@ -1,0 +1,62 @@
+// Plugin host: finds and loads plugin libraries (dlopen, ABI handshake, checks of every
+// registered struct) and answers which skills and effect models exist.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/plugin/effect_model.hpp"
+#include "engine/plugin/skill.hpp"
+
+namespace decant::plugin {
+
+// A library that could not be loaded (or not completely); nothing of it is registered.
+struct LoadError {
+  std::string library;  // path as given or found
+  std::string reason;
+  std::string message() const { return library + ": " + reason; }
+};
+
+// Folders of the plugins shipped with the running binary: <bindir>/plugins in the build
+// tree, <prefix>/lib/decant/plugins when installed (those that exist).
+std::vector<std::string> builtin_plugin_folders();
+// The folders of DECANT_PLUGIN_PATH (colon-separated; empty entries skipped).
+std::vector<std::string> plugin_path_from_environment();
+
+// Libraries are opened with dlopen(RTLD_NOW | RTLD_LOCAL) and never closed, so every
+// handle the registry gives out stays valid for the life of the process. A library is
+// loaded whole or not at all; a failure is recorded in errors() and loading goes on.
+class PluginRegistry {
+ public:
+  // The built-in folders, then DECANT_PLUGIN_PATH, then `extra_paths` (files or folders).
+  static PluginRegistry with_default_plugins(const std::vector<std::string>& extra_paths = {});
+
+  // A file is loaded as a library; a folder's *.so files are loaded in name order.
+  // Returns false when something failed (see errors()). Loading one file twice is a no-op.
+  bool load(const std::string& path);
+  bool load_library(const std::string& file);
+
+  const std::vector<std::string>& libraries() const { return libraries_; }
+  const std::vector<LoadError>& errors() const { return errors_; }
+  const std::vector<Skill>& skills() const { return skills_; }
+  const std::vector<ModelType>& model_types() const { return model_types_; }
+
+  const Skill* find_skill(const std::string& name) const;
+  // Throws std::invalid_argument listing the known skills.
+  const Skill& skill(const std::string& name) const;
+  const ModelType* find_model_type(const std::string& name) const;
+  const ModelType& model_type(const std::string& name) const;
+  // The model types of this kind serving `skill_name`: those registered for it first, then
+  // the generic ("*") ones, each group by increasing cost.
+  std::vector<ModelType> model_types_for(const std::string& skill_name, ModelKind kind) const;
+
+ private:
+  void fail(const std::string& library, const std::string& reason);
+
+  std::vector<std::string> libraries_, attempted_;
+  std::vector<LoadError> errors_;
+  std::vector<Skill> skills_;
+  std::vector<ModelType> model_types_;
+};
+
+}  // namespace decant::plugin

@@ -1,0 +1,40 @@
+#include "engine/plugin/skill_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/plugin/scene_info.hpp"
+
+namespace decant::plugin {
+
+PoseIncrement clamp_to_speed_limits(const ControlCommand& command, const Model& model) {
+  const double max_translation = model.max_step_translation(), max_rotation = model.max_step_rotation();
+  const double length = std::hypot(command.dx, command.dz);
+  const double scale = length > max_translation ? max_translation / length : 1.0;
+  return {static_cast<float>(command.dx * scale), static_cast<float>(command.dz * scale),
+          static_cast<float>(std::clamp(command.dtheta, -max_rotation, max_rotation))};
+}
+
+SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const double> params,
+                       const SkillStepObserver& observer) {
+  const decant_scene_info scene = make_scene_info(sim.model());
+  SkillOutcome outcome;
+  outcome.s = sim.high_level_state();
+  outcome.params.assign(params.begin(), params.end());
+  SkillController controller = skill.start(scene, outcome.s, params);
+  for (std::uint32_t k = 0; k < skill.max_steps() && !outcome.terminated; ++k) {
+    const ControlCommand command = controller.step(k == 0 ? outcome.s : sim.high_level_state(), k);
+    SkillStep step{k, clamp_to_speed_limits(command, sim.model()), true};
+    step.accepted = sim.step(step.increment);
+    if (!step.accepted) ++outcome.rejected_moves;
+    outcome.steps = k + 1;
+    outcome.terminated = command.done;
+    if (observer) observer(sim, step);
+  }
+  const Measurement m = sim.measure();
+  outcome.s_next = high_level_state(sim.model(), m);
+  outcome.spilled = m.spilled;
+  return outcome;
+}
+
+}  // namespace decant::plugin

@@ -1,0 +1,1 @@
+decant_add_plugin(decant_move_pourer register.cpp)

@@ -1,0 +1,1 @@
+decant_add_plugin(decant_pour register.cpp)

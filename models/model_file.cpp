@@ -1,0 +1,239 @@
+#include "models/model_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace decant {
+namespace {
+
+static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big);
+
+template <class T>
+void append_little_endian(std::string& out, T value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big)
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
+}
+
+template <class T>
+T load_little_endian(const char* data) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, data, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big)
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+  T value;
+  std::memcpy(&value, bytes, sizeof(T));
+  return value;
+}
+
+std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+// Temporary name beside the target, unique per process and call (matches *.tmp.* ignores).
+std::string temporary_path_for(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+void write_file_atomically(const std::string& path, std::string_view content) {
+  const std::string temporary = temporary_path_for(path);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw ModelFileError(system_error(path + ": cannot create a temporary file"));
+  std::size_t written = 0;
+  bool ok = true;
+  while (ok && written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) ok = false;
+    else written += static_cast<std::size_t>(n);
+  }
+  ok = ok && ::fsync(fd) == 0;
+  const std::string failure = ok ? "" : system_error(path + ": cannot write");
+  ok = (::close(fd) == 0) && ok;
+  if (!ok || ::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string message = failure.empty() ? system_error(path + ": cannot write") : failure;
+    ::unlink(temporary.c_str());
+    throw ModelFileError(message);
+  }
+}
+
+}  // namespace
+
+std::string_view model_kind_name(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::RandomForest: return "random_forest";
+    case ModelKind::GaussianProcess: return "gaussian_process";
+    case ModelKind::ColumnModel: return "column_model";
+    case ModelKind::RandomForestEffect: return "random_forest_effect_model";
+    case ModelKind::GaussianProcessMde: return "gaussian_process_mde";
+  }
+  return "unknown";
+}
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const char c : bytes) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+void ByteWriter::u32(std::uint32_t v) { append_little_endian(bytes_, v); }
+void ByteWriter::u64(std::uint64_t v) { append_little_endian(bytes_, v); }
+void ByteWriter::f32(float v) { append_little_endian(bytes_, std::bit_cast<std::uint32_t>(v)); }
+void ByteWriter::f64(double v) { append_little_endian(bytes_, std::bit_cast<std::uint64_t>(v)); }
+void ByteWriter::string(std::string_view s) {
+  u64(s.size());
+  bytes_.append(s);
+}
+void ByteWriter::f64_array(const double* values, std::size_t count) {
+  if constexpr (std::endian::native == std::endian::little) {
+    raw(values, count * sizeof(double));
+  } else {
+    for (std::size_t i = 0; i < count; ++i) f64(values[i]);
+  }
+}
+
+void ByteReader::fail(const char* field, const std::string& what) const {
+  throw ModelFileError(source_ + ": " + field + ": " + what);
+}
+
+void ByteReader::need(const char* field, std::size_t size) const {
+  if (size > remaining())
+    fail(field, "the file ends early (truncated: " + std::to_string(size) + " bytes needed, " +
+                    std::to_string(remaining()) + " left)");
+}
+
+std::uint8_t ByteReader::u8(const char* field) {
+  need(field, 1);
+  return static_cast<std::uint8_t>(bytes_[offset_++]);
+}
+
+std::uint32_t ByteReader::u32(const char* field) {
+  need(field, 4);
+  const auto v = load_little_endian<std::uint32_t>(bytes_.data() + offset_);
+  offset_ += 4;
+  return v;
+}
+
+std::uint64_t ByteReader::u64(const char* field) {
+  need(field, 8);
+  const auto v = load_little_endian<std::uint64_t>(bytes_.data() + offset_);
+  offset_ += 8;
+  return v;
+}
+
+float ByteReader::f32(const char* field) { return std::bit_cast<float>(u32(field)); }
+double ByteReader::f64(const char* field) { return std::bit_cast<double>(u64(field)); }
+
+double ByteReader::finite_f64(const char* field) {
+  const double v = f64(field);
+  if (!std::isfinite(v)) fail(field, "not a finite number");
+  return v;
+}
+
+std::string ByteReader::string(const char* field, std::size_t max_length) {
+  const std::size_t length = count(field, 1);
+  if (length > max_length) fail(field, "string of " + std::to_string(length) + " bytes is too long");
+  std::string s(bytes_.substr(offset_, length));
+  offset_ += length;
+  return s;
+}
+
+std::size_t ByteReader::count(const char* field, std::size_t element_size, std::size_t min) {
+  const std::uint64_t n = u64(field);
+  if (n < min) fail(field, "count " + std::to_string(n) + " is below the minimum " + std::to_string(min));
+  if (element_size > 0 && n > remaining() / element_size)
+    fail(field, "count " + std::to_string(n) + " does not fit in the " + std::to_string(remaining()) +
+                    " bytes left (truncated or corrupted)");
+  return static_cast<std::size_t>(n);
+}
+
+std::vector<double> ByteReader::f64_array(const char* field, std::size_t n) {
+  if (n > remaining() / sizeof(double))
+    fail(field, std::to_string(n) + " values do not fit in the " + std::to_string(remaining()) + " bytes left");
+  std::vector<double> values(n);
+  for (auto& v : values) v = finite_f64(field);
+  return values;
+}
+
+void ByteReader::raw(const char* field, void* out, std::size_t size) {
+  need(field, size);
+  std::memcpy(out, bytes_.data() + offset_, size);
+  offset_ += size;
+}
+
+void ByteReader::expect_end() {
+  if (remaining() != 0) fail("payload", std::to_string(remaining()) + " unexpected bytes after the model");
+}
+
+void write_model_file(const std::string& path, ModelKind kind, const std::string& payload) {
+  std::string file;
+  file.reserve(kModelFileHeaderSize + payload.size() + kModelFileChecksumSize);
+  file.append(kModelFileMagic, sizeof kModelFileMagic);
+  append_little_endian(file, kModelFileVersion);
+  append_little_endian(file, static_cast<std::uint32_t>(kind));
+  append_little_endian(file, static_cast<std::uint64_t>(payload.size()));
+  file.append(payload);
+  append_little_endian(file, fnv1a64(file));
+  write_file_atomically(path, file);
+}
+
+ModelFileContents read_model_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelFileError(system_error(path + ": cannot open the model file"));
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size < 0) throw ModelFileError(path + ": cannot read the model file");
+  const auto file_size = static_cast<std::uint64_t>(size);
+  if (file_size < kModelFileHeaderSize + kModelFileChecksumSize)
+    throw ModelFileError(path + ": not a decant model file (only " + std::to_string(file_size) +
+                         " bytes; truncated or empty)");
+  char header[kModelFileHeaderSize];
+  in.read(header, sizeof header);
+  if (!in) throw ModelFileError(path + ": cannot read the header");
+  if (std::memcmp(header, kModelFileMagic, sizeof kModelFileMagic) != 0)
+    throw ModelFileError(path + ": not a decant model file (bad magic)");
+  const auto version = load_little_endian<std::uint32_t>(header + 8);
+  if (version != kModelFileVersion)
+    throw ModelFileError(path + ": format version " + std::to_string(version) + ", but this build reads version " +
+                         std::to_string(kModelFileVersion));
+  const auto kind = static_cast<ModelKind>(load_little_endian<std::uint32_t>(header + 12));
+  if (model_kind_name(kind) == "unknown")
+    throw ModelFileError(path + ": unknown model kind " + std::to_string(static_cast<std::uint32_t>(kind)));
+  const auto payload_length = load_little_endian<std::uint64_t>(header + 16);
+  const std::uint64_t available = file_size - kModelFileHeaderSize - kModelFileChecksumSize;
+  if (payload_length != available)
+    throw ModelFileError(path + ": the header announces " + std::to_string(payload_length) +
+                         " payload bytes but the file holds " + std::to_string(available) +
+                         (payload_length > available ? " (truncated)" : " (trailing bytes)"));
+
+  std::string file(header, sizeof header);
+  file.resize(static_cast<std::size_t>(file_size));
+  in.read(file.data() + kModelFileHeaderSize, static_cast<std::streamsize>(file_size - kModelFileHeaderSize));
+  if (!in) throw ModelFileError(path + ": cannot read the payload");
+  const std::string_view checked(file.data(), file.size() - kModelFileChecksumSize);
+  const auto stored = load_little_endian<std::uint64_t>(file.data() + checked.size());
+  if (stored != fnv1a64(checked)) throw ModelFileError(path + ": checksum mismatch (the file is corrupted)");
+  return {kind, file.substr(kModelFileHeaderSize, static_cast<std::size_t>(payload_length))};
+}
+
+std::string read_model_file(const std::string& path, ModelKind expected) {
+  ModelFileContents contents = read_model_file(path);
+  if (contents.kind != expected)
+    throw ModelFileError(path + ": holds a " + std::string(model_kind_name(contents.kind)) + " model, not a " +
+                         std::string(model_kind_name(expected)));
+  return std::move(contents.payload);
+}
+
+}  // namespace decant

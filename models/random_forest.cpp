@@ -1,0 +1,446 @@
+#include "models/random_forest.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "models/random_number.hpp"
+
+namespace decant {
+namespace {
+
+// Training data as the tree builder reads it: single-precision features per column
+// (scikit-learn's float32), double targets per row, and each feature's sort order.
+struct TrainingData {
+  std::size_t samples = 0, features = 0, outputs = 0;
+  std::vector<float> columns;                 // columns[f * samples + i]
+  const double* targets = nullptr;            // targets[i * outputs + k]
+  std::vector<std::uint32_t> sorted;          // sorted[f * samples + rank]: ascending by value, then index
+};
+
+struct SortedEntry {
+  float value;
+  std::uint32_t sample;
+};
+
+struct Tree {
+  std::vector<RandomForestRegressor::Node> nodes;
+  std::vector<double> leaf_values;
+};
+
+// Builds one tree depth-first. All features are tried at every node: each feature keeps
+// its samples in sorted order per node range, so a node is scanned and partitioned in
+// linear time (no re-sorting below the root).
+class TreeBuilder {
+ public:
+  TreeBuilder(const TrainingData& data, const RandomForestOptions& options, std::vector<std::uint32_t> weights)
+      : data_(data), options_(options), weights_(std::move(weights)) {
+    const std::size_t n = data.samples, k_outputs = data.outputs;
+    weighted_targets_.resize(n * k_outputs);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < k_outputs; ++k)
+        weighted_targets_[i * k_outputs + k] = weights_[i] * data.targets[i * k_outputs + k];
+    for (std::size_t i = 0; i < n; ++i)
+      if (weights_[i] > 0) ++present_;
+    entries_.resize(data.features * present_);
+    for (std::size_t f = 0; f < data.features; ++f) {
+      SortedEntry* out = &entries_[f * present_];
+      for (std::size_t r = 0; r < n; ++r) {
+        const std::uint32_t i = data.sorted[f * n + r];
+        if (weights_[i] > 0) *out++ = {data.columns[f * n + i], i};
+      }
+    }
+    goes_left_.resize(n);
+    scratch_.resize(present_);
+    left_sum_.resize(k_outputs);
+    node_sum_.resize(k_outputs);
+    node_square_sum_.resize(k_outputs);
+  }
+
+  Tree build() {
+    struct Pending {
+      std::size_t begin, end;
+      int depth;
+      std::uint32_t parent;
+      bool is_right;
+    };
+    Tree tree;
+    std::vector<Pending> stack{{0, present_, 0, 0, false}};
+    while (!stack.empty()) {
+      const Pending p = stack.back();
+      stack.pop_back();
+      const auto index = static_cast<std::uint32_t>(tree.nodes.size());
+      if (p.is_right) tree.nodes[p.parent].next = index;
+      const Split split = find_split(p.begin, p.end, p.depth);
+      if (!split.found) {
+        tree.nodes.push_back({0.0f, RandomForestRegressor::kLeaf, static_cast<std::uint32_t>(tree.leaf_values.size())});
+        for (std::size_t k = 0; k < data_.outputs; ++k) tree.leaf_values.push_back(node_sum_[k] / node_weight_);
+        continue;
+      }
+      tree.nodes.push_back({split.threshold, static_cast<std::uint32_t>(split.feature), 0});
+      const std::size_t middle = partition(p.begin, p.end, split);
+      stack.push_back({middle, p.end, p.depth + 1, index, true});
+      stack.push_back({p.begin, middle, p.depth + 1, index, false});
+    }
+    return tree;
+  }
+
+ private:
+  struct Split {
+    bool found = false;
+    std::size_t feature = 0, last_left = 0;  // the left child holds sorted positions [begin, last_left]
+    float threshold = 0;
+  };
+
+  // Sums the node's statistics (kept for its leaf value) and returns the best split, if
+  // the node may be split at all.
+  Split find_split(std::size_t begin, std::size_t end, int depth) {
+    const std::size_t k_outputs = data_.outputs;
+    const SortedEntry* first = &entries_[begin];  // any feature's order holds the node's samples
+    node_weight_ = 0;
+    std::fill(node_sum_.begin(), node_sum_.end(), 0.0);
+    std::fill(node_square_sum_.begin(), node_square_sum_.end(), 0.0);
+    for (std::size_t p = 0; p < end - begin; ++p) {
+      const std::uint32_t i = first[p].sample;
+      node_weight_ += weights_[i];
+      for (std::size_t k = 0; k < k_outputs; ++k) {
+        node_sum_[k] += weighted_targets_[i * k_outputs + k];
+        node_square_sum_[k] += weighted_targets_[i * k_outputs + k] * data_.targets[i * k_outputs + k];
+      }
+    }
+    const std::size_t count = end - begin;
+    const auto min_leaf = static_cast<std::size_t>(options_.min_samples_leaf);
+    if ((options_.max_depth > 0 && depth >= options_.max_depth) ||
+        count < static_cast<std::size_t>(options_.min_samples_split) || count < 2 * min_leaf)
+      return {};
+    double impurity = 0;
+    for (std::size_t k = 0; k < k_outputs; ++k) {
+      const double mean = node_sum_[k] / node_weight_;
+      impurity += node_square_sum_[k] / node_weight_ - mean * mean;
+    }
+    if (impurity / static_cast<double>(k_outputs) <= DBL_EPSILON) return {};
+
+    // Maximise sum_k (S_left_k^2 / W_left + S_right_k^2 / W_right), which orders splits
+    // as the weighted MSE decrease does (scikit-learn's proxy improvement).
+    Split best;
+    double best_proxy = -std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < data_.features; ++f) {
+      const SortedEntry* e = &entries_[f * present_];
+      double left_weight = 0;
+      std::fill(left_sum_.begin(), left_sum_.end(), 0.0);
+      for (std::size_t p = begin; p + 1 < end; ++p) {
+        const std::uint32_t i = e[p].sample;
+        left_weight += weights_[i];
+        for (std::size_t k = 0; k < k_outputs; ++k) left_sum_[k] += weighted_targets_[i * k_outputs + k];
+        const std::size_t left_count = p - begin + 1;
+        if (left_count < min_leaf) continue;
+        if (end - p - 1 < min_leaf) break;
+        if (!(e[p + 1].value > e[p].value)) continue;  // only between distinct values
+        const double right_weight = node_weight_ - left_weight;
+        double proxy = 0;
+        for (std::size_t k = 0; k < k_outputs; ++k) {
+          const double right_sum = node_sum_[k] - left_sum_[k];
+          proxy += left_sum_[k] * left_sum_[k] / left_weight + right_sum * right_sum / right_weight;
+        }
+        if (proxy > best_proxy) {
+          best_proxy = proxy;
+          best = {true, f, p, midpoint(e[p].value, e[p + 1].value)};
+        }
+      }
+    }
+    return best;
+  }
+
+  // Mid-point threshold a < t < b in single precision (scikit-learn falls back to a when
+  // the mid-point rounds onto b).
+  static float midpoint(float a, float b) {
+    const auto t = static_cast<float>(static_cast<double>(a) / 2 + static_cast<double>(b) / 2);
+    return (t >= b || std::isinf(t)) ? a : t;
+  }
+
+  // Stable partition of every feature's range into left then right; returns the split point.
+  std::size_t partition(std::size_t begin, std::size_t end, const Split& split) {
+    const SortedEntry* chosen = &entries_[split.feature * present_];
+    for (std::size_t p = begin; p < end; ++p) goes_left_[chosen[p].sample] = p <= split.last_left;
+    const std::size_t middle = split.last_left + 1;
+    for (std::size_t f = 0; f < data_.features; ++f) {
+      if (f == split.feature) continue;
+      SortedEntry* e = &entries_[f * present_];
+      std::size_t left = begin, right = 0;
+      for (std::size_t p = begin; p < end; ++p) {
+        if (goes_left_[e[p].sample]) e[left++] = e[p];
+        else scratch_[right++] = e[p];
+      }
+      std::copy(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(right), e + left);
+    }
+    return middle;
+  }
+
+  const TrainingData& data_;
+  const RandomForestOptions& options_;
+  std::vector<std::uint32_t> weights_;
+  std::vector<double> weighted_targets_;
+  std::size_t present_ = 0;               // samples with a non-zero weight
+  std::vector<SortedEntry> entries_;      // entries_[f * present_ + position]
+  std::vector<std::uint8_t> goes_left_;
+  std::vector<SortedEntry> scratch_;
+  std::vector<double> left_sum_, node_sum_, node_square_sum_;
+  double node_weight_ = 0;
+};
+
+void check_finite(const RowMatrix& m, const char* what) {
+  if (!m.allFinite()) throw std::invalid_argument(std::string("random forest: ") + what + " contain NaN or infinity");
+}
+
+}  // namespace
+
+void RandomForestOptions::validate() const {
+  if (trees < 1) throw std::invalid_argument("random forest: trees must be at least 1");
+  if (max_depth < 0) throw std::invalid_argument("random forest: max_depth must be 0 (unlimited) or positive");
+  if (min_samples_split < 2) throw std::invalid_argument("random forest: min_samples_split must be at least 2");
+  if (min_samples_leaf < 1) throw std::invalid_argument("random forest: min_samples_leaf must be at least 1");
+}
+
+RandomForestRegressor::RandomForestRegressor(RandomForestOptions options) : options_(options) { options_.validate(); }
+
+void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& outputs) {
+  const auto n = static_cast<std::size_t>(inputs.rows());
+  if (n == 0) throw std::invalid_argument("random forest: no training samples");
+  if (outputs.rows() != inputs.rows())
+    throw std::invalid_argument("random forest: " + std::to_string(inputs.rows()) + " input rows but " +
+                                std::to_string(outputs.rows()) + " output rows");
+  if (inputs.cols() < 1 || outputs.cols() < 1)
+    throw std::invalid_argument("random forest: needs at least one input and one output column");
+  if (n >= std::numeric_limits<std::uint32_t>::max() || inputs.cols() >= kLeaf)
+    throw std::invalid_argument("random forest: too many samples or features");
+  check_finite(inputs, "inputs");
+  check_finite(outputs, "outputs");
+
+  TrainingData data;
+  data.samples = n;
+  data.features = static_cast<std::size_t>(inputs.cols());
+  data.outputs = static_cast<std::size_t>(outputs.cols());
+  data.targets = outputs.data();
+  data.columns.resize(data.features * n);
+  data.sorted.resize(data.features * n);
+  tbb::parallel_for(std::size_t{0}, data.features, [&](std::size_t f) {
+    float* column = &data.columns[f * n];
+    for (std::size_t i = 0; i < n; ++i) column[i] = static_cast<float>(inputs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)));
+    std::uint32_t* order = &data.sorted[f * n];
+    std::iota(order, order + n, 0u);
+    std::sort(order, order + n, [column](std::uint32_t a, std::uint32_t b) {
+      return column[a] < column[b] || (column[a] == column[b] && a < b);
+    });
+  });
+
+  std::vector<Tree> trees(static_cast<std::size_t>(options_.trees));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, trees.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      std::vector<std::uint32_t> weights(n, options_.bootstrap ? 0u : 1u);
+      if (options_.bootstrap) {
+        RandomNumberGenerator rng(options_.seed, t);
+        for (std::size_t draw = 0; draw < n; ++draw) ++weights[rng.below(static_cast<std::uint32_t>(n))];
+      }
+      trees[t] = TreeBuilder(data, options_, std::move(weights)).build();
+    }
+  });
+
+  inputs_ = static_cast<int>(data.features);
+  outputs_ = static_cast<int>(data.outputs);
+  tree_roots_.clear();
+  nodes_.clear();
+  leaf_values_.clear();
+  std::size_t total_nodes = 0, total_values = 0;
+  for (const Tree& t : trees) {
+    total_nodes += t.nodes.size();
+    total_values += t.leaf_values.size();
+  }
+  if (total_nodes >= kLeaf || total_values >= kLeaf) throw std::runtime_error("random forest: too many nodes");
+  nodes_.reserve(total_nodes);
+  leaf_values_.reserve(total_values);
+  for (const Tree& t : trees) {
+    const auto node_base = static_cast<std::uint32_t>(nodes_.size());
+    const auto value_base = static_cast<std::uint32_t>(leaf_values_.size());
+    tree_roots_.push_back(node_base);
+    for (Node node : t.nodes) {
+      node.next += node.feature == kLeaf ? value_base : node_base;
+      nodes_.push_back(node);
+    }
+    leaf_values_.insert(leaf_values_.end(), t.leaf_values.begin(), t.leaf_values.end());
+  }
+}
+
+const double* RandomForestRegressor::leaf_of(std::size_t tree, const float* input) const {
+  const Node* node = &nodes_[tree_roots_[tree]];
+  while (node->feature != kLeaf) node = input[node->feature] <= node->threshold ? node + 1 : &nodes_[node->next];
+  return &leaf_values_[node->next];
+}
+
+void RandomForestRegressor::predict_one(const double* input, double* output) const {
+  if (!fitted()) throw std::logic_error("random forest: predict before fit");
+  constexpr int kStackInputs = 64;
+  float stack_buffer[kStackInputs];
+  std::vector<float> heap_buffer(inputs_ > kStackInputs ? static_cast<std::size_t>(inputs_) : 0);
+  float* x = inputs_ > kStackInputs ? heap_buffer.data() : stack_buffer;
+  for (int f = 0; f < inputs_; ++f) {
+    if (!std::isfinite(input[f])) throw std::invalid_argument("random forest: input contains NaN or infinity");
+    x[f] = static_cast<float>(input[f]);
+  }
+  std::fill(output, output + outputs_, 0.0);
+  for (std::size_t t = 0; t < tree_roots_.size(); ++t) {
+    const double* values = leaf_of(t, x);
+    for (int k = 0; k < outputs_; ++k) output[k] += values[k];
+  }
+  const auto tree_count = static_cast<double>(tree_roots_.size());
+  for (int k = 0; k < outputs_; ++k) output[k] /= tree_count;
+}
+
+RowMatrix RandomForestRegressor::predict(const RowMatrix& inputs) const {
+  if (!fitted()) throw std::logic_error("random forest: predict before fit");
+  if (inputs.cols() != inputs_)
+    throw std::invalid_argument("random forest: expected " + std::to_string(inputs_) + " input columns, got " +
+                                std::to_string(inputs.cols()));
+  check_finite(inputs, "inputs");
+  const Eigen::Index n = inputs.rows();
+  RowMatrix out = RowMatrix::Zero(n, outputs_);
+  constexpr Eigen::Index kBlock = 64;  // samples per task: a tree stays in cache across the block
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
+    const Eigen::Index rows = r.end() - r.begin();
+    std::vector<float> x(static_cast<std::size_t>(rows * inputs_));
+    for (Eigen::Index i = 0; i < rows; ++i)
+      for (int f = 0; f < inputs_; ++f) x[static_cast<std::size_t>(i * inputs_ + f)] = static_cast<float>(inputs(r.begin() + i, f));
+    // Trees in the same order as predict_one, so both give bitwise-equal sums.
+    for (std::size_t t = 0; t < tree_roots_.size(); ++t)
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        const double* values = leaf_of(t, &x[static_cast<std::size_t>(i * inputs_)]);
+        for (int k = 0; k < outputs_; ++k) out(r.begin() + i, k) += values[k];
+      }
+    out.middleRows(r.begin(), rows) /= static_cast<double>(tree_roots_.size());
+  });
+  return out;
+}
+
+RandomForestStats RandomForestRegressor::stats() const {
+  RandomForestStats s;
+  s.trees = tree_roots_.size();
+  s.nodes = nodes_.size();
+  for (std::size_t t = 0; t < tree_roots_.size(); ++t) {
+    std::vector<std::pair<std::uint32_t, int>> stack{{tree_roots_[t], 0}};
+    while (!stack.empty()) {
+      const auto [index, depth] = stack.back();
+      stack.pop_back();
+      const Node& node = nodes_[index];
+      if (node.feature == kLeaf) {
+        ++s.leaves;
+        s.deepest_leaf = std::max(s.deepest_leaf, depth);
+      } else {
+        stack.push_back({index + 1, depth + 1});
+        stack.push_back({node.next, depth + 1});
+      }
+    }
+  }
+  return s;
+}
+
+void RandomForestRegressor::write(ByteWriter& out) const {
+  if (!fitted()) throw std::logic_error("random forest: save before fit");
+  out.u32(static_cast<std::uint32_t>(options_.trees));
+  out.u32(static_cast<std::uint32_t>(options_.max_depth));
+  out.u32(static_cast<std::uint32_t>(options_.min_samples_split));
+  out.u32(static_cast<std::uint32_t>(options_.min_samples_leaf));
+  out.u8(options_.bootstrap ? 1 : 0);
+  out.u64(options_.seed);
+  out.u32(static_cast<std::uint32_t>(inputs_));
+  out.u32(static_cast<std::uint32_t>(outputs_));
+  out.u64(tree_roots_.size());
+  for (const std::uint32_t root : tree_roots_) out.u32(root);
+  out.u64(nodes_.size());
+  for (const Node& node : nodes_) {
+    out.f32(node.threshold);
+    out.u32(node.feature);
+    out.u32(node.next);
+  }
+  out.u64(leaf_values_.size());
+  out.f64_array(leaf_values_.data(), leaf_values_.size());
+}
+
+RandomForestRegressor RandomForestRegressor::read(ByteReader& in) {
+  RandomForestOptions options;
+  const auto small_int = [&](const char* field, std::uint32_t min) {
+    const std::uint32_t v = in.u32(field);
+    if (v < min || v > (1u << 30)) in.fail(field, "value " + std::to_string(v) + " out of range");
+    return static_cast<int>(v);
+  };
+  options.trees = small_int("forest.trees", 1);
+  options.max_depth = small_int("forest.max_depth", 0);
+  options.min_samples_split = small_int("forest.min_samples_split", 2);
+  options.min_samples_leaf = small_int("forest.min_samples_leaf", 1);
+  const std::uint8_t bootstrap = in.u8("forest.bootstrap");
+  if (bootstrap > 1) in.fail("forest.bootstrap", "must be 0 or 1");
+  options.bootstrap = bootstrap == 1;
+  options.seed = in.u64("forest.seed");
+  RandomForestRegressor forest(options);
+  forest.inputs_ = small_int("forest.inputs", 1);
+  forest.outputs_ = small_int("forest.outputs", 1);
+
+  const std::size_t tree_count = in.count("forest.tree_count", 4, 1);
+  if (tree_count != static_cast<std::size_t>(options.trees)) in.fail("forest.tree_count", "differs from forest.trees");
+  forest.tree_roots_.resize(tree_count);
+  for (auto& root : forest.tree_roots_) root = in.u32("forest.tree_roots");
+  const std::size_t node_count = in.count("forest.node_count", 12, 1);
+  if (node_count >= kLeaf) in.fail("forest.node_count", "too many nodes");
+  forest.nodes_.resize(node_count);
+  for (Node& node : forest.nodes_) {
+    node.threshold = in.f32("forest.nodes");
+    node.feature = in.u32("forest.nodes");
+    node.next = in.u32("forest.nodes");
+  }
+  const std::size_t value_count = in.count("forest.leaf_value_count", 8);
+  forest.leaf_values_ = in.f64_array("forest.leaf_values", value_count);
+
+  // Every reference must stay inside its own tree and move forward, so that a prediction
+  // on a loaded forest always ends in a leaf, whatever bytes the file holds.
+  if (forest.tree_roots_[0] != 0) in.fail("forest.tree_roots", "the first tree must start at node 0");
+  const auto outputs = static_cast<std::size_t>(forest.outputs_);
+  for (std::size_t t = 0; t < tree_count; ++t) {
+    const std::size_t begin = forest.tree_roots_[t];
+    const std::size_t end = t + 1 < tree_count ? forest.tree_roots_[t + 1] : node_count;
+    if (end <= begin || end > node_count) in.fail("forest.tree_roots", "tree boundaries out of order");
+    for (std::size_t i = begin; i < end; ++i) {
+      const Node& node = forest.nodes_[i];
+      if (node.feature == kLeaf) {
+        if (node.next % outputs != 0 || static_cast<std::size_t>(node.next) + outputs > value_count)
+          in.fail("forest.nodes", "leaf " + std::to_string(i) + " points outside the leaf values");
+      } else {
+        if (node.feature >= static_cast<std::uint32_t>(forest.inputs_))
+          in.fail("forest.nodes", "node " + std::to_string(i) + " splits on a feature that does not exist");
+        if (std::isnan(node.threshold)) in.fail("forest.nodes", "node " + std::to_string(i) + " has a NaN threshold");
+        if (node.next <= i + 1 || node.next >= end || i + 1 >= end)
+          in.fail("forest.nodes", "node " + std::to_string(i) + " has children outside its tree");
+      }
+    }
+  }
+  return forest;
+}
+
+void RandomForestRegressor::save(const std::string& path) const {
+  ByteWriter out;
+  write(out);
+  write_model_file(path, ModelKind::RandomForest, out.bytes());
+}
+
+RandomForestRegressor RandomForestRegressor::load(const std::string& path) {
+  const std::string payload = read_model_file(path, ModelKind::RandomForest);
+  ByteReader in(payload, path);
+  RandomForestRegressor forest = read(in);
+  in.expect_end();
+  return forest;
+}
+
+}  // namespace decant

@@ -1,0 +1,180 @@
+// Random forest: exact facts on tiny data sets, determinism, persistence, and the
+// test-set R² of scikit-learn's RandomForestRegressor with the same settings.
+#include <tbb/global_control.h>
+
+#include "models/random_forest.hpp"
+#include "tests/models/model_test_support.hpp"
+
+namespace decant {
+namespace {
+
+using test::DataSet;
+
+RowMatrix predict_each(const RandomForestRegressor& forest, const RowMatrix& inputs) {
+  RowMatrix out(inputs.rows(), forest.outputs());
+  for (Eigen::Index r = 0; r < inputs.rows(); ++r) forest.predict_one(&inputs(r, 0), &out(r, 0));
+  return out;
+}
+
+TEST(RandomForest, OneUnboundedTreeWithoutBootstrapReproducesDistinctTrainingPoints) {
+  const DataSet d = test::smooth_two_output_data(200, 1, 0.1);
+  RandomForestOptions o;
+  o.trees = 1;
+  o.max_depth = 0;
+  o.bootstrap = false;
+  RandomForestRegressor forest(o);
+  forest.fit(d.inputs, d.outputs);
+  EXPECT_LT((forest.predict(d.inputs) - d.outputs).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(forest.stats().leaves, 200u);
+}
+
+// Output 2 varies more and follows feature 1, so the weighted MSE (mean over outputs)
+// is reduced most by splitting feature 1 between 3 and 4, at the mid-point 3.5.
+TEST(RandomForest, StumpSplitsWhereTheMeanSquaredErrorOverOutputsDropsMost) {
+  RowMatrix x(8, 2), y(8, 2);
+  const int permutation[8] = {5, 2, 7, 0, 3, 6, 1, 4};
+  for (int i = 0; i < 8; ++i) {
+    x(i, 0) = i;
+    x(i, 1) = permutation[i];
+    y(i, 0) = i >= 4 ? 1.0 : 0.0;
+    y(i, 1) = permutation[i] >= 4 ? 3.0 : 0.0;
+  }
+  RandomForestOptions o;
+  o.trees = 1;
+  o.max_depth = 1;
+  o.bootstrap = false;
+  RandomForestRegressor forest(o);
+  forest.fit(x, y);
+  ASSERT_EQ(forest.stats().nodes, 3u);
+  double low[2], high[2];
+  const double just_below[2] = {0.0, 3.49}, just_above[2] = {0.0, 3.51};
+  forest.predict_one(just_below, low);
+  forest.predict_one(just_above, high);
+  // Left: permutation values 0..3 at rows 3, 6, 1, 4 -> y1 mean (0 + 1 + 0 + 1) / 4.
+  EXPECT_DOUBLE_EQ(low[0], 0.5);
+  EXPECT_DOUBLE_EQ(low[1], 0.0);
+  EXPECT_DOUBLE_EQ(high[0], 0.5);
+  EXPECT_DOUBLE_EQ(high[1], 3.0);
+}
+
+TEST(RandomForest, HonoursMaxDepthAndMinSamplesLeaf) {
+  const DataSet d = test::smooth_two_output_data(300, 2, 0.1);
+  RandomForestOptions o;
+  o.trees = 5;
+  o.max_depth = 4;
+  RandomForestRegressor shallow(o);
+  shallow.fit(d.inputs, d.outputs);
+  EXPECT_EQ(shallow.stats().deepest_leaf, 4);
+
+  o.trees = 1;
+  o.max_depth = 0;
+  o.bootstrap = false;
+  o.min_samples_leaf = 7;
+  RandomForestRegressor coarse(o);
+  coarse.fit(d.inputs, d.outputs);
+  const RandomForestStats s = coarse.stats();
+  EXPECT_LE(s.leaves * 7, 300u);
+  EXPECT_GT(s.leaves, 300u / 14);  // the tree still grows: every leaf holds fewer than 2 * 7
+
+  o.min_samples_leaf = 1;
+  o.min_samples_split = 301;  // more than there are samples: the root stays a leaf
+  RandomForestRegressor root_only(o);
+  root_only.fit(d.inputs, d.outputs);
+  EXPECT_EQ(root_only.stats().nodes, 1u);
+  double mean[2];
+  root_only.predict_one(&d.inputs(0, 0), mean);
+  EXPECT_NEAR(mean[0], d.outputs.col(0).mean(), 1e-12);
+}
+
+TEST(RandomForest, SameSeedGivesTheSameForestForAnyThreadCount) {
+  const DataSet d = test::smooth_two_output_data(300, 3, 0.1);
+  RandomForestOptions o;
+  o.trees = 20;
+  o.seed = 42;
+  const auto fit_with_threads = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    RandomForestRegressor forest(o);
+    forest.fit(d.inputs, d.outputs);
+    return forest.predict(d.inputs);
+  };
+  const RowMatrix one = fit_with_threads(1), two = fit_with_threads(2);
+  EXPECT_TRUE(test::same_bits(one, two));
+  o.seed = 43;
+  const RowMatrix other = fit_with_threads(2);
+  EXPECT_GT((other - one).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(RandomForest, BatchAndSinglePredictionsAreBitwiseEqual) {
+  const DataSet d = test::smooth_two_output_data(300, 4, 0.1);
+  RandomForestOptions o;
+  o.trees = 10;
+  RandomForestRegressor forest(o);
+  forest.fit(d.inputs, d.outputs);
+  const DataSet queries = test::smooth_two_output_data(200, 5, 0.0);
+  EXPECT_TRUE(test::same_bits(forest.predict(queries.inputs), predict_each(forest, queries.inputs)));
+}
+
+TEST(RandomForest, SaveThenLoadPredictsBitwiseIdentically) {
+  const test::TemporaryDirectory dir;
+  const DataSet d = test::smooth_two_output_data(300, 6, 0.1);
+  RandomForestOptions o;
+  o.trees = 10;
+  o.min_samples_leaf = 2;
+  RandomForestRegressor forest(o);
+  forest.fit(d.inputs, d.outputs);
+  forest.save(dir.file("forest.model"));
+  const RandomForestRegressor loaded = RandomForestRegressor::load(dir.file("forest.model"));
+  EXPECT_EQ(loaded.options().min_samples_leaf, 2);
+  EXPECT_EQ(loaded.stats().nodes, forest.stats().nodes);
+  const DataSet queries = test::smooth_two_output_data(100, 7, 0.0);
+  EXPECT_TRUE(test::same_bits(loaded.predict(queries.inputs), forest.predict(queries.inputs)));
+}
+
+TEST(RandomForest, RejectsBadData) {
+  RowMatrix x = RowMatrix::Zero(4, 2), y = RowMatrix::Zero(4, 1);
+  RandomForestRegressor forest;
+  EXPECT_THROW(forest.fit(x, RowMatrix::Zero(3, 1)), std::invalid_argument);
+  x(2, 1) = std::nan("");
+  EXPECT_THROW(forest.fit(x, y), std::invalid_argument);
+  EXPECT_THROW(forest.fit(RowMatrix(0, 2), RowMatrix(0, 1)), std::invalid_argument);
+  RandomForestOptions o;
+  o.min_samples_split = 1;
+  EXPECT_THROW(RandomForestRegressor{o}, std::invalid_argument);
+}
+
+struct ForestCase {
+  int max_depth, min_samples_split, min_samples_leaf;
+  double noise;
+};
+
+class RandomForestVersusScikitLearn : public ::testing::TestWithParam<ForestCase> {};
+
+// Same settings (100 trees, bootstrap, every feature at each split): the test-set R²
+// of both forests agrees within 0.02.
+TEST_P(RandomForestVersusScikitLearn, TestSetR2AgreesWithin002) {
+  const ForestCase c = GetParam();
+  const test::TemporaryDirectory dir;
+  const DataSet all = test::smooth_two_output_data(800, 11, c.noise);
+  const DataSet train = test::first_rows(all, 500), test_set = test::first_rows(all, 300, 500);
+  RandomForestOptions o;
+  o.max_depth = c.max_depth;
+  o.min_samples_split = c.min_samples_split;
+  o.min_samples_leaf = c.min_samples_leaf;
+  RandomForestRegressor forest(o);
+  forest.fit(train.inputs, train.outputs);
+  const double ours = test::r2_score(test_set.outputs, forest.predict(test_set.inputs));
+  const nlohmann::json config = {{"trees", 100}, {"max_depth", c.max_depth}, {"min_samples_split", c.min_samples_split},
+                                 {"min_samples_leaf", c.min_samples_leaf}, {"seed", 0}};
+  const nlohmann::json oracle = test::run_sklearn_oracle(dir, "forest", train, test_set, config);
+  ASSERT_FALSE(oracle.is_null());
+  const double theirs = oracle.at("r2").get<double>();
+  EXPECT_NEAR(ours, theirs, 0.02) << "scikit-learn R² " << theirs << ", ours " << ours;
+  EXPECT_GT(ours, 0.5);  // the data are learnable: a broken forest would score near 0
+}
+
+INSTANTIATE_TEST_SUITE_P(Settings, RandomForestVersusScikitLearn,
+                         ::testing::Values(ForestCase{20, 2, 1, 0.1}, ForestCase{6, 10, 4, 0.3},
+                                           ForestCase{0, 2, 1, 0.0}));
+
+}  // namespace
+}  // namespace decant

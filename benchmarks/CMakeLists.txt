@@ -1,1 +1,3 @@
 find_package(benchmark REQUIRED)
+
+add_subdirectory(engine)

@@ -17,3 +17,7 @@ target_link_libraries(decant_engine
 
 
 add_subdirectory(plugin)
+
+# The neighbour loops rely on `#pragma omp simd` reductions (no OpenMP runtime) and on
+# sqrt without errno or FP traps (so that max() if-converts), so that they vectorise.
+set_source_files_properties(solver.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")

@@ -9,10 +9,11 @@
 namespace decant {
 namespace {
 
-// One Embree device for the process, created on first use.
+// One Embree device for the process, created on first use. No "threads=" setting: with
+// TBB, Embree turns it into a process-wide limit on parallelism.
 RTCDevice shared_device() {
   static RTCDevice device = [] {
-    RTCDevice d = rtcNewDevice("threads=1,verbose=0");
+    RTCDevice d = rtcNewDevice("verbose=0");
     if (!d) throw std::runtime_error("Embree: cannot create a device (error " +
                                      std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
     return d;

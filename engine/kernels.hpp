@@ -33,6 +33,12 @@ struct Kernels {
     const float d = h - r;
     return spiky_gradient_coefficient * d * d / r;
   }
+  // The scalar s with grad W_poly6(r) = s * r.
+  float poly6_gradient_scale(float r2) const {
+    if (r2 >= h2) return 0.0f;
+    const float d = h2 - r2;
+    return -6.0f * poly6_coefficient * d * d;
+  }
   // Akinci et al. 2013 cohesion spline C(r).
   float cohesion(float r2) const {
     if (r2 >= h2 || r2 <= 0.0f) return 0.0f;

@@ -168,6 +168,7 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.read("vorticity", s.vorticity);
     r.read("cohesion", s.cohesion);
     r.read("relaxation", s.relaxation);
+    r.read("over_relaxation", s.over_relaxation);
     r.read("tensile_k", s.tensile_k);
     r.read("tensile_dq", s.tensile_dq);
     r.read("tensile_n", s.tensile_n);
@@ -232,6 +233,8 @@ void validate_scene(const SceneDef& scene) {
   if (s.vorticity < 0) throw SceneError(f, "solver.vorticity", "must not be negative");
   if (s.cohesion < 0) throw SceneError(f, "solver.cohesion", "must not be negative");
   if (s.relaxation <= 0) throw SceneError(f, "solver.relaxation", "must be positive");
+  if (s.over_relaxation <= 0 || s.over_relaxation >= 2)
+    throw SceneError(f, "solver.over_relaxation", "must be in (0, 2)");
   if (s.tensile_k < 0) throw SceneError(f, "solver.tensile_k", "must not be negative");
   if (s.tensile_dq <= 0 || s.tensile_dq >= 1) throw SceneError(f, "solver.tensile_dq", "must be in (0, 1)");
   if (s.tensile_n < 1 || s.tensile_n > 8) throw SceneError(f, "solver.tensile_n", "must be in 1..8");
@@ -316,6 +319,7 @@ std::string scene_to_json(const SceneDef& scene) {
                     {"vorticity", s.vorticity},
                     {"cohesion", s.cohesion},
                     {"relaxation", s.relaxation},
+                    {"over_relaxation", s.over_relaxation},
                     {"tensile_k", s.tensile_k},
                     {"tensile_dq", s.tensile_dq},
                     {"tensile_n", s.tensile_n},

@@ -21,6 +21,7 @@ struct SolverSettings {
   float vorticity = 0.0f;            // vorticity confinement epsilon, 1/s (a = eps h N x w)
   float cohesion = 0.1f;             // Akinci cohesion coefficient
   float relaxation = 0.01f;          // constraint-force mixing, relative to a full particle
+  float over_relaxation = 1.0f;      // scales each Jacobi position correction (SOR factor)
   float tensile_k = 0.1f;            // s_corr strength (relative to a full particle)
   float tensile_dq = 0.2f;           // s_corr reference distance, fraction of h
   int tensile_n = 4;                 // s_corr exponent

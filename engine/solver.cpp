@@ -3,6 +3,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,19 +16,40 @@
 #include "engine/geometry.hpp"
 #include "engine/local_grid.hpp"
 
+// The neighbour loops are compiled twice, for AVX2+FMA and for the baseline ISA, and the
+// loader picks one at start-up: the hot loops vectorise (with gathers) where the CPU can.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define DECANT_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define DECANT_SIMD_CLONES
+#endif
+
 namespace decant {
 
 namespace {
 constexpr int kMaxFluidNeighbours = 64;
 constexpr int kMaxBoundaryNeighbours = 64;
-constexpr std::size_t kGrain = 512;
+constexpr std::size_t kGrain = 256;
+constexpr float kTinySquared = 1e-20f;
+// Neighbour lists are padded to a multiple of kLanes with the index of a sentinel particle
+// placed far away (kFar), whose every kernel term is exactly zero: the SIMD loops then run
+// whole vectors only. Per-particle arrays carry kLanes sentinel slots past the end.
+constexpr int kLanes = 8;
+constexpr float kFar = 1e10f;
+static_assert(kMaxFluidNeighbours % kLanes == 0 && kMaxBoundaryNeighbours % kLanes == 0);
+
+// Runs body(begin, end) over blocks of [0, n) in parallel.
+template <class F>
+void parallel_blocks(std::size_t n, F&& body) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
 
 template <class F>
 void parallel_over(std::size_t n, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-                    });
+  parallel_blocks(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i != end; ++i) f(i);
+  });
 }
 
 class StageTimer {
@@ -59,14 +84,15 @@ std::string_view stage_name(Stage stage) {
 
 double StageProfile::total() const { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
 
-// A dense uniform grid of cell size h over the world bounds.
+// A dense uniform grid of cell size h over the world bounds. Particles are kept sorted
+// by cell, so the particles of cell c are the index range [cell_start[c], cell_start[c+1]).
 struct WorldGrid {
   Vec3 origin;
   float inv_cell = 1;
   int nx = 1, ny = 1, nz = 1;
   std::vector<std::uint32_t> cell_start;  // size cells + 1
-  std::vector<std::uint32_t> order;       // particle indices ordered by cell
   std::vector<std::uint32_t> key;         // cell of each particle
+  std::vector<std::uint32_t> order;       // new position k holds old particle order[k]
 
   void init(const Box& bounds, float h) {
     origin = bounds.min;
@@ -90,7 +116,7 @@ struct Workspace {
   std::vector<float> ox, oy, oz, px, py, pz, qx, qy, qz;
   std::vector<float> lambda, density;
   std::vector<float> wx, wy, wz, wmag;  // vorticity
-  std::vector<float> nvx, nvy, nvz;     // velocities being written
+  std::vector<float> vx, vy, vz;        // velocities read by the neighbour loops
   std::vector<std::uint32_t> neighbours, boundary_neighbours;
   std::vector<std::uint8_t> neighbour_count, boundary_count;
   std::vector<std::uint8_t> overflowed;
@@ -98,9 +124,8 @@ struct Workspace {
   // Boundary samples of every container, in world space at the substep's end pose.
   std::vector<std::uint32_t> boundary_offset;  // first sample of each container
   std::vector<float> bx, by, bz, bvx, bvy, bvz, bvolume;
-  std::vector<std::uint32_t> permutation;
   std::vector<float> scratch;
-  std::vector<std::uint32_t> scratch_ids;
+  std::vector<std::uint32_t> scratch_ids, fill;
   StageProfile profile;
 };
 
@@ -115,7 +140,8 @@ WorkspacePtr make_workspace(const Model& model) {
     offset += static_cast<std::uint32_t>(c.boundary_samples().size());
   }
   w->boundary_offset.push_back(offset);
-  for (auto* v : {&w->bx, &w->by, &w->bz, &w->bvx, &w->bvy, &w->bvz, &w->bvolume}) v->resize(offset);
+  for (auto* v : {&w->bx, &w->by, &w->bz}) v->assign(offset + 1, kFar);  // one sentinel sample
+  for (auto* v : {&w->bvx, &w->bvy, &w->bvz, &w->bvolume}) v->assign(offset + 1, 0.0f);
   for (std::size_t c = 0; c < model.containers().size(); ++c) {
     const auto& vol = model.containers()[c].boundary_volumes();
     std::copy(vol.begin(), vol.end(), w->bvolume.begin() + w->boundary_offset[c]);
@@ -131,9 +157,11 @@ namespace {
 void resize_for(Workspace& w, std::size_t n) {
   if (w.n == n) return;
   w.n = n;
-  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.px, &w.py, &w.pz, &w.qx, &w.qy, &w.qz, &w.lambda,
-                  &w.density, &w.wx, &w.wy, &w.wz, &w.wmag, &w.nvx, &w.nvy, &w.nvz, &w.scratch})
-    v->resize(n);
+  // Sentinel slots [n, n + kLanes): far away, at rest, with no pressure or vorticity.
+  for (auto* v : {&w.px, &w.py, &w.pz, &w.qx, &w.qy, &w.qz}) v->assign(n + kLanes, kFar);
+  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.lambda, &w.density, &w.wx, &w.wy, &w.wz, &w.wmag, &w.vx, &w.vy, &w.vz,
+                  &w.scratch})
+    v->assign(n + kLanes, 0.0f);
   w.neighbours.resize(n * kMaxFluidNeighbours);
   w.boundary_neighbours.resize(n * kMaxBoundaryNeighbours);
   w.neighbour_count.resize(n);
@@ -141,22 +169,23 @@ void resize_for(Workspace& w, std::size_t n) {
   w.overflowed.resize(n);
   w.grid.order.resize(n);
   w.grid.key.resize(n);
-  w.permutation.resize(n);
   w.scratch_ids.resize(n);
 }
 
-// --- Containers: boundary samples and the rejection of impossible moves -------------
+std::vector<PoseTransform> transforms(const std::vector<Pose>& poses) {
+  return {poses.begin(), poses.end()};
+}
 
-void place_boundary_samples(const Model& model, const State& state, const std::vector<Pose>& from,
-                            const std::vector<Pose>& to, float dt, Workspace& w) {
-  (void)state;
+// --- Containers: boundary samples --------------------------------------------------
+
+void place_boundary_samples(const Model& model, const std::vector<Pose>& from, const std::vector<Pose>& to,
+                            float dt, Workspace& w) {
   for (std::size_t c = 0; c < model.containers().size(); ++c) {
     const auto& samples = model.containers()[c].boundary_samples();
     const std::uint32_t offset = w.boundary_offset[c];
-    const Pose a = from[c], b = to[c];
+    const PoseTransform a(from[c]), b(to[c]);
     parallel_over(samples.size(), [&](std::size_t k) {
-      const Vec3 pb = b.to_world(samples[k]);
-      const Vec3 pa = a.to_world(samples[k]);
+      const Vec3 pb = b.to_world(samples[k]), pa = a.to_world(samples[k]);
       const std::size_t i = offset + k;
       w.bx[i] = pb.x;
       w.by[i] = pb.y;
@@ -168,47 +197,95 @@ void place_boundary_samples(const Model& model, const State& state, const std::v
   }
 }
 
-// --- Neighbours ---------------------------------------------------------------------
+// --- Memory order and neighbours --------------------------------------------------------
 
-void sort_into_grid(Workspace& w) {
+// Sorts the particles by the grid cell of their predicted position (stable counting sort)
+// and permutes every per-particle array, so that a cell's particles are contiguous.
+void sort_by_cell(Workspace& w, State& state) {
   WorldGrid& g = w.grid;
   const std::size_t n = w.n;
   parallel_over(n, [&](std::size_t i) { g.key[i] = g.cell(w.px[i], w.py[i], w.pz[i]); });
   std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) ++g.cell_start[g.key[i] + 1];
   for (std::size_t c = 1; c < g.cell_start.size(); ++c) g.cell_start[c] += g.cell_start[c - 1];
-  // Stable: within a cell, particles keep their memory order.
-  std::vector<std::uint32_t>& fill = w.permutation;
-  fill.assign(g.cell_start.begin(), g.cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) g.order[fill[g.key[i]]++] = static_cast<std::uint32_t>(i);
+  w.fill.assign(g.cell_start.begin(), g.cell_start.end() - 1);
+  bool identity = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = w.fill[g.key[i]]++;
+    g.order[k] = static_cast<std::uint32_t>(i);
+    identity = identity && k == i;
+  }
+  if (identity) return;
+  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.px, &w.py, &w.pz, &state.vx, &state.vy, &state.vz}) {
+    parallel_over(n, [&](std::size_t k) { w.scratch[k] = (*v)[g.order[k]]; });
+    std::copy(w.scratch.begin(), w.scratch.begin() + static_cast<std::ptrdiff_t>(n), v->begin());
+  }
+  parallel_over(n, [&](std::size_t k) { w.scratch_ids[k] = state.id[g.order[k]]; });
+  state.id.swap(w.scratch_ids);
 }
 
-void find_neighbours(const Model& model, const std::vector<Pose>& poses, Workspace& w) {
+// Appends to `list` the indices in [begin, end) within h of (xi, yi, zi), other than i.
+// Four candidates at a time: SSE distances and a bit mask, then only the hits are
+// written. Reads up to three slots past `end`, which the sentinel slots make safe.
+inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+                           std::uint32_t i, float xi, float yi, float zi, float h2, std::uint32_t begin,
+                           std::uint32_t end, std::uint32_t* __restrict list, int count) {
+#if defined(__SSE2__)
+  const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
+  for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
+    const __m128 dx = _mm_sub_ps(x, _mm_loadu_ps(px + j0));
+    const __m128 dy = _mm_sub_ps(y, _mm_loadu_ps(py + j0));
+    const __m128 dz = _mm_sub_ps(z, _mm_loadu_ps(pz + j0));
+    const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(r2, radius2)));
+    if (end - j0 < 4) bits &= (1u << (end - j0)) - 1u;
+    if (i - j0 < 4) bits &= ~(1u << (i - j0));
+    while (bits) {
+      list[std::min(count, kMaxFluidNeighbours - 1)] = j0 + static_cast<std::uint32_t>(__builtin_ctz(bits));
+      ++count;
+      bits &= bits - 1;
+    }
+  }
+#else
+  for (std::uint32_t j = begin; j < end; ++j) {
+    const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
+    list[std::min(count, kMaxFluidNeighbours - 1)] = j;
+    count += (dx * dx + dy * dy + dz * dz < h2) & (j != i);
+  }
+#endif
+  return count;
+}
+
+// Pads a list of `count` entries with `sentinel` up to a multiple of kLanes.
+inline int pad_list(std::uint32_t* list, int count, int capacity, std::uint32_t sentinel) {
+  count = std::min(count, capacity - 1);
+  const int padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (int q = count; q < padded; ++q) list[q] = sentinel;
+  return padded;
+}
+
+DECANT_SIMD_CLONES void find_neighbours_block(const Model& model, const std::vector<PoseTransform>& xf, Workspace& w,
+                                              std::size_t begin_i, std::size_t end_i) {
   const WorldGrid& g = w.grid;
   const float h2 = model.kernels().h2, h = model.kernels().h;
   const auto& containers = model.containers();
-  parallel_over(w.n, [&](std::size_t i) {
-    const float xi = w.px[i], yi = w.py[i], zi = w.pz[i];
+  const std::uint32_t fluid_sentinel = static_cast<std::uint32_t>(w.n);
+  const std::uint32_t boundary_sentinel = w.boundary_offset.back();
+  const float *px = w.px.data(), *py = w.py.data(), *pz = w.pz.data();
+  for (std::size_t i = begin_i; i < end_i; ++i) {
+    const float xi = px[i], yi = py[i], zi = pz[i];
     const int cx = g.cx(xi), cy = g.cy(yi), cz = g.cz(zi);
     std::uint32_t* list = &w.neighbours[i * kMaxFluidNeighbours];
     int count = 0;
-    bool overflow = false;
     for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, g.nz - 1); ++z)
       for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, g.ny - 1); ++y) {
         const std::size_t row = (static_cast<std::size_t>(z) * g.ny + y) * g.nx;
-        const std::uint32_t begin = g.cell_start[row + std::max(cx - 1, 0)];
-        const std::uint32_t end = g.cell_start[row + std::min(cx + 1, g.nx - 1) + 1];
-        for (std::uint32_t k = begin; k < end; ++k) {
-          const std::uint32_t j = g.order[k];
-          if (j == i) continue;
-          const float dx = xi - w.px[j], dy = yi - w.py[j], dz = zi - w.pz[j];
-          if (dx * dx + dy * dy + dz * dz < h2) {
-            if (count < kMaxFluidNeighbours) list[count++] = j;
-            else overflow = true;
-          }
-        }
+        count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2,
+                                g.cell_start[row + std::max(cx - 1, 0)],
+                                g.cell_start[row + std::min(cx + 1, g.nx - 1) + 1], list, count);
       }
-    w.neighbour_count[i] = static_cast<std::uint8_t>(count);
+    bool overflow = count > kMaxFluidNeighbours - 1;
+    w.neighbour_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kMaxFluidNeighbours, fluid_sentinel));
 
     // Boundary samples, looked up in each container's own static grid.
     std::uint32_t* blist = &w.boundary_neighbours[i * kMaxBoundaryNeighbours];
@@ -216,113 +293,208 @@ void find_neighbours(const Model& model, const std::vector<Pose>& poses, Workspa
     const Vec3 p{xi, yi, zi};
     for (std::size_t c = 0; c < containers.size(); ++c) {
       const ContainerGeometry& geom = containers[c];
-      const Vec3 local = poses[c].to_local(p);
+      const Vec3 local = xf[c].to_local(p);
       if (!geom.outer_box().expanded(h).contains(local)) continue;
       const Box& in = geom.inner_box();
-      if (local.x > in.min.x + h && local.x < in.max.x - h && local.y > in.min.y + h &&
-          local.y < in.max.y - h && local.z > in.min.z + h)
+      if (local.x > in.min.x + h && local.x < in.max.x - h && local.y > in.min.y + h && local.y < in.max.y - h &&
+          local.z > in.min.z + h)
         continue;  // deep inside the cavity: no wall within h
       const auto& samples = geom.boundary_samples();
       const std::uint32_t offset = w.boundary_offset[c];
       geom.boundary_grid().for_each_near(local, [&](std::uint32_t k) {
-        if (length_squared(local - samples[k]) < h2) {
-          if (bcount < kMaxBoundaryNeighbours) blist[bcount++] = offset + k;
-          else overflow = true;
-        }
+        blist[std::min(bcount, kMaxBoundaryNeighbours - 1)] = offset + k;
+        bcount += length_squared(local - samples[k]) < h2;
       });
     }
-    w.boundary_count[i] = static_cast<std::uint8_t>(bcount);
+    overflow = overflow || bcount > kMaxBoundaryNeighbours - 1;
+    w.boundary_count[i] =
+        static_cast<std::uint8_t>(pad_list(blist, bcount, kMaxBoundaryNeighbours, boundary_sentinel));
     w.overflowed[i] = overflow;
-  });
+  }
+}
+
+void find_neighbours(const Model& model, const std::vector<Pose>& poses, Workspace& w) {
+  const std::vector<PoseTransform> xf = transforms(poses);
+  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { find_neighbours_block(model, xf, w, begin, end); });
   std::int64_t overflows = 0;
   for (std::size_t i = 0; i < w.n; ++i) overflows += w.overflowed[i];
   w.profile.neighbour_overflows += overflows;
 }
 
-// --- Density constraint ---------------------------------------------------------------
+// --- Density constraint: the SIMD kernels ------------------------------------------------
+//
+// Kernel values are accumulated without their constant factors (applied once per
+// particle): poly6 as (h^2 - r^2)^3, the spiky gradient as (h - r)^2 / r times the offset.
+// Out-of-range pairs contribute exactly zero through the max(., 0) clamps.
 
-void solve_density(const Model& model, Workspace& w) {
-  const Kernels& k = model.kernels();
-  const float m = model.particle_mass(), rho0 = model.rest_density();
-  const float m_over_rho0 = m / rho0, eps = model.lambda_epsilon();
-  parallel_over(w.n, [&](std::size_t i) {
-    const float xi = w.px[i], yi = w.py[i], zi = w.pz[i];
-    float rho = m * k.poly6(0.0f);
-    float gx = 0, gy = 0, gz = 0, sum_grad = 0;
-    const std::uint32_t* list = &w.neighbours[i * kMaxFluidNeighbours];
-    for (int a = 0; a < w.neighbour_count[i]; ++a) {
-      const std::uint32_t j = list[a];
-      const float dx = xi - w.px[j], dy = yi - w.py[j], dz = zi - w.pz[j];
+struct DensityArgs {
+  const float *px, *py, *pz, *bx, *by, *bz, *bvolume;
+  const std::uint32_t *neighbours, *boundary_neighbours;
+  const std::uint8_t *neighbour_count, *boundary_count;
+  float *density, *lambda;
+  float h, h2, mass, rho0, poly6, spiky, epsilon;
+};
+
+DECANT_SIMD_CLONES void density_block(const DensityArgs& a, std::size_t begin, std::size_t end) {
+  const float m_over_rho0 = a.mass / a.rho0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const float xi = a.px[i], yi = a.py[i], zi = a.pz[i];
+    float w_sum = 0, gx = 0, gy = 0, gz = 0, grad2 = 0;
+    const std::uint32_t* list = a.neighbours + i * kMaxFluidNeighbours;
+    const int count = a.neighbour_count[i];
+#pragma omp simd reduction(+ : w_sum, gx, gy, gz, grad2)
+    for (int q = 0; q < count; ++q) {
+      const std::uint32_t j = list[q];
+      const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
       const float r2 = dx * dx + dy * dy + dz * dz;
-      rho += m * k.poly6(r2);
-      const float s = m_over_rho0 * k.spiky_gradient_scale(r2);
-      const float sx = s * dx, sy = s * dy, sz = s * dz;
-      gx += sx;
-      gy += sy;
-      gz += sz;
-      sum_grad += sx * sx + sy * sy + sz * sz;
-    }
-    const std::uint32_t* blist = &w.boundary_neighbours[i * kMaxBoundaryNeighbours];
-    for (int a = 0; a < w.boundary_count[i]; ++a) {
-      const std::uint32_t b = blist[a];
-      const float dx = xi - w.bx[b], dy = yi - w.by[b], dz = zi - w.bz[b];
-      const float r2 = dx * dx + dy * dy + dz * dz;
-      const float vb = w.bvolume[b];
-      rho += rho0 * vb * k.poly6(r2);
-      const float s = vb * k.spiky_gradient_scale(r2);
+      const float d = std::max(a.h2 - r2, 0.0f);
+      w_sum += d * d * d;
+      const float r = std::sqrt(std::max(r2, kTinySquared));
+      const float e = std::max(a.h - r, 0.0f);
+      const float s = e * e / r;
       gx += s * dx;
       gy += s * dy;
       gz += s * dz;
+      grad2 += s * s * r2;
     }
-    w.density[i] = rho;
-    const float c = std::max(rho / rho0 - 1.0f, 0.0f);
-    sum_grad += gx * gx + gy * gy + gz * gz;
-    w.lambda[i] = -c / (sum_grad + eps);
-  });
+    float bw_sum = 0, bgx = 0, bgy = 0, bgz = 0;
+    const std::uint32_t* blist = a.boundary_neighbours + i * kMaxBoundaryNeighbours;
+    const int bcount = a.boundary_count[i];
+#pragma omp simd reduction(+ : bw_sum, bgx, bgy, bgz)
+    for (int q = 0; q < bcount; ++q) {
+      const std::uint32_t b = blist[q];
+      const float dx = xi - a.bx[b], dy = yi - a.by[b], dz = zi - a.bz[b];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      const float vb = a.bvolume[b];
+      const float d = std::max(a.h2 - r2, 0.0f);
+      bw_sum += vb * d * d * d;
+      const float r = std::sqrt(std::max(r2, kTinySquared));
+      const float e = std::max(a.h - r, 0.0f);
+      const float s = vb * e * e / r;
+      bgx += s * dx;
+      bgy += s * dy;
+      bgz += s * dz;
+    }
+    const float h6 = a.h2 * a.h2 * a.h2;
+    const float rho = a.poly6 * (a.mass * (h6 + w_sum) + a.rho0 * bw_sum);
+    a.density[i] = rho;
+    // grad_j C_i = -(m / rho0) grad W_ij; grad_i C_i is minus their sum plus the boundary's.
+    const float k = m_over_rho0 * a.spiky;
+    const float kb = a.spiky;
+    const float gix = k * gx + kb * bgx, giy = k * gy + kb * bgy, giz = k * gz + kb * bgz;
+    const float sum_grad = k * k * grad2 + gix * gix + giy * giy + giz * giz;
+    const float c = std::max(rho / a.rho0 - 1.0f, 0.0f);
+    a.lambda[i] = -c / (sum_grad + a.epsilon);
+  }
+}
+
+struct PositionArgs {
+  const float *px, *py, *pz, *bx, *by, *bz, *bvolume, *lambda;
+  const std::uint32_t *neighbours, *boundary_neighbours;
+  const std::uint8_t *neighbour_count, *boundary_count;
+  float *qx, *qy, *qz;
+  float h, h2, mass, rho0, spiky, tensile_scale, inv_w_dq_unscaled, omega;
+  int tensile_n;
+};
+
+inline float power(float x, int n) {
+  float r = 1.0f;
+  for (int e = 0; e < n; ++e) r *= x;
+  return r;
+}
+
+DECANT_SIMD_CLONES void position_block(const PositionArgs& a, std::size_t begin, std::size_t end) {
+  const float k = a.mass / a.rho0 * a.spiky;
+  for (std::size_t i = begin; i < end; ++i) {
+    const float xi = a.px[i], yi = a.py[i], zi = a.pz[i], li = a.lambda[i];
+    float sx = 0, sy = 0, sz = 0;
+    const std::uint32_t* list = a.neighbours + i * kMaxFluidNeighbours;
+    const int count = a.neighbour_count[i];
+    if (a.tensile_n == 4) {
+#pragma omp simd reduction(+ : sx, sy, sz)
+      for (int q = 0; q < count; ++q) {
+        const std::uint32_t j = list[q];
+        const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float d = std::max(a.h2 - r2, 0.0f);
+        const float ratio = d * d * d * a.inv_w_dq_unscaled;
+        const float ratio2 = ratio * ratio;
+        const float r = std::sqrt(std::max(r2, kTinySquared));
+        const float e = std::max(a.h - r, 0.0f);
+        const float s = (li + a.lambda[j] - a.tensile_scale * ratio2 * ratio2) * e * e / r;
+        sx += s * dx;
+        sy += s * dy;
+        sz += s * dz;
+      }
+    } else {
+      for (int q = 0; q < count; ++q) {
+        const std::uint32_t j = list[q];
+        const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float d = std::max(a.h2 - r2, 0.0f);
+        const float corr = power(d * d * d * a.inv_w_dq_unscaled, a.tensile_n);
+        const float r = std::sqrt(std::max(r2, kTinySquared));
+        const float e = std::max(a.h - r, 0.0f);
+        const float s = (li + a.lambda[j] - a.tensile_scale * corr) * e * e / r;
+        sx += s * dx;
+        sy += s * dy;
+        sz += s * dz;
+      }
+    }
+    float bsx = 0, bsy = 0, bsz = 0;
+    const std::uint32_t* blist = a.boundary_neighbours + i * kMaxBoundaryNeighbours;
+    const int bcount = a.boundary_count[i];
+#pragma omp simd reduction(+ : bsx, bsy, bsz)
+    for (int q = 0; q < bcount; ++q) {
+      const std::uint32_t b = blist[q];
+      const float dx = xi - a.bx[b], dy = yi - a.by[b], dz = zi - a.bz[b];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      const float r = std::sqrt(std::max(r2, kTinySquared));
+      const float e = std::max(a.h - r, 0.0f);
+      const float s = a.bvolume[b] * e * e / r;
+      bsx += s * dx;
+      bsy += s * dy;
+      bsz += s * dz;
+    }
+    const float kb = a.spiky * li;
+    a.qx[i] = xi + a.omega * (k * sx + kb * bsx);
+    a.qy[i] = yi + a.omega * (k * sy + kb * bsy);
+    a.qz[i] = zi + a.omega * (k * sz + kb * bsz);
+  }
+}
+
+DensityArgs density_args(const Model& model, Workspace& w) {
+  const Kernels& k = model.kernels();
+  return {w.px.data(), w.py.data(), w.pz.data(), w.bx.data(), w.by.data(), w.bz.data(), w.bvolume.data(),
+          w.neighbours.data(), w.boundary_neighbours.data(), w.neighbour_count.data(), w.boundary_count.data(),
+          w.density.data(), w.lambda.data(), k.h, k.h2, model.particle_mass(), model.rest_density(),
+          k.poly6_coefficient, k.spiky_gradient_coefficient, model.lambda_epsilon()};
+}
+
+void solve_density(const Model& model, Workspace& w) {
+  const DensityArgs args = density_args(model, w);
+  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { density_block(args, begin, end); });
 }
 
 void correct_positions(const Model& model, Workspace& w) {
   const Kernels& k = model.kernels();
-  const float m_over_rho0 = model.particle_mass() / model.rest_density();
-  const float tensile_scale = model.tensile_scale();
-  const float inv_w_dq = 1.0f / model.tensile_reference_kernel();
-  const int tensile_n = model.solver().tensile_n;
-  parallel_over(w.n, [&](std::size_t i) {
-    const float xi = w.px[i], yi = w.py[i], zi = w.pz[i], li = w.lambda[i];
-    float dx_sum = 0, dy_sum = 0, dz_sum = 0;
-    const std::uint32_t* list = &w.neighbours[i * kMaxFluidNeighbours];
-    for (int a = 0; a < w.neighbour_count[i]; ++a) {
-      const std::uint32_t j = list[a];
-      const float dx = xi - w.px[j], dy = yi - w.py[j], dz = zi - w.pz[j];
-      const float r2 = dx * dx + dy * dy + dz * dz;
-      float ratio = k.poly6(r2) * inv_w_dq, corr = 1.0f;
-      for (int e = 0; e < tensile_n; ++e) corr *= ratio;
-      const float s = m_over_rho0 * (li + w.lambda[j] - tensile_scale * corr) * k.spiky_gradient_scale(r2);
-      dx_sum += s * dx;
-      dy_sum += s * dy;
-      dz_sum += s * dz;
-    }
-    const std::uint32_t* blist = &w.boundary_neighbours[i * kMaxBoundaryNeighbours];
-    for (int a = 0; a < w.boundary_count[i]; ++a) {
-      const std::uint32_t b = blist[a];
-      const float dx = xi - w.bx[b], dy = yi - w.by[b], dz = zi - w.bz[b];
-      const float s = w.bvolume[b] * li * k.spiky_gradient_scale(dx * dx + dy * dy + dz * dz);
-      dx_sum += s * dx;
-      dy_sum += s * dy;
-      dz_sum += s * dz;
-    }
-    w.qx[i] = xi + dx_sum;
-    w.qy[i] = yi + dy_sum;
-    w.qz[i] = zi + dz_sum;
-  });
+  // s_corr = -k (W / W(dq))^n; W's constant factor cancels in the ratio.
+  const float inv_w_dq = k.poly6_coefficient / model.tensile_reference_kernel();
+  const PositionArgs args{w.px.data(), w.py.data(), w.pz.data(), w.bx.data(), w.by.data(), w.bz.data(),
+                          w.bvolume.data(), w.lambda.data(), w.neighbours.data(), w.boundary_neighbours.data(),
+                          w.neighbour_count.data(), w.boundary_count.data(), w.qx.data(), w.qy.data(),
+                          w.qz.data(), k.h, k.h2, model.particle_mass(), model.rest_density(),
+                          k.spiky_gradient_coefficient, model.tensile_scale(), inv_w_dq,
+                          model.solver().over_relaxation, model.solver().tensile_n};
+  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { position_block(args, begin, end); });
 }
 
 // --- Collision --------------------------------------------------------------------------
 
 // Moves `to` (container frame) so that the segment from `from` (outside the solid) to it
 // crosses no wall and ends at least `distance` from every surface.
-Vec3 resolve_container(const ContainerGeometry& c, const Vec3& from, Vec3 to, float distance,
-                       float friction, std::int64_t& queries) {
+Vec3 resolve_container(const ContainerGeometry& c, const Vec3& from, Vec3 to, float distance, float friction,
+                       std::int64_t& queries) {
   const Box& in = c.inner_box();
   const float m = distance;
   auto deep_inside = [&](const Vec3& p) {
@@ -361,26 +533,26 @@ Vec3 resolve_container(const ContainerGeometry& c, const Vec3& from, Vec3 to, fl
   return to;
 }
 
-// Collides the move from the o* positions (at the `from` poses) to the p* positions (at the
-// `to` poses) in place.
-void collide(const Model& model, const std::vector<Pose>& from, const std::vector<Pose>& to,
-             const float* fx, const float* fy, const float* fz, float* x, float* y, float* z,
-             Workspace& w) {
+// Collides the moves from (fx, fy, fz) at the `from` poses to (x, y, z) at the `to` poses,
+// in place, then keeps every particle inside the world bounds.
+void collide(const Model& model, const std::vector<Pose>& from, const std::vector<Pose>& to, const float* fx,
+             const float* fy, const float* fz, float* x, float* y, float* z, Workspace& w) {
   const auto& containers = model.containers();
   const float d = model.solver().collision_distance;
   const float friction = model.solver().wall_friction;
   const Box& b = model.bounds();
+  const std::vector<PoseTransform> xf_from = transforms(from), xf_to = transforms(to);
   std::atomic<std::int64_t> total_queries{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.n, kGrain), [&](const auto& r) {
+  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) {
     std::int64_t queries = 0;
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    for (std::size_t i = begin; i != end; ++i) {
       Vec3 p{x[i], y[i], z[i]};
       const Vec3 start{fx[i], fy[i], fz[i]};
       for (std::size_t c = 0; c < containers.size(); ++c) {
-        const Vec3 a = from[c].to_local(start);
-        const Vec3 local = to[c].to_local(p);
+        const Vec3 a = xf_from[c].to_local(start);
+        const Vec3 local = xf_to[c].to_local(p);
         const Vec3 resolved = resolve_container(containers[c], a, local, d, friction, queries);
-        if (!(resolved == local)) p = to[c].to_world(resolved);
+        if (!(resolved == local)) p = xf_to[c].to_world(resolved);
       }
       x[i] = std::clamp(p.x, b.min.x + d, b.max.x - d);
       y[i] = std::clamp(p.y, b.min.y + d, b.max.y - d);
@@ -393,120 +565,163 @@ void collide(const Model& model, const std::vector<Pose>& from, const std::vecto
 
 // --- Velocity: vorticity confinement, XSPH viscosity, cohesion ------------------------
 
-void update_velocities(const Model& model, State& state, Workspace& w, float dt) {
-  const Kernels& k = model.kernels();
-  const SolverSettings& s = model.solver();
-  const float m = model.particle_mass(), rho0 = model.rest_density();
-  const float volume = m / rho0;
-  const float inv_dt = 1.0f / dt;
-  parallel_over(w.n, [&](std::size_t i) {
-    state.vx[i] = (w.px[i] - w.ox[i]) * inv_dt;
-    state.vy[i] = (w.py[i] - w.oy[i]) * inv_dt;
-    state.vz[i] = (w.pz[i] - w.oz[i]) * inv_dt;
-  });
-  const bool vorticity = s.vorticity > 0;
-  if (vorticity) {
-    parallel_over(w.n, [&](std::size_t i) {
-      const float xi = w.px[i], yi = w.py[i], zi = w.pz[i];
-      const float vxi = state.vx[i], vyi = state.vy[i], vzi = state.vz[i];
-      float ox = 0, oy = 0, oz = 0;
-      const std::uint32_t* list = &w.neighbours[i * kMaxFluidNeighbours];
-      for (int a = 0; a < w.neighbour_count[i]; ++a) {
-        const std::uint32_t j = list[a];
-        const float dx = xi - w.px[j], dy = yi - w.py[j], dz = zi - w.pz[j];
-        const float g = volume * k.spiky_gradient_scale(dx * dx + dy * dy + dz * dz);
-        const float gx = g * dx, gy = g * dy, gz = g * dz;  // grad_i W_ij
-        const float ux = state.vx[j] - vxi, uy = state.vy[j] - vyi, uz = state.vz[j] - vzi;
-        ox += gy * uz - gz * uy;
-        oy += gz * ux - gx * uz;
-        oz += gx * uy - gy * ux;
-      }
-      w.wx[i] = ox;
-      w.wy[i] = oy;
-      w.wz[i] = oz;
-      w.wmag[i] = std::sqrt(ox * ox + oy * oy + oz * oz);
-    });
-  }
-  const float xsph = s.viscosity, confinement = s.vorticity * k.h, cohesion = s.cohesion;
-  parallel_over(w.n, [&](std::size_t i) {
-    const float xi = w.px[i], yi = w.py[i], zi = w.pz[i];
-    const float vxi = state.vx[i], vyi = state.vy[i], vzi = state.vz[i];
-    float sx = 0, sy = 0, sz = 0;     // XSPH sum
-    float ex = 0, ey = 0, ez = 0;     // gradient of |omega|
-    float cx = 0, cy = 0, cz = 0;     // cohesion acceleration
-    const std::uint32_t* list = &w.neighbours[i * kMaxFluidNeighbours];
-    for (int a = 0; a < w.neighbour_count[i]; ++a) {
-      const std::uint32_t j = list[a];
-      const float dx = xi - w.px[j], dy = yi - w.py[j], dz = zi - w.pz[j];
+struct VelocityArgs {
+  const float *px, *py, *pz, *vx, *vy, *vz, *bx, *by, *bz, *bvx, *bvy, *bvz, *bvolume, *wmag;
+  const std::uint32_t *neighbours, *boundary_neighbours;
+  const std::uint8_t *neighbour_count, *boundary_count;
+  float *wx, *wy, *wz, *wmag_out, *nvx, *nvy, *nvz;
+  float h, h2, volume, mass, poly6, spiky, cohesion_coefficient, xsph, confinement, cohesion, dt;
+};
+
+// omega_i = sum_j V grad_i W_ij x (v_j - v_i), the SPH curl.
+DECANT_SIMD_CLONES void vorticity_block(const VelocityArgs& a, std::size_t begin, std::size_t end) {
+  const float k = a.volume * a.spiky;
+  for (std::size_t i = begin; i < end; ++i) {
+    const float xi = a.px[i], yi = a.py[i], zi = a.pz[i], vxi = a.vx[i], vyi = a.vy[i], vzi = a.vz[i];
+    float ox = 0, oy = 0, oz = 0;
+    const std::uint32_t* list = a.neighbours + i * kMaxFluidNeighbours;
+    const int count = a.neighbour_count[i];
+#pragma omp simd reduction(+ : ox, oy, oz)
+    for (int q = 0; q < count; ++q) {
+      const std::uint32_t j = list[q];
+      const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
       const float r2 = dx * dx + dy * dy + dz * dz;
-      const float wij = volume * k.poly6(r2);
-      sx += (state.vx[j] - vxi) * wij;
-      sy += (state.vy[j] - vyi) * wij;
-      sz += (state.vz[j] - vzi) * wij;
-      if (vorticity) {
-        const float g = volume * (w.wmag[j] - w.wmag[i]) * k.spiky_gradient_scale(r2);
+      const float r = std::sqrt(std::max(r2, kTinySquared));
+      const float e = std::max(a.h - r, 0.0f);
+      const float s = e * e / r;
+      const float gx = s * dx, gy = s * dy, gz = s * dz;
+      const float ux = a.vx[j] - vxi, uy = a.vy[j] - vyi, uz = a.vz[j] - vzi;
+      ox += gy * uz - gz * uy;
+      oy += gz * ux - gx * uz;
+      oz += gx * uy - gy * ux;
+    }
+    a.wx[i] = k * ox;
+    a.wy[i] = k * oy;
+    a.wz[i] = k * oz;
+    a.wmag_out[i] = std::abs(k) * std::sqrt(ox * ox + oy * oy + oz * oz);
+  }
+}
+
+// One particle's XSPH, |omega|-gradient and cohesion sums; the disabled terms compile away.
+struct VelocitySums {
+  float sx = 0, sy = 0, sz = 0, ex = 0, ey = 0, ez = 0, cx = 0, cy = 0, cz = 0;
+};
+
+template <bool Vorticity, bool Cohesion>
+inline VelocitySums velocity_sums(const VelocityArgs& a, std::size_t i) {
+  const float xi = a.px[i], yi = a.py[i], zi = a.pz[i], vxi = a.vx[i], vyi = a.vy[i], vzi = a.vz[i];
+  const float wi = Vorticity ? a.wmag[i] : 0.0f;
+  const float h6 = a.h2 * a.h2 * a.h2;
+  float sx = 0, sy = 0, sz = 0, ex = 0, ey = 0, ez = 0, cx = 0, cy = 0, cz = 0;
+  const std::uint32_t* list = a.neighbours + i * kMaxFluidNeighbours;
+  const int count = a.neighbour_count[i];
+#pragma omp simd reduction(+ : sx, sy, sz, ex, ey, ez, cx, cy, cz)
+  for (int q = 0; q < count; ++q) {
+    const std::uint32_t j = list[q];
+    const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
+    const float r2 = dx * dx + dy * dy + dz * dz;
+    const float d = std::max(a.h2 - r2, 0.0f);
+    const float wij = d * d * d;
+    sx += (a.vx[j] - vxi) * wij;
+    sy += (a.vy[j] - vyi) * wij;
+    sz += (a.vz[j] - vzi) * wij;
+    if constexpr (Vorticity || Cohesion) {
+      const float r = std::sqrt(std::max(r2, kTinySquared));
+      const float e = std::max(a.h - r, 0.0f);
+      if constexpr (Vorticity) {
+        const float g = (a.wmag[j] - wi) * e * e / r;
         ex += g * dx;
         ey += g * dy;
         ez += g * dz;
       }
-      if (cohesion > 0) {
-        const float r = std::sqrt(r2);
-        if (r > 0) {
-          const float f = -cohesion * m * k.cohesion(r2) / r;
-          cx += f * dx;
-          cy += f * dy;
-          cz += f * dz;
-        }
+      if constexpr (Cohesion) {
+        // Akinci et al. 2013 cohesion spline, branch-free; zero beyond h since e is.
+        const float e3 = e * e * e * r2 * r;
+        const float c = ((2.0f * r > a.h) ? e3 : 2.0f * e3 - h6 / 64.0f * (r2 < a.h2)) / r;
+        cx += c * dx;
+        cy += c * dy;
+        cz += c * dz;
       }
     }
-    const std::uint32_t* blist = &w.boundary_neighbours[i * kMaxBoundaryNeighbours];
-    for (int a = 0; a < w.boundary_count[i]; ++a) {
-      const std::uint32_t b = blist[a];
-      const float dx = xi - w.bx[b], dy = yi - w.by[b], dz = zi - w.bz[b];
-      const float wib = w.bvolume[b] * k.poly6(dx * dx + dy * dy + dz * dz);
-      sx += (w.bvx[b] - vxi) * wib;
-      sy += (w.bvy[b] - vyi) * wib;
-      sz += (w.bvz[b] - vzi) * wib;
-    }
-    float vx = vxi + xsph * sx + dt * cx, vy = vyi + xsph * sy + dt * cy, vz = vzi + xsph * sz + dt * cz;
-    if (vorticity) {
-      const float len = std::sqrt(ex * ex + ey * ey + ez * ez);
-      if (len > 1e-12f) {
-        const float nx = ex / len, ny = ey / len, nz = ez / len;
-        vx += dt * confinement * (ny * w.wz[i] - nz * w.wy[i]);
-        vy += dt * confinement * (nz * w.wx[i] - nx * w.wz[i]);
-        vz += dt * confinement * (nx * w.wy[i] - ny * w.wx[i]);
-      }
-    }
-    w.nvx[i] = vx;
-    w.nvy[i] = vy;
-    w.nvz[i] = vz;
-  });
-  state.vx.swap(w.nvx);
-  state.vy.swap(w.nvy);
-  state.vz.swap(w.nvz);
+  }
+  return {sx, sy, sz, ex, ey, ez, cx, cy, cz};
 }
 
-// --- Memory order ----------------------------------------------------------------------
-
-// Re-sorts the particles of `state` by grid cell so that neighbours sit close in memory.
-void reorder_by_cell(Workspace& w, State& state) {
-  const std::size_t n = state.size();
-  // Reuse the grid with the current positions as "predicted" ones.
-  std::copy(state.x.begin(), state.x.end(), w.px.begin());
-  std::copy(state.y.begin(), state.y.end(), w.py.begin());
-  std::copy(state.z.begin(), state.z.end(), w.pz.begin());
-  sort_into_grid(w);
-  const auto& order = w.grid.order;
-  bool sorted = true;
-  for (std::size_t i = 0; i < n && sorted; ++i) sorted = order[i] == i;
-  if (sorted) return;
-  for (auto* v : {&state.x, &state.y, &state.z, &state.vx, &state.vy, &state.vz}) {
-    parallel_over(n, [&](std::size_t k) { w.scratch[k] = (*v)[order[k]]; });
-    v->swap(w.scratch);
+template <bool Vorticity, bool Cohesion>
+inline void velocity_range(const VelocityArgs& a, std::size_t begin, std::size_t end) {
+  const float kg = a.volume * a.spiky;
+  const float xk = a.xsph * a.poly6;
+  const float ck = -a.dt * a.cohesion * a.mass * a.cohesion_coefficient;
+  for (std::size_t i = begin; i < end; ++i) {
+    const VelocitySums f = velocity_sums<Vorticity, Cohesion>(a, i);
+    const float xi = a.px[i], yi = a.py[i], zi = a.pz[i], vxi = a.vx[i], vyi = a.vy[i], vzi = a.vz[i];
+    const std::uint32_t* blist = a.boundary_neighbours + i * kMaxBoundaryNeighbours;
+    const int bcount = a.boundary_count[i];
+    float bsx = 0, bsy = 0, bsz = 0;
+#pragma omp simd reduction(+ : bsx, bsy, bsz)
+    for (int q = 0; q < bcount; ++q) {
+      const std::uint32_t b = blist[q];
+      const float dx = xi - a.bx[b], dy = yi - a.by[b], dz = zi - a.bz[b];
+      const float d = std::max(a.h2 - (dx * dx + dy * dy + dz * dz), 0.0f);
+      const float wib = a.bvolume[b] * d * d * d;
+      bsx += (a.bvx[b] - vxi) * wib;
+      bsy += (a.bvy[b] - vyi) * wib;
+      bsz += (a.bvz[b] - vzi) * wib;
+    }
+    float vx = vxi + xk * (a.volume * f.sx + bsx);
+    float vy = vyi + xk * (a.volume * f.sy + bsy);
+    float vz = vzi + xk * (a.volume * f.sz + bsz);
+    if constexpr (Cohesion) {
+      vx += ck * f.cx;
+      vy += ck * f.cy;
+      vz += ck * f.cz;
+    }
+    if constexpr (Vorticity) {
+      const float gx = kg * f.ex, gy = kg * f.ey, gz = kg * f.ez;
+      const float len = std::sqrt(gx * gx + gy * gy + gz * gz);
+      if (len > 1e-12f) {
+        const float nx = gx / len, ny = gy / len, nz = gz / len;
+        const float s = a.dt * a.confinement;
+        vx += s * (ny * a.wz[i] - nz * a.wy[i]);
+        vy += s * (nz * a.wx[i] - nx * a.wz[i]);
+        vz += s * (nx * a.wy[i] - ny * a.wx[i]);
+      }
+    }
+    a.nvx[i] = vx;
+    a.nvy[i] = vy;
+    a.nvz[i] = vz;
   }
-  parallel_over(n, [&](std::size_t k) { w.scratch_ids[k] = state.id[order[k]]; });
-  state.id.swap(w.scratch_ids);
+}
+
+DECANT_SIMD_CLONES void velocity_block(const VelocityArgs& a, std::size_t begin, std::size_t end) {
+  const bool vorticity = a.confinement > 0, cohesion = a.cohesion > 0;
+  if (vorticity && cohesion) velocity_range<true, true>(a, begin, end);
+  else if (vorticity) velocity_range<true, false>(a, begin, end);
+  else if (cohesion) velocity_range<false, true>(a, begin, end);
+  else velocity_range<false, false>(a, begin, end);
+}
+
+void update_velocities(const Model& model, State& state, Workspace& w, float dt) {
+  const Kernels& k = model.kernels();
+  const SolverSettings& s = model.solver();
+  const float inv_dt = 1.0f / dt;
+  parallel_over(w.n, [&](std::size_t i) {
+    w.vx[i] = (w.px[i] - w.ox[i]) * inv_dt;
+    w.vy[i] = (w.py[i] - w.oy[i]) * inv_dt;
+    w.vz[i] = (w.pz[i] - w.oz[i]) * inv_dt;
+  });
+  // Reads the workspace's velocities (with sentinels), writes the state's.
+  const VelocityArgs args{w.px.data(), w.py.data(), w.pz.data(), w.vx.data(), w.vy.data(), w.vz.data(),
+                          w.bx.data(), w.by.data(), w.bz.data(), w.bvx.data(), w.bvy.data(), w.bvz.data(),
+                          w.bvolume.data(), w.wmag.data(), w.neighbours.data(), w.boundary_neighbours.data(),
+                          w.neighbour_count.data(), w.boundary_count.data(), w.wx.data(), w.wy.data(), w.wz.data(),
+                          w.wmag.data(), state.vx.data(), state.vy.data(), state.vz.data(), k.h, k.h2,
+                          model.particle_mass() / model.rest_density(), model.particle_mass(), k.poly6_coefficient,
+                          k.spiky_gradient_coefficient, k.cohesion_coefficient, s.viscosity, s.vorticity * k.h,
+                          s.cohesion, dt};
+  if (s.vorticity > 0)
+    parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { vorticity_block(args, begin, end); });
+  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { velocity_block(args, begin, end); });
 }
 
 }  // namespace
@@ -545,11 +760,6 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
     }
   }
 
-  {
-    StageTimer t(w.profile, Stage::Reorder);
-    reorder_by_cell(w, state);
-  }
-
   const int substeps = std::max(1, s.substeps);
   const float dt = s.time_step / substeps;
   std::vector<Pose> from = start_poses, to = start_poses;
@@ -575,16 +785,18 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
         w.py[i] = state.y[i] + dt * state.vy[i];
         w.pz[i] = state.z[i] + dt * state.vz[i];
       });
-      place_boundary_samples(model, state, from, to, dt, w);
+      place_boundary_samples(model, from, to, dt, w);
     }
     {
       StageTimer t(w.profile, Stage::Collision);
-      collide(model, from, to, w.ox.data(), w.oy.data(), w.oz.data(), w.px.data(), w.py.data(),
-              w.pz.data(), w);
+      collide(model, from, to, w.ox.data(), w.oy.data(), w.oz.data(), w.px.data(), w.py.data(), w.pz.data(), w);
+    }
+    {
+      StageTimer t(w.profile, Stage::Reorder);
+      sort_by_cell(w, state);
     }
     {
       StageTimer t(w.profile, Stage::Neighbours);
-      sort_into_grid(w);
       find_neighbours(model, to, w);
     }
     for (int it = 0; it < s.iterations; ++it) {
@@ -599,8 +811,7 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
       {
         StageTimer t(w.profile, Stage::Collision);
         // Both ends are in the substep's end frame: from p* (valid) to the corrected q.
-        collide(model, to, to, w.px.data(), w.py.data(), w.pz.data(), w.qx.data(), w.qy.data(),
-                w.qz.data(), w);
+        collide(model, to, to, w.px.data(), w.py.data(), w.pz.data(), w.qx.data(), w.qy.data(), w.qz.data(), w);
       }
       w.px.swap(w.qx);
       w.py.swap(w.qy);
@@ -609,10 +820,10 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
     {
       StageTimer t(w.profile, Stage::Velocity);
       update_velocities(model, state, w, dt);
-      std::copy(w.px.begin(), w.px.end(), state.x.begin());
-      std::copy(w.py.begin(), w.py.end(), state.y.begin());
-      std::copy(w.pz.begin(), w.pz.end(), state.z.begin());
     }
+    std::copy(w.px.begin(), w.px.begin() + static_cast<std::ptrdiff_t>(w.n), state.x.begin());
+    std::copy(w.py.begin(), w.py.begin() + static_cast<std::ptrdiff_t>(w.n), state.y.begin());
+    std::copy(w.pz.begin(), w.pz.begin() + static_cast<std::ptrdiff_t>(w.n), state.z.begin());
     from = to;
   }
   state.container_poses = end_poses;
@@ -625,14 +836,20 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
 std::vector<float> compute_densities(const Model& model, const State& state) {
   WorkspacePtr w = make_workspace(model);
   resize_for(*w, state.size());
+  State sorted = state;
   std::copy(state.x.begin(), state.x.end(), w->px.begin());
   std::copy(state.y.begin(), state.y.end(), w->py.begin());
   std::copy(state.z.begin(), state.z.end(), w->pz.begin());
-  place_boundary_samples(model, state, state.container_poses, state.container_poses, 1.0f, *w);
-  sort_into_grid(*w);
+  place_boundary_samples(model, state.container_poses, state.container_poses, 1.0f, *w);
+  sort_by_cell(*w, sorted);
   find_neighbours(model, state.container_poses, *w);
   solve_density(model, *w);
-  return w->density;
+  // Back to the caller's order: sorted position k holds the particle with id sorted.id[k].
+  std::vector<std::uint32_t> index_of_id(state.size());
+  for (std::size_t i = 0; i < state.size(); ++i) index_of_id[state.id[i]] = static_cast<std::uint32_t>(i);
+  std::vector<float> density(state.size());
+  for (std::size_t k = 0; k < state.size(); ++k) density[index_of_id[sorted.id[k]]] = w->density[k];
+  return density;
 }
 
 }  // namespace decant

@@ -70,6 +70,18 @@ struct Pose {
   }
 };
 
+// A Pose with its rotation evaluated once, for transforming many points.
+struct PoseTransform {
+  float x = 0, y = 0, z = 0, c = 1, s = 0;
+  PoseTransform() = default;
+  explicit PoseTransform(const Pose& p) : x(p.x), y(p.y), z(p.z), c(std::cos(p.theta)), s(std::sin(p.theta)) {}
+  Vec3 to_world(const Vec3& l) const { return {x + c * l.x + s * l.z, y + l.y, z - s * l.x + c * l.z}; }
+  Vec3 to_local(const Vec3& w) const {
+    const float dx = w.x - x, dz = w.z - z;
+    return {c * dx - s * dz, w.y - y, s * dx + c * dz};
+  }
+};
+
 // A pose change of the controllable container during one step.
 struct PoseIncrement {
   float dx = 0, dz = 0, dtheta = 0;

@@ -1,1 +1,24 @@
-# Installation of the decant binary, plugins and the plugin SDK (filled in by the plugin host).
+# Installation of the decant binary, plugins and the plugin SDK: the SDK headers go to
+# <prefix>/include/decant and the CMake package Decant (target Decant::plugin) to
+# <prefix>/lib/cmake/Decant. The binary and built-in plugins install from their own folders.
+include(CMakePackageConfigHelpers)
+set(DECANT_PACKAGE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/Decant")
+
+install(FILES
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.h
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.hpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_skill.hpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_model.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/decant)
+install(TARGETS decant_plugin_sdk EXPORT DecantTargets)
+install(EXPORT DecantTargets NAMESPACE Decant:: DESTINATION ${DECANT_PACKAGE_DIR})
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/engine/sdk/DecantConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/engine/sdk/DecantConfig.cmake
+  INSTALL_DESTINATION ${DECANT_PACKAGE_DIR}
+  PATH_VARS DECANT_PLUGIN_SUBDIR CMAKE_INSTALL_BINDIR)
+# 0.x: a new minor version may change the ABI.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/engine/sdk/DecantConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/engine/sdk/DecantConfig.cmake ${PROJECT_BINARY_DIR}/engine/sdk/DecantConfigVersion.cmake
+  DESTINATION ${DECANT_PACKAGE_DIR})

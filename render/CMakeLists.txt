@@ -1,2 +1,20 @@
-# Off-screen renderer (placeholder until the renderer lands).
-add_library(decant_render INTERFACE)
+# Off-screen renderer: OpenGL 3.3 core on OSMesa (llvmpipe), PNG (libpng) and GIF (giflib) output.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(GIF REQUIRED)
+
+add_library(decant_render STATIC
+  camera.cpp
+  caption_font.cpp
+  container_mesh.cpp
+  filmstrip.cpp
+  gif_writer.cpp
+  image.cpp
+  render_view.cpp
+  renderer.cpp
+  visible_particles.cpp
+)
+target_link_libraries(decant_render
+  PUBLIC decant_engine decant_options
+  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF)

@@ -1,0 +1,41 @@
+// Render: Figure-5-style filmstrips — chosen frames of one rollout side by side with
+// captions, and filmstrips stacked under titles (e.g. a transition predicted well and badly).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/image.hpp"
+#include "render/render_view.hpp"
+#include "render/renderer.hpp"
+
+namespace decant::render {
+
+struct FilmstripLayout {
+  int gap = 6;                  // pixels between frames and around the strip
+  int caption_scale = 2;        // caption glyph size (1 = 5x7 pixels)
+  Rgb paper{255, 255, 255};     // the strip's background
+  Rgb ink{30, 30, 34};          // captions and titles
+};
+
+// `count` indices spread evenly over [0, total), first and last included (count <= total).
+std::vector<std::size_t> evenly_chosen(std::size_t total, std::size_t count);
+
+// Frames side by side in one row, each captioned below (captions may be empty or fewer than
+// the frames). Frames must share one size; throws std::invalid_argument otherwise.
+Image compose_filmstrip(const std::vector<Image>& frames, const std::vector<std::string>& captions,
+                        const FilmstripLayout& layout = {});
+// Images stacked top to bottom, each under its title (titles may be fewer or empty).
+Image stack_rows(const std::vector<Image>& rows, const std::vector<std::string>& titles,
+                 const FilmstripLayout& layout = {});
+
+// A caption for a view: its time, e.g. "t = 1.20 s".
+std::string time_caption(const RenderView& view);
+
+// Renders every view with one camera and writes them as one filmstrip PNG (atomically),
+// captioned with the views' times. The experiment calls it for a Figure-5 pair.
+Image render_filmstrip(Renderer& renderer, const std::vector<RenderView>& frames, const Camera& camera,
+                       const Style& style, const std::string& path);
+
+}  // namespace decant::render

@@ -1,0 +1,29 @@
+// Render: which particles to draw, in which order — sorted front to back, without those whose
+// whole sprite is already covered by nearer ones (most of a body of water), so the image is
+// unchanged while llvmpipe rasterises only what can be seen.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/render_view.hpp"
+
+namespace decant::render {
+
+struct SpriteRaster {
+  int width = 0, height = 0;
+  float max_point_size = 255;  // the implementation's largest gl_PointSize
+};
+
+// Sprite diameter in pixels at clip-space w: 2 r (height / 2) P[1][1] / w, as the shader has it.
+float sprite_point_scale(const RenderView& view, const Camera& camera, int height);
+
+// Indices into the view's particles, nearest first (ties by index). With `cull`, a particle is
+// left out only when every pixel its sprite could touch (its disc grown by one pixel) lies
+// inside the disc (shrunk by one pixel) of a sprite drawn before it and clearly nearer.
+// Sprites centred off the image or outside the depth range are always kept.
+std::vector<std::uint32_t> visible_particles_front_to_back(const RenderView& view, const Camera& camera,
+                                                           const SpriteRaster& raster, bool cull = true);
+
+}  // namespace decant::render

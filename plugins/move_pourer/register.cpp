@@ -13,7 +13,7 @@ constexpr decant_param_spec kParams[] = {
 };
 
 constexpr int kWaypoints = 7;
-constexpr double kGain = 0.1;               // fraction of the error to the waypoint closed per step
+constexpr double kGain = 0.2;               // fraction of the error to the waypoint closed per step
 constexpr double kGoalTolerance = 0.005;    // m: done this close to (x_d, z_d)
 constexpr double kMaxTilt = 0.1;            // rad: only an upright pourer is carried
 constexpr double kClearance = 0.005;        // m: path margin around the target glass

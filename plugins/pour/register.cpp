@@ -17,8 +17,10 @@ constexpr double kMinWater = 0.05;  // fraction of all water the pourer must hol
 constexpr double kMaxTilt = 0.1;    // rad: start upright
 // The pour region of the pourer's inner-floor centre, relative to the target: the gap
 // from the target's near outer wall back to the pourer's centre, and the height above the rim.
-constexpr double kGapMin = 0.18, kGapMax = 0.28;
-constexpr double kHeightMin = 0.29, kHeightMax = 0.47;
+// In scenes/pour_water.json: x in [0.10, 0.15], z in [0.42, 0.52]. Its lowest point keeps
+// the tilted pourer clear of the target for every theta_d (the engine would refuse the move).
+constexpr double kGapMin = 0.23, kGapMax = 0.28;
+constexpr double kHeightMin = 0.26, kHeightMax = 0.36;
 
 class Pour {
  public:

@@ -1,0 +1,93 @@
+// Scenes: defaults, round trips, and validation: every malformed file is refused with a
+// message naming the file and the field, and `decant simulate` exits with code 2.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "engine/model.hpp"
+#include "engine/scene.hpp"
+#include "tests/engine/test_support.hpp"
+
+namespace decant {
+namespace {
+
+struct BadScene {
+  const char* file;
+  const char* field;  // expected in the message
+};
+
+const BadScene kBadScenes[] = {
+    {"unknown_key.json", "solver.substep"},
+    {"wrong_type.json", "containers[0].inner_size[1]"},
+    {"overlapping_containers.json", "containers[1].position"},
+    {"fluid_in_wall.json", "fluid_blocks[0]"},
+    {"missing_containers.json", "containers"},
+    {"two_controllable.json", "containers"},
+    {"negative_time_step.json", "solver.time_step"},
+    {"not_json.json", "not valid JSON"},
+    {"bounds_inverted.json", "bounds"},
+    {"container_outside_bounds.json", "containers[0].position"},
+    {"duplicate_names.json", "containers[1].name"},
+};
+
+std::string bad_scene_path(const char* file) { return std::string("tests/engine/bad_scenes/") + file; }
+
+TEST(SceneValidation, EachMalformedSceneNamesItsFileAndField) {
+  for (const BadScene& bad : kBadScenes) {
+    SCOPED_TRACE(bad.file);
+    try {
+      load_scene_file(bad_scene_path(bad.file));
+      ADD_FAILURE() << "accepted";
+    } catch (const SceneError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(bad.file), std::string::npos) << message;
+      EXPECT_NE(message.find(bad.field), std::string::npos) << message;
+    }
+  }
+}
+
+TEST(SceneValidation, TheCommandLineExitsWithCodeTwoAndSaysWhy) {
+  for (const BadScene& bad : kBadScenes) {
+    SCOPED_TRACE(bad.file);
+    const auto r = testing::run_command(testing::decant_binary() + " simulate " + bad_scene_path(bad.file) +
+                                        " --steps 1 --quiet");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(bad.field), std::string::npos) << r.output;
+  }
+  const auto missing = testing::run_command(testing::decant_binary() + " simulate no/such/scene.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("no/such/scene.json"), std::string::npos);
+}
+
+TEST(SceneValidation, TheShippedSceneIsValidAndUsesDocumentedDefaults) {
+  const SceneDef scene = load_scene_file("scenes/pour_water.json");
+  EXPECT_EQ(scene.containers.size(), 2u);
+  EXPECT_EQ(scene.controllable_index(), 0);
+  EXPECT_EQ(scene.target_index(), 1);
+  EXPECT_FLOAT_EQ(scene.solver.smoothing_radius, 0.033f);
+  EXPECT_FLOAT_EQ(scene.solver.collision_distance, default_solver_settings().collision_distance);
+  const Model model(scene);
+  const State state = make_initial_state(model);
+  EXPECT_GT(state.size(), 1500u);  // "a few thousand particles"
+}
+
+TEST(SceneValidation, SerialisedSceneParsesBackToTheSameScene) {
+  const SceneDef scene = load_scene_file("scenes/pour_water.json");
+  const SceneDef again = parse_scene_json(scene_to_json(scene), "round-trip");
+  EXPECT_EQ(scene_to_json(again), scene_to_json(scene));
+}
+
+TEST(InitialState, FluidBlocksAreFilledOnTheSpacingLattice) {
+  SceneDef scene;
+  scene.solver.particle_spacing = 0.02f;
+  scene.solver.smoothing_radius = 0.036f;
+  scene.fluid_blocks.push_back({{0.0f, 0.0f, 0.1f}, {0.1f, 0.06f, 0.2f}});
+  const Model model(scene);
+  const State s = make_initial_state(model);
+  EXPECT_EQ(s.size(), 5u * 3u * 5u);
+  EXPECT_NEAR(s.x[1] - s.x[0], 0.02f, 1e-6f);
+  EXPECT_NEAR(s.x[0], 0.01f, 1e-6f);  // half a spacing inside the block
+}
+
+}  // namespace
+}  // namespace decant

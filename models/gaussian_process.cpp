@@ -274,10 +274,12 @@ void GaussianProcessRegressor::predict(const RowMatrix& inputs, RowMatrix& mean,
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, rows, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
     const Eigen::Index b = r.end() - r.begin();
     Eigen::MatrixXd k_star(n, b);  // one column per query point
-    for (Eigen::Index q = 0; q < b; ++q) kernel_row(&xs(r.begin() + q, 0), k_star.col(q).data());
-    const RowMatrix block_mean = k_star.transpose() * weights_;
-    mean.middleRows(r.begin(), b) =
-        (block_mean.array().rowwise() * output_scale_.transpose().array()).rowwise() + output_mean_.transpose().array();
+    for (Eigen::Index q = 0; q < b; ++q) {
+      kernel_row(&xs(r.begin() + q, 0), k_star.col(q).data());
+      // The same dot products as predict_one, so both give the same mean to the bit.
+      for (Eigen::Index o = 0; o < m; ++o)
+        mean(r.begin() + q, o) = k_star.col(q).dot(weights_.col(o)) * output_scale_[o] + output_mean_[o];
+    }
     if (!std) return;
     cholesky_.triangularView<Eigen::Lower>().solveInPlace(k_star);
     for (Eigen::Index q = 0; q < b; ++q) {

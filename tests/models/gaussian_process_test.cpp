@@ -204,6 +204,7 @@ TEST(GaussianProcess, TruncatedFilesAreRejectedNamingTheFile) {
   }
 }
 
+// Means are the same dot products; the std comes from another triangular-solve order.
 TEST(GaussianProcess, PredictOneAgreesWithBatchPrediction) {
   const DataSet d = test::smooth_two_output_data(150, 28, 0.1);
   const GaussianProcessRegressor gp = fitted_paper_gp(d, 0);
@@ -214,7 +215,7 @@ TEST(GaussianProcess, PredictOneAgreesWithBatchPrediction) {
     double m[2], s[2];
     gp.predict_one(&queries.inputs(r, 0), m, s, PredictiveStd::WithNoise);
     for (int k = 0; k < 2; ++k) {
-      EXPECT_NEAR(m[k], mean(r, k), 1e-12 * std::max(1.0, std::abs(mean(r, k))));
+      EXPECT_EQ(m[k], mean(r, k));
       EXPECT_NEAR(s[k], std(r, k), 1e-12 * std::max(1.0, std(r, k)));
     }
   }

@@ -98,15 +98,32 @@ Camera fitted_camera(const Box& framing, const Vec3& direction, float aspect, fl
   camera.eye = camera.target + normalised(direction);  // provisional, fixes the axes
   const Vec3 f = camera.forward(), r = camera.right(), u = camera.screen_up();
   const float tan_y = std::tan(0.5f * fov_y_degrees * kDegree) / kFitMargin, tan_x = tan_y * aspect;
-  // A corner q (relative to the target) fits at distance d when |q.r| <= tan_x (d + q.f), same for y.
-  float distance = 0;
-  for (float x : {framing.min.x, framing.max.x})
-    for (float y : {framing.min.y, framing.max.y})
-      for (float z : {framing.min.z, framing.max.z}) {
-        const Vec3 q = Vec3{x, y, z} - camera.target;
-        distance = std::max({distance, std::abs(dot(q, r)) / tan_x - dot(q, f), std::abs(dot(q, u)) / tan_y - dot(q, f)});
-      }
-  camera.eye = camera.target - f * std::max(distance, 1e-3f);
+  std::array<Vec3, 8> corners;
+  for (int k = 0; k < 8; ++k)
+    corners[k] = {k & 1 ? framing.max.x : framing.min.x, k & 2 ? framing.max.y : framing.min.y,
+                  k & 4 ? framing.max.z : framing.min.z};
+  // Perspective shows the near side larger: fit the distance, then move the target sideways
+  // to centre the box's image, a few times over.
+  for (int pass = 0; pass < 4; ++pass) {
+    // A corner q (relative to the target) fits at distance d when |q.r| <= tan_x (d + q.f), same for y.
+    float distance = 1e-3f;
+    for (const Vec3& corner : corners) {
+      const Vec3 q = corner - camera.target;
+      distance = std::max({distance, std::abs(dot(q, r)) / tan_x - dot(q, f), std::abs(dot(q, u)) / tan_y - dot(q, f)});
+    }
+    camera.eye = camera.target - f * distance;
+    float lo_x = 1e30f, hi_x = -1e30f, lo_y = 1e30f, hi_y = -1e30f;
+    for (const Vec3& corner : corners) {
+      const Vec3 q = corner - camera.eye;
+      const float x = dot(q, r) / dot(q, f), y = dot(q, u) / dot(q, f);  // tangents of the view angles
+      lo_x = std::min(lo_x, x);
+      hi_x = std::max(hi_x, x);
+      lo_y = std::min(lo_y, y);
+      hi_y = std::max(hi_y, y);
+    }
+    camera.target += (r * (0.5f * (lo_x + hi_x)) + u * (0.5f * (lo_y + hi_y))) * distance;
+    camera.eye = camera.target - f * distance;
+  }
   set_near_far(camera);
   return camera;
 }

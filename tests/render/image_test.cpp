@@ -1,0 +1,193 @@
+// Render tests: PNG round trips, the GIF writer and its palette quantiser, filmstrips, captions.
+#include <gif_lib.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "render/caption_font.hpp"
+#include "render/filmstrip.hpp"
+#include "render/gif_writer.hpp"
+#include "render/image.hpp"
+
+namespace decant::render {
+namespace {
+
+std::filesystem::path temporary_path(const std::string& name) {
+  std::random_device rd;
+  return std::filesystem::temp_directory_path() / ("decant-render-" + std::to_string(rd()) + "-" + name);
+}
+
+// A gradient with smooth shades (like shaded water), so quantisation has work to do.
+Image gradient(int w, int h, int phase = 0) {
+  Image im(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      im.set(x, y, {static_cast<std::uint8_t>((x * 255 / w + phase) % 256), static_cast<std::uint8_t>(y * 255 / h),
+                    static_cast<std::uint8_t>(128 + (x + y) % 100)});
+  return im;
+}
+
+TEST(Png, RoundTripIsExact) {
+  const Image im = gradient(37, 23);
+  const auto path = temporary_path("round.png");
+  write_png(path, im);
+  const Image back = read_png(path);
+  EXPECT_EQ(back.width, 37);
+  EXPECT_EQ(back.height, 23);
+  EXPECT_EQ(back.rgb, im.rgb);
+  std::filesystem::remove(path);
+}
+
+TEST(Png, UnreadableFileNamesThePath) {
+  const auto path = temporary_path("not.png");
+  { std::ofstream(path) << "not a png"; }
+  try {
+    read_png(path);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Quantise, FewColoursAreKeptExactly) {
+  Image im(64, 16);
+  const Rgb colours[5] = {{255, 0, 0}, {0, 128, 255}, {10, 10, 10}, {250, 250, 250}, {1, 200, 3}};
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 64; ++x) im.set(x, y, colours[(x / 7 + y) % 5]);
+  const QuantisedImage q = quantise(im);
+  EXPECT_EQ(q.palette.size(), 5u);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 64; ++x) EXPECT_EQ(q.palette[q.indices[y * 64 + x]], im.at(x, y));
+}
+
+TEST(Quantise, ManyColoursBeatAUniformPalette) {
+  // 30 000 colours: median cut must do much better than a uniform 6x6x6 cube of 216 colours.
+  const Image im = gradient(200, 150);
+  const QuantisedImage q = quantise(im);
+  EXPECT_LE(q.palette.size(), 256u);
+  auto uniform = [](std::uint8_t c) { return static_cast<int>(std::lround(c / 51.0) * 51); };
+  double error = 0, uniform_error = 0;
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const Rgb a = im.at(x, y), b = q.palette[q.indices[y * 200 + x]];
+      error += std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
+      uniform_error += std::abs(a.r - uniform(a.r)) + std::abs(a.g - uniform(a.g)) + std::abs(a.b - uniform(a.b));
+    }
+  EXPECT_LT(error, 0.7 * uniform_error);
+}
+
+TEST(Gif, FramesReadBackWithTheirSizeDelayAndColours) {
+  const auto path = temporary_path("anim.gif");
+  {
+    GifWriter gif(path, 40, 30, 7);
+    for (int k = 0; k < 3; ++k) gif.add_frame(gradient(40, 30, 60 * k));
+    EXPECT_THROW(gif.add_frame(gradient(41, 30)), std::invalid_argument);
+    EXPECT_FALSE(std::filesystem::exists(path));  // nothing until finished
+    gif.finish();
+  }
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName(path.c_str(), &error);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  EXPECT_EQ(gif->SWidth, 40);
+  EXPECT_EQ(gif->SHeight, 30);
+  ASSERT_EQ(gif->ImageCount, 3);
+  for (int k = 0; k < 3; ++k) {
+    const SavedImage& frame = gif->SavedImages[k];
+    GraphicsControlBlock control;
+    ASSERT_EQ(DGifSavedExtensionToGCB(gif, k, &control), GIF_OK);
+    EXPECT_EQ(control.DelayTime, 7);
+    ASSERT_NE(frame.ImageDesc.ColorMap, nullptr);
+    const Image original = gradient(40, 30, 60 * k);
+    double error_sum = 0;
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const GifColorType c = frame.ImageDesc.ColorMap->Colors[frame.RasterBits[y * 40 + x]];
+        const Rgb o = original.at(x, y);
+        error_sum += std::abs(c.Red - o.r) + std::abs(c.Green - o.g) + std::abs(c.Blue - o.b);
+      }
+    EXPECT_LT(error_sum / (40 * 30 * 3), 6.0) << "frame " << k;
+  }
+  DGifCloseFile(gif, &error);
+  std::filesystem::remove(path);
+}
+
+TEST(Gif, AnUnfinishedGifLeavesNoFile) {
+  const auto path = temporary_path("abandoned.gif");
+  {
+    GifWriter gif(path, 8, 8, 10);
+    gif.add_frame(Image(8, 8, {1, 2, 3}));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(Filmstrip, FramesSitSideBySideWithCaptionsBelow) {
+  const Rgb red{200, 0, 0}, green{0, 200, 0}, blue{0, 0, 200};
+  const FilmstripLayout layout;
+  const int w = 150;  // wider than a caption
+  const Image strip = compose_filmstrip({Image(w, 20, red), Image(w, 20, green), Image(w, 20, blue)},
+                                        {"t = 0.00 s", "", "t = 2.50 s"}, layout);
+  const int gap = layout.gap, caption = kGlyphHeight * layout.caption_scale + gap;
+  EXPECT_EQ(strip.width, 3 * w + 4 * gap);
+  EXPECT_EQ(strip.height, 20 + 2 * gap + caption);
+  EXPECT_EQ(strip.at(gap + 15, gap + 10), red);
+  EXPECT_EQ(strip.at(2 * gap + w + 15, gap + 10), green);
+  EXPECT_EQ(strip.at(3 * gap + 2 * w + 15, gap + 10), blue);
+  EXPECT_EQ(strip.at(gap / 2, gap + 10), layout.paper);
+  auto ink_in = [&](int x0, int x1) {
+    int ink = 0;
+    for (int y = 20 + 2 * gap; y < strip.height; ++y)
+      for (int x = x0; x < x1; ++x) ink += strip.at(x, y) == layout.ink;
+    return ink;
+  };
+  EXPECT_GT(ink_in(gap, gap + w), 20);                // first caption drawn
+  EXPECT_EQ(ink_in(2 * gap + w, 2 * gap + 2 * w), 0);  // empty caption: nothing
+  EXPECT_GT(ink_in(3 * gap + 2 * w, 3 * gap + 3 * w), 20);
+  EXPECT_THROW(compose_filmstrip({Image(30, 20), Image(31, 20)}, {}), std::invalid_argument);
+}
+
+TEST(Filmstrip, RowsStackUnderTheirTitles) {
+  const Image a(50, 10, {1, 1, 1}), b(40, 12, {2, 2, 2});
+  const FilmstripLayout layout;
+  const int title = kGlyphHeight * layout.caption_scale + layout.gap;
+  const Image stacked = stack_rows({a, b}, {"model right", "model wrong"}, layout);
+  EXPECT_EQ(stacked.width, 50);
+  EXPECT_EQ(stacked.height, 10 + 12 + 2 * title);
+  EXPECT_EQ(stacked.at(5, title + 5), (Rgb{1, 1, 1}));
+  EXPECT_EQ(stacked.at(5, 2 * title + 10 + 5), (Rgb{2, 2, 2}));
+  EXPECT_EQ(stacked.at(45, 2 * title + 10 + 5), layout.paper);  // b is narrower
+}
+
+TEST(Filmstrip, EvenlyChosenFramesIncludeBothEnds) {
+  EXPECT_EQ(evenly_chosen(11, 6), (std::vector<std::size_t>{0, 2, 4, 6, 8, 10}));
+  EXPECT_EQ(evenly_chosen(5, 5), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(evenly_chosen(7, 1), (std::vector<std::size_t>{0}));
+  const auto chosen = evenly_chosen(100, 7);
+  EXPECT_EQ(chosen.front(), 0u);
+  EXPECT_EQ(chosen.back(), 99u);
+  EXPECT_EQ(std::set<std::size_t>(chosen.begin(), chosen.end()).size(), 7u);
+  EXPECT_THROW(evenly_chosen(3, 4), std::invalid_argument);
+}
+
+TEST(CaptionFont, GlyphsHaveTheirShapeAndClipAtTheBorder) {
+  Image im(40, 10, {255, 255, 255});
+  draw_text(im, 1, 1, "1-", 1, {0, 0, 0});
+  // '1' has a vertical stroke in its middle column; '-' a bar on its fourth row.
+  for (int row = 1; row <= 7; ++row) EXPECT_EQ(im.at(1 + 2, row), (Rgb{0, 0, 0})) << row;
+  for (int col = 0; col < 5; ++col) EXPECT_EQ(im.at(1 + kGlyphWidth + col, 1 + 3), (Rgb{0, 0, 0}));
+  EXPECT_EQ(im.at(1 + kGlyphWidth, 1), (Rgb{255, 255, 255}));
+  EXPECT_EQ(text_width("abc", 2), (3 * kGlyphWidth - 1) * 2);
+  // Clipped at the top left: 'W' row 1 ("#   #") lands on row 0 with its right stroke at x 3.
+  Image small(4, 4, {255, 255, 255});
+  draw_text(small, -1, -1, "W", 1, {0, 0, 0});
+  EXPECT_EQ(small.at(3, 0), (Rgb{0, 0, 0}));
+  EXPECT_EQ(small.at(0, 0), (Rgb{255, 255, 255}));
+  EXPECT_EQ(small.at(1, 0), (Rgb{255, 255, 255}));
+}
+
+}  // namespace
+}  // namespace decant::render

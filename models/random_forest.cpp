@@ -36,31 +36,34 @@ struct Tree {
 
 // Builds one tree depth-first. All features are tried at every node: each feature keeps
 // its samples in sorted order per node range, so a node is scanned and partitioned in
-// linear time (no re-sorting below the root).
+// linear time (no re-sorting below the root). Outputs > 0 fixes the number of outputs at
+// compile time (the scan's sums then live in registers); 0 reads it from the data.
+template <int Outputs>
 class TreeBuilder {
  public:
-  TreeBuilder(const TrainingData& data, const RandomForestOptions& options, std::vector<std::uint32_t> weights)
-      : data_(data), options_(options), weights_(std::move(weights)) {
-    const std::size_t n = data.samples, k_outputs = data.outputs;
-    weighted_targets_.resize(n * k_outputs);
+  TreeBuilder(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights)
+      : data_(data), options_(options), outputs_(Outputs > 0 ? Outputs : data.outputs), stride_(outputs_ + 1) {
+    const std::size_t n = data.samples;
+    // Per sample, contiguously: its weight (bootstrap count) and weight * target.
+    sample_stats_.resize(n * stride_);
+    for (std::size_t i = 0; i < n; ++i) {
+      sample_stats_[i * stride_] = weights[i];
+      for (std::size_t k = 0; k < outputs_; ++k)
+        sample_stats_[i * stride_ + 1 + k] = weights[i] * data.targets[i * outputs_ + k];
+    }
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = 0; k < k_outputs; ++k)
-        weighted_targets_[i * k_outputs + k] = weights_[i] * data.targets[i * k_outputs + k];
-    for (std::size_t i = 0; i < n; ++i)
-      if (weights_[i] > 0) ++present_;
+      if (weights[i] > 0) ++present_;
     entries_.resize(data.features * present_);
     for (std::size_t f = 0; f < data.features; ++f) {
       SortedEntry* out = &entries_[f * present_];
       for (std::size_t r = 0; r < n; ++r) {
         const std::uint32_t i = data.sorted[f * n + r];
-        if (weights_[i] > 0) *out++ = {data.columns[f * n + i], i};
+        if (weights[i] > 0) *out++ = {data.columns[f * n + i], i};
       }
     }
     goes_left_.resize(n);
     scratch_.resize(present_);
-    left_sum_.resize(k_outputs);
-    node_sum_.resize(k_outputs);
-    node_square_sum_.resize(k_outputs);
+    dynamic_sums_.resize(Outputs > 0 ? 0 : 3 * outputs_);
   }
 
   Tree build() {
@@ -77,10 +80,13 @@ class TreeBuilder {
       stack.pop_back();
       const auto index = static_cast<std::uint32_t>(tree.nodes.size());
       if (p.is_right) tree.nodes[p.parent].next = index;
-      const Split split = find_split(p.begin, p.end, p.depth);
+      double node_sum[Outputs > 0 ? Outputs : 1];
+      double* sums = Outputs > 0 ? node_sum : dynamic_sums_.data();
+      double weight = 0;
+      const Split split = find_split(p.begin, p.end, p.depth, sums, weight);
       if (!split.found) {
         tree.nodes.push_back({0.0f, RandomForestRegressor::kLeaf, static_cast<std::uint32_t>(tree.leaf_values.size())});
-        for (std::size_t k = 0; k < data_.outputs; ++k) tree.leaf_values.push_back(node_sum_[k] / node_weight_);
+        for (std::size_t k = 0; k < outputs(); ++k) tree.leaf_values.push_back(sums[k] / weight);
         continue;
       }
       tree.nodes.push_back({split.threshold, static_cast<std::uint32_t>(split.feature), 0});
@@ -98,20 +104,27 @@ class TreeBuilder {
     float threshold = 0;
   };
 
-  // Sums the node's statistics (kept for its leaf value) and returns the best split, if
-  // the node may be split at all.
-  Split find_split(std::size_t begin, std::size_t end, int depth) {
-    const std::size_t k_outputs = data_.outputs;
+  std::size_t outputs() const {
+    if constexpr (Outputs > 0) return Outputs;
+    return outputs_;
+  }
+
+  // Sums the node's weight and weighted targets (for its leaf value) and returns the best
+  // split, if the node may be split at all.
+  Split find_split(std::size_t begin, std::size_t end, int depth, double* sums, double& weight) {
+    const std::size_t k_outputs = outputs();
+    double square_sum_local[Outputs > 0 ? Outputs : 1];
+    double* square_sums = Outputs > 0 ? square_sum_local : dynamic_sums_.data() + outputs_;
+    std::fill(sums, sums + k_outputs, 0.0);
+    std::fill(square_sums, square_sums + k_outputs, 0.0);
     const SortedEntry* first = &entries_[begin];  // any feature's order holds the node's samples
-    node_weight_ = 0;
-    std::fill(node_sum_.begin(), node_sum_.end(), 0.0);
-    std::fill(node_square_sum_.begin(), node_square_sum_.end(), 0.0);
     for (std::size_t p = 0; p < end - begin; ++p) {
       const std::uint32_t i = first[p].sample;
-      node_weight_ += weights_[i];
+      const double* stats = &sample_stats_[i * stride_];
+      weight += stats[0];
       for (std::size_t k = 0; k < k_outputs; ++k) {
-        node_sum_[k] += weighted_targets_[i * k_outputs + k];
-        node_square_sum_[k] += weighted_targets_[i * k_outputs + k] * data_.targets[i * k_outputs + k];
+        sums[k] += stats[1 + k];
+        square_sums[k] += stats[1 + k] * data_.targets[i * k_outputs + k];
       }
     }
     const std::size_t count = end - begin;
@@ -121,40 +134,54 @@ class TreeBuilder {
       return {};
     double impurity = 0;
     for (std::size_t k = 0; k < k_outputs; ++k) {
-      const double mean = node_sum_[k] / node_weight_;
-      impurity += node_square_sum_[k] / node_weight_ - mean * mean;
+      const double mean = sums[k] / weight;
+      impurity += square_sums[k] / weight - mean * mean;
     }
     if (impurity / static_cast<double>(k_outputs) <= DBL_EPSILON) return {};
 
-    // Maximise sum_k (S_left_k^2 / W_left + S_right_k^2 / W_right), which orders splits
-    // as the weighted MSE decrease does (scikit-learn's proxy improvement).
     Split best;
     double best_proxy = -std::numeric_limits<double>::infinity();
     for (std::size_t f = 0; f < data_.features; ++f) {
       const SortedEntry* e = &entries_[f * present_];
-      double left_weight = 0;
-      std::fill(left_sum_.begin(), left_sum_.end(), 0.0);
-      for (std::size_t p = begin; p + 1 < end; ++p) {
-        const std::uint32_t i = e[p].sample;
-        left_weight += weights_[i];
-        for (std::size_t k = 0; k < k_outputs; ++k) left_sum_[k] += weighted_targets_[i * k_outputs + k];
-        const std::size_t left_count = p - begin + 1;
-        if (left_count < min_leaf) continue;
-        if (end - p - 1 < min_leaf) break;
-        if (!(e[p + 1].value > e[p].value)) continue;  // only between distinct values
-        const double right_weight = node_weight_ - left_weight;
-        double proxy = 0;
-        for (std::size_t k = 0; k < k_outputs; ++k) {
-          const double right_sum = node_sum_[k] - left_sum_[k];
-          proxy += left_sum_[k] * left_sum_[k] / left_weight + right_sum * right_sum / right_weight;
-        }
-        if (proxy > best_proxy) {
-          best_proxy = proxy;
-          best = {true, f, p, midpoint(e[p].value, e[p + 1].value)};
-        }
-      }
+      if (!(e[end - 1].value > e[begin].value)) continue;  // constant in this node
+      scan_feature(e, begin, end, min_leaf, sums, weight, f, best, best_proxy);
     }
     return best;
+  }
+
+  // Maximises sum_k S_left_k^2 / W_left + S_right_k^2 / W_right over the split positions
+  // that leave min_leaf samples on each side, which orders splits as the weighted MSE
+  // decrease does (scikit-learn's proxy improvement).
+  void scan_feature(const SortedEntry* e, std::size_t begin, std::size_t end, std::size_t min_leaf,
+                    const double* node_sums, double node_weight, std::size_t feature, Split& best,
+                    double& best_proxy) {
+    const std::size_t k_outputs = outputs();
+    double left_local[Outputs > 0 ? Outputs : 1];
+    double* left = Outputs > 0 ? left_local : dynamic_sums_.data() + 2 * outputs_;
+    std::fill(left, left + k_outputs, 0.0);
+    double left_weight = 0;
+    const auto add = [&](std::size_t p) {
+      const double* stats = &sample_stats_[e[p].sample * stride_];
+      left_weight += stats[0];
+      for (std::size_t k = 0; k < k_outputs; ++k) left[k] += stats[1 + k];
+    };
+    std::size_t p = begin;
+    for (; p + 1 < begin + min_leaf; ++p) add(p);
+    for (; p < end - min_leaf; ++p) {
+      add(p);
+      if (!(e[p + 1].value > e[p].value)) continue;  // only between distinct values
+      double left_squares = 0, right_squares = 0;
+      for (std::size_t k = 0; k < k_outputs; ++k) {
+        const double right = node_sums[k] - left[k];
+        left_squares += left[k] * left[k];
+        right_squares += right * right;
+      }
+      const double proxy = left_squares / left_weight + right_squares / (node_weight - left_weight);
+      if (proxy > best_proxy) {
+        best_proxy = proxy;
+        best = {true, feature, p, midpoint(e[p].value, e[p + 1].value)};
+      }
+    }
   }
 
   // Mid-point threshold a < t < b in single precision (scikit-learn falls back to a when
@@ -168,31 +195,44 @@ class TreeBuilder {
   std::size_t partition(std::size_t begin, std::size_t end, const Split& split) {
     const SortedEntry* chosen = &entries_[split.feature * present_];
     for (std::size_t p = begin; p < end; ++p) goes_left_[chosen[p].sample] = p <= split.last_left;
-    const std::size_t middle = split.last_left + 1;
     for (std::size_t f = 0; f < data_.features; ++f) {
       if (f == split.feature) continue;
       SortedEntry* e = &entries_[f * present_];
       std::size_t left = begin, right = 0;
-      for (std::size_t p = begin; p < end; ++p) {
-        if (goes_left_[e[p].sample]) e[left++] = e[p];
-        else scratch_[right++] = e[p];
+      for (std::size_t p = begin; p < end; ++p) {  // branch-free: the side is a coin toss
+        const SortedEntry entry = e[p];
+        const bool to_left = goes_left_[entry.sample] != 0;
+        e[left] = entry;
+        scratch_[right] = entry;
+        left += to_left;
+        right += !to_left;
       }
       std::copy(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(right), e + left);
     }
-    return middle;
+    return split.last_left + 1;
   }
 
   const TrainingData& data_;
   const RandomForestOptions& options_;
-  std::vector<std::uint32_t> weights_;
-  std::vector<double> weighted_targets_;
+  const std::size_t outputs_, stride_;
+  std::vector<double> sample_stats_;      // stride_ values per sample: weight, weight * targets
   std::size_t present_ = 0;               // samples with a non-zero weight
   std::vector<SortedEntry> entries_;      // entries_[f * present_ + position]
   std::vector<std::uint8_t> goes_left_;
   std::vector<SortedEntry> scratch_;
-  std::vector<double> left_sum_, node_sum_, node_square_sum_;
-  double node_weight_ = 0;
+  std::vector<double> dynamic_sums_;      // node, square and left sums when Outputs is 0
 };
+
+Tree build_tree(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights) {
+  switch (data.outputs) {
+    case 1: return TreeBuilder<1>(data, options, weights).build();
+    case 2: return TreeBuilder<2>(data, options, weights).build();
+    case 3: return TreeBuilder<3>(data, options, weights).build();
+    case 4: return TreeBuilder<4>(data, options, weights).build();
+    case 5: return TreeBuilder<5>(data, options, weights).build();
+    default: return TreeBuilder<0>(data, options, weights).build();
+  }
+}
 
 void check_finite(const RowMatrix& m, const char* what) {
   if (!m.allFinite()) throw std::invalid_argument(std::string("random forest: ") + what + " contain NaN or infinity");
@@ -247,7 +287,7 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
         RandomNumberGenerator rng(options_.seed, t);
         for (std::size_t draw = 0; draw < n; ++draw) ++weights[rng.below(static_cast<std::uint32_t>(n))];
       }
-      trees[t] = TreeBuilder(data, options_, std::move(weights)).build();
+      trees[t] = build_tree(data, options_, weights);
     }
   });
 

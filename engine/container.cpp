@@ -114,6 +114,13 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
     volumes_[i] = 1.0f / sum;
   }
   grid_ = std::make_unique<LocalGrid>(std::move(grid));
+  for (const Vec3& p : samples_) {
+    sample_x_.push_back(p.x);
+    sample_y_.push_back(p.y);
+    sample_z_.push_back(p.z);
+  }
+  for (int k = 0; k < kSamplePadding; ++k)
+    for (auto* v : {&sample_x_, &sample_y_, &sample_z_}) v->push_back(1e10f);
 }
 
 ContainerGeometry::~ContainerGeometry() = default;

@@ -71,6 +71,12 @@ class ContainerGeometry {
   const std::vector<Vec3>& boundary_samples() const { return samples_; }
   const std::vector<float>& boundary_volumes() const { return volumes_; }
   const LocalGrid& boundary_grid() const { return *grid_; }
+  // The samples as separate coordinate arrays, followed by `kSamplePadding` far-away
+  // entries so that vector loads may run past the last sample.
+  static constexpr int kSamplePadding = 8;
+  const std::vector<float>& sample_x() const { return sample_x_; }
+  const std::vector<float>& sample_y() const { return sample_y_; }
+  const std::vector<float>& sample_z() const { return sample_z_; }
 
  private:
   std::string name_;
@@ -84,6 +90,7 @@ class ContainerGeometry {
   std::vector<Vec3> triangle_normals_;
   std::vector<Vec3> samples_;
   std::vector<float> volumes_;
+  std::vector<float> sample_x_, sample_y_, sample_z_;
   std::unique_ptr<EmbreeMesh> embree_;
   std::unique_ptr<LocalGrid> grid_;
 };

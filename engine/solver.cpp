@@ -84,8 +84,9 @@ std::string_view stage_name(Stage stage) {
 
 double StageProfile::total() const { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
 
-// A dense uniform grid of cell size h over the world bounds. Particles are kept sorted
-// by cell, so the particles of cell c are the index range [cell_start[c], cell_start[c+1]).
+// A dense uniform grid of cell size h over the particles' bounding box (so its size
+// follows the water, not the world). Particles are kept sorted by cell, so the particles
+// of cell c are the index range [cell_start[c], cell_start[c+1]).
 struct WorldGrid {
   Vec3 origin;
   float inv_cell = 1;
@@ -93,13 +94,14 @@ struct WorldGrid {
   std::vector<std::uint32_t> cell_start;  // size cells + 1
   std::vector<std::uint32_t> key;         // cell of each particle
   std::vector<std::uint32_t> order;       // new position k holds old particle order[k]
+  float h = 1;
 
-  void init(const Box& bounds, float h) {
-    origin = bounds.min;
-    inv_cell = 1.0f / h;
-    nx = std::max(1, static_cast<int>((bounds.max.x - bounds.min.x) * inv_cell) + 1);
-    ny = std::max(1, static_cast<int>((bounds.max.y - bounds.min.y) * inv_cell) + 1);
-    nz = std::max(1, static_cast<int>((bounds.max.z - bounds.min.z) * inv_cell) + 1);
+  void fit(const Box& region, float cell_size) {
+    origin = region.min;
+    inv_cell = 1.0f / cell_size;
+    nx = std::max(1, static_cast<int>((region.max.x - region.min.x) * inv_cell) + 1);
+    ny = std::max(1, static_cast<int>((region.max.y - region.min.y) * inv_cell) + 1);
+    nz = std::max(1, static_cast<int>((region.max.z - region.min.z) * inv_cell) + 1);
     cell_start.assign(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
   }
   int cx(float x) const { return std::clamp(static_cast<int>((x - origin.x) * inv_cell), 0, nx - 1); }
@@ -133,7 +135,7 @@ void WorkspaceDeleter::operator()(Workspace* w) const { delete w; }
 
 WorkspacePtr make_workspace(const Model& model) {
   WorkspacePtr w(new Workspace);
-  w->grid.init(model.bounds(), model.kernels().h);
+  w->grid.h = model.kernels().h;
   std::uint32_t offset = 0;
   for (const ContainerGeometry& c : model.containers()) {
     w->boundary_offset.push_back(offset);
@@ -204,8 +206,14 @@ void place_boundary_samples(const Model& model, const std::vector<Pose>& from, c
 void sort_by_cell(Workspace& w, State& state) {
   WorldGrid& g = w.grid;
   const std::size_t n = w.n;
+  Box region{{kFar, kFar, kFar}, {-kFar, -kFar, -kFar}};
+  for (std::size_t i = 0; i < n; ++i) {
+    region.min = {std::min(region.min.x, w.px[i]), std::min(region.min.y, w.py[i]), std::min(region.min.z, w.pz[i])};
+    region.max = {std::max(region.max.x, w.px[i]), std::max(region.max.y, w.py[i]), std::max(region.max.z, w.pz[i])};
+  }
+  if (n == 0) region = {};
+  g.fit(region, g.h);
   parallel_over(n, [&](std::size_t i) { g.key[i] = g.cell(w.px[i], w.py[i], w.pz[i]); });
-  std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) ++g.cell_start[g.key[i] + 1];
   for (std::size_t c = 1; c < g.cell_start.size(); ++c) g.cell_start[c] += g.cell_start[c - 1];
   w.fill.assign(g.cell_start.begin(), g.cell_start.end() - 1);
@@ -224,12 +232,14 @@ void sort_by_cell(Workspace& w, State& state) {
   state.id.swap(w.scratch_ids);
 }
 
-// Appends to `list` the indices in [begin, end) within h of (xi, yi, zi), other than i.
-// Four candidates at a time: SSE distances and a bit mask, then only the hits are
-// written. Reads up to three slots past `end`, which the sentinel slots make safe.
+// Appends to `list` (capacity `capacity`) offset + j for each j in [begin, end) within h
+// of (xi, yi, zi), skipping j == skip. Four candidates at a time: SSE distances and a bit
+// mask, then only the hits are written. Reads up to three slots past `end`, which the
+// callers' padding makes safe.
 inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
-                           std::uint32_t i, float xi, float yi, float zi, float h2, std::uint32_t begin,
-                           std::uint32_t end, std::uint32_t* __restrict list, int count) {
+                           std::uint32_t skip, float xi, float yi, float zi, float h2, std::uint32_t begin,
+                           std::uint32_t end, std::uint32_t offset, std::uint32_t* __restrict list, int capacity,
+                           int count) {
 #if defined(__SSE2__)
   const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
   for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
@@ -239,9 +249,9 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
     const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
     unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(r2, radius2)));
     if (end - j0 < 4) bits &= (1u << (end - j0)) - 1u;
-    if (i - j0 < 4) bits &= ~(1u << (i - j0));
+    if (skip - j0 < 4) bits &= ~(1u << (skip - j0));
     while (bits) {
-      list[std::min(count, kMaxFluidNeighbours - 1)] = j0 + static_cast<std::uint32_t>(__builtin_ctz(bits));
+      list[std::min(count, capacity - 1)] = offset + j0 + static_cast<std::uint32_t>(__builtin_ctz(bits));
       ++count;
       bits &= bits - 1;
     }
@@ -249,8 +259,8 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
 #else
   for (std::uint32_t j = begin; j < end; ++j) {
     const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-    list[std::min(count, kMaxFluidNeighbours - 1)] = j;
-    count += (dx * dx + dy * dy + dz * dz < h2) & (j != i);
+    list[std::min(count, capacity - 1)] = offset + j;
+    count += (dx * dx + dy * dy + dz * dz < h2) & (j != skip);
   }
 #endif
   return count;
@@ -282,7 +292,8 @@ DECANT_SIMD_CLONES void find_neighbours_block(const Model& model, const std::vec
         const std::size_t row = (static_cast<std::size_t>(z) * g.ny + y) * g.nx;
         count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2,
                                 g.cell_start[row + std::max(cx - 1, 0)],
-                                g.cell_start[row + std::min(cx + 1, g.nx - 1) + 1], list, count);
+                                g.cell_start[row + std::min(cx + 1, g.nx - 1) + 1], 0, list, kMaxFluidNeighbours,
+                                count);
       }
     bool overflow = count > kMaxFluidNeighbours - 1;
     w.neighbour_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kMaxFluidNeighbours, fluid_sentinel));
@@ -299,11 +310,11 @@ DECANT_SIMD_CLONES void find_neighbours_block(const Model& model, const std::vec
       if (local.x > in.min.x + h && local.x < in.max.x - h && local.y > in.min.y + h && local.y < in.max.y - h &&
           local.z > in.min.z + h)
         continue;  // deep inside the cavity: no wall within h
-      const auto& samples = geom.boundary_samples();
       const std::uint32_t offset = w.boundary_offset[c];
-      geom.boundary_grid().for_each_near(local, [&](std::uint32_t k) {
-        blist[std::min(bcount, kMaxBoundaryNeighbours - 1)] = offset + k;
-        bcount += length_squared(local - samples[k]) < h2;
+      const float *sx = geom.sample_x().data(), *sy = geom.sample_y().data(), *sz = geom.sample_z().data();
+      geom.boundary_grid().for_each_run(local, [&](std::uint32_t begin, std::uint32_t end) {
+        bcount = append_in_range(sx, sy, sz, ~0u, local.x, local.y, local.z, h2, begin, end, offset, blist,
+                                 kMaxBoundaryNeighbours, bcount);
       });
     }
     overflow = overflow || bcount > kMaxBoundaryNeighbours - 1;
@@ -533,6 +544,32 @@ Vec3 resolve_container(const ContainerGeometry& c, const Vec3& from, Vec3 to, fl
   return to;
 }
 
+// Per particle of [begin, end): whether the move from (fx, fy, fz) at pose `from` to
+// (x, y, z) at pose `to` may touch container c at all. A cheap, vectorised broad phase:
+// false only when both ends are deep inside the cavity, or the move's bounding box misses
+// the outer box grown by the collision distance.
+DECANT_SIMD_CLONES void broad_phase(const ContainerGeometry& c, const PoseTransform& from, const PoseTransform& to,
+                                    const float* fx, const float* fy, const float* fz, const float* x,
+                                    const float* y, const float* z, float distance, std::size_t begin,
+                                    std::size_t end, std::uint8_t* near) {
+  const Box in = c.inner_box(), out = c.outer_box().expanded(distance);
+  const float m = distance;
+#pragma omp simd
+  for (std::size_t i = begin; i < end; ++i) {
+    const float adx = fx[i] - from.x, adz = fz[i] - from.z;
+    const float ax = from.c * adx - from.s * adz, ay = fy[i] - from.y, az = from.s * adx + from.c * adz;
+    const float bdx = x[i] - to.x, bdz = z[i] - to.z;
+    const float bx = to.c * bdx - to.s * bdz, by = y[i] - to.y, bz = to.s * bdx + to.c * bdz;
+    const bool deep = (ax > in.min.x + m) & (ax < in.max.x - m) & (ay > in.min.y + m) & (ay < in.max.y - m) &
+                      (az > in.min.z + m) & (az < in.max.z - m) & (bx > in.min.x + m) & (bx < in.max.x - m) &
+                      (by > in.min.y + m) & (by < in.max.y - m) & (bz > in.min.z + m) & (bz < in.max.z - m);
+    const bool apart = (std::max(ax, bx) < out.min.x) | (std::min(ax, bx) > out.max.x) |
+                       (std::max(ay, by) < out.min.y) | (std::min(ay, by) > out.max.y) |
+                       (std::max(az, bz) < out.min.z) | (std::min(az, bz) > out.max.z);
+    near[i - begin] = !(deep | apart);
+  }
+}
+
 // Collides the moves from (fx, fy, fz) at the `from` poses to (x, y, z) at the `to` poses,
 // in place, then keeps every particle inside the world bounds.
 void collide(const Model& model, const std::vector<Pose>& from, const std::vector<Pose>& to, const float* fx,
@@ -542,21 +579,33 @@ void collide(const Model& model, const std::vector<Pose>& from, const std::vecto
   const float friction = model.solver().wall_friction;
   const Box& b = model.bounds();
   const std::vector<PoseTransform> xf_from = transforms(from), xf_to = transforms(to);
+  constexpr std::size_t kChunk = 64;
   std::atomic<std::int64_t> total_queries{0};
   parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) {
     std::int64_t queries = 0;
-    for (std::size_t i = begin; i != end; ++i) {
-      Vec3 p{x[i], y[i], z[i]};
-      const Vec3 start{fx[i], fy[i], fz[i]};
-      for (std::size_t c = 0; c < containers.size(); ++c) {
-        const Vec3 a = xf_from[c].to_local(start);
-        const Vec3 local = xf_to[c].to_local(p);
-        const Vec3 resolved = resolve_container(containers[c], a, local, d, friction, queries);
-        if (!(resolved == local)) p = xf_to[c].to_world(resolved);
+    std::uint8_t near[8][kChunk];
+    const std::size_t count = std::min<std::size_t>(containers.size(), 8);
+    for (std::size_t chunk = begin; chunk < end; chunk += kChunk) {
+      const std::size_t chunk_end = std::min(end, chunk + kChunk);
+      for (std::size_t c = 0; c < count; ++c)
+        broad_phase(containers[c], xf_from[c], xf_to[c], fx, fy, fz, x, y, z, d, chunk, chunk_end, near[c]);
+      for (std::size_t i = chunk; i < chunk_end; ++i) {
+        Vec3 p{x[i], y[i], z[i]};
+        bool moved = false;  // by an earlier container: the broad phase no longer applies
+        for (std::size_t c = 0; c < containers.size(); ++c) {
+          if (c < count && !near[c][i - chunk] && !moved) continue;
+          const Vec3 a = xf_from[c].to_local({fx[i], fy[i], fz[i]});
+          const Vec3 local = xf_to[c].to_local(p);
+          const Vec3 resolved = resolve_container(containers[c], a, local, d, friction, queries);
+          if (!(resolved == local)) {
+            p = xf_to[c].to_world(resolved);
+            moved = true;
+          }
+        }
+        x[i] = std::clamp(p.x, b.min.x + d, b.max.x - d);
+        y[i] = std::clamp(p.y, b.min.y + d, b.max.y - d);
+        z[i] = std::clamp(p.z, b.min.z + d, b.max.z - d);
       }
-      x[i] = std::clamp(p.x, b.min.x + d, b.max.x - d);
-      y[i] = std::clamp(p.y, b.min.y + d, b.max.y - d);
-      z[i] = std::clamp(p.z, b.min.z + d, b.max.z - d);
     }
     total_queries += queries;
   });

@@ -1,14 +1,209 @@
-// `decant render`: placeholder until the renderer lands.
-#include <iostream>
+// `decant render`: renders a simulated rollout of a scene, or exported PLY frames, off-screen
+// with OSMesa: PNG frames, a Figure-5-style filmstrip and an animated GIF.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "engine/actions.hpp"
+#include "engine/csv.hpp"
+#include "engine/frames.hpp"
+#include "engine/simulation.hpp"
+#include "render/rollout.hpp"
 
 namespace decant::cli {
 
-int render_command(int, char**) {
-  std::cerr << "decant render: not available in this build yet\n";
-  return kExitFailure;
+namespace {
+
+bool is_input_error(const std::exception& e) {
+  return dynamic_cast<const SceneError*>(&e) || dynamic_cast<const CsvError*>(&e);
+}
+
+struct ImageSize {
+  int width = 720, height = 720;
+};
+
+ImageSize parse_size(const std::string& text) {
+  const std::size_t x = text.find('x');
+  ImageSize size;
+  auto parse = [&](std::size_t from, std::size_t to, int& out) {
+    const auto [end, ec] = std::from_chars(text.data() + from, text.data() + to, out);
+    return ec == std::errc() && end == text.data() + to && from < to;
+  };
+  if (x == std::string::npos || !parse(0, x, size.width) || !parse(x + 1, text.size(), size.height))
+    throw UsageError("--size '" + text + "': expected WIDTHxHEIGHT in pixels, e.g. 720x720");
+  if (size.width < 16 || size.height < 16 || size.width > 16384 || size.height > 16384)
+    throw UsageError("--size '" + text + "': each side must be 16 to 16384 pixels");
+  return size;
+}
+
+std::string format_water(const Measurement& m, const Model& model) {
+  std::string text;
+  char part[96];
+  for (std::size_t c = 0; c < model.containers().size(); ++c) {
+    std::snprintf(part, sizeof part, "in %s %.1f %%, ", model.containers()[c].name().c_str(), 100 * m.fraction_in[c]);
+    text += part;
+  }
+  std::snprintf(part, sizeof part, "spilled %.1f %%", 100 * m.spilled);
+  return text + part;
+}
+
+void print_outputs(const render::RolloutRecorder& recorder, const std::vector<std::string>& written,
+                   const ImageSize& size, const std::string& camera) {
+  const int frames = recorder.frames_recorded();
+  std::printf("rendered %d frames of %dx%d (camera %s), %.1f ms per frame\n", frames, size.width, size.height,
+              camera.c_str(), frames ? 1000 * recorder.seconds_rendering() / frames : 0.0);
+  const auto pngs = std::count_if(written.begin(), written.end(),
+                                  [](const std::string& p) { return p.find("/frame_") != std::string::npos; });
+  if (pngs > 0) std::printf("  %lld frame PNGs (%s ...)\n", static_cast<long long>(pngs), written.front().c_str());
+  for (const std::string& path : written)
+    if (path.find("/frame_") == std::string::npos) std::printf("  %s\n", path.c_str());
+}
+
+// Frames of a rollout exported by `decant simulate --export`, in file-name (= step) order.
+std::vector<std::filesystem::path> ply_frames(const std::string& directory, int every) {
+  if (!std::filesystem::is_directory(directory))
+    throw std::invalid_argument("--frames " + directory + ": not a directory");
+  std::vector<std::filesystem::path> all;
+  for (const auto& entry : std::filesystem::directory_iterator(directory))
+    if (entry.is_regular_file() && entry.path().extension() == ".ply") all.push_back(entry.path());
+  std::sort(all.begin(), all.end());
+  if (all.empty()) throw std::invalid_argument("--frames " + directory + ": no .ply frames in it");
+  std::vector<std::filesystem::path> chosen;
+  for (std::size_t k = 0; k < all.size(); k += static_cast<std::size_t>(every)) chosen.push_back(all[k]);
+  return chosen;
+}
+
+Frame read_frame(const std::filesystem::path& path) {
+  try {
+    return read_ply_frame(path.string());
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());  // a malformed input file: exit 2
+  }
+}
+
+}  // namespace
+
+int render_command(int argc, char** argv) {
+  return run_guarded("render", [&] {
+    std::string scene_path, actions_path, frames_dir, out_dir, camera_spec = "side", size_text = "720x720";
+    int steps = 200, every = 5, threads = 0, filmstrip = 0;
+    bool gif = false, no_frames = false, by_speed = false, quiet = false;
+    ArgParser args("render", "Renders a rollout off-screen (no GPU, no display): simulates SCENE, like 'decant simulate',\n"
+                             "and draws every K-th step; or draws the PLY frames of --frames DIR.");
+    args.positional("SCENE", "scene JSON file; with --frames it only gives the particle size and floor", &scene_path,
+                    false)
+        .option("frames", "DIR", "render DIR/*.ply (from 'decant simulate --export DIR') instead of simulating",
+                &frames_dir)
+        .option("out", "DIR", "output folder (created if missing); required", &out_dir)
+        .option("actions", "FILE", "CSV step,dx,dz,dtheta driving the controllable container", &actions_path)
+        .option("steps", "N", "time steps to simulate (default 200, or the last step of --actions if later)", &steps)
+        .option("every", "K", "render every K-th step (default 5), or every K-th PLY frame (default 1)", &every)
+        .option("camera", "SPEC", "side (default), three-quarter, or ex,ey,ez,tx,ty,tz[,fov]: eye, look-at point, "
+                                  "vertical field of view in degrees",
+                &camera_spec)
+        .option("size", "WxH", "image size in pixels (default 720x720)", &size_text)
+        .option("filmstrip", "N", "also write DIR/filmstrip.png: N evenly chosen frames side by side", &filmstrip)
+        .flag("gif", "also write DIR/rollout.gif, every rendered frame (looping)", &gif)
+        .flag("no-frames", "do not write the frame PNGs (only the filmstrip and the GIF)", &no_frames)
+        .flag("colour-by-speed", "shade water from deep blue (still) to pale (1.5 m/s and faster)", &by_speed)
+        .option("threads", "T", "simulation threads (default: the scene's solver.threads)", &threads)
+        .flag("quiet", "no progress bar", &quiet)
+        .epilog("Writes DIR/frame_<step>.png for step 0, every K-th step and the last one.\n"
+                "Cameras: 'side' looks along +y (x runs left to right, z up) from slightly above;\n"
+                "'three-quarter' from the front right and above. Both frame the containers, the water\n"
+                "and the path --actions takes the controllable container along.\n"
+                "Example: decant render scenes/pour_water.json --actions scenes/pour_demo_actions.csv \\\n"
+                "           --out pour --filmstrip 6 --gif\n"
+                "Exit codes: 0 ok, 1 internal failure (e.g. OSMesa cannot create an OpenGL 3.3 context),\n"
+                "2 bad input (scene, actions, frames, options).");
+    if (!args.parse(argc, argv)) return kExitOk;
+    if (out_dir.empty()) throw UsageError("--out DIR is required");
+    if (frames_dir.empty() && scene_path.empty()) throw UsageError("give a SCENE to simulate or --frames DIR");
+    if (!frames_dir.empty() && (!actions_path.empty() || args.given("steps")))
+      throw UsageError("--actions and --steps simulate a SCENE; they do not apply to --frames");
+    if (steps < 0) throw UsageError("--steps must not be negative");
+    if (every < 1) throw UsageError("--every must be at least 1");
+    if (filmstrip < 0) throw UsageError("--filmstrip must not be negative");
+    if (threads < 0) throw UsageError("--threads must be positive");
+    if (!frames_dir.empty() && !args.given("every")) every = 1;
+    const ImageSize size = parse_size(size_text);
+    const float aspect = static_cast<float>(size.width) / size.height;
+    render::camera_from_spec(camera_spec, Box{{-1, -1, 0}, {1, 1, 1}}, aspect);  // a bad spec fails before any work
+
+    std::optional<SceneDef> scene;
+    if (!scene_path.empty()) scene = load_scene_file(scene_path);
+    render::Renderer renderer(size.width, size.height);  // fails (exit 1) before the simulation if it must
+    render::RecordingOptions options;
+    options.directory = out_dir;
+    options.write_frames = !no_frames;
+    options.filmstrip_frames = filmstrip;
+    options.gif = gif;
+    options.style.colour_by_speed = by_speed;
+
+    if (!frames_dir.empty()) {
+      const std::vector<std::filesystem::path> files = ply_frames(frames_dir, every);
+      const float spacing = scene ? scene->solver.particle_spacing : default_solver_settings().particle_spacing;
+      const BoundsDef bounds_def = scene ? scene->bounds : BoundsDef{};
+      const Box bounds{bounds_def.min, bounds_def.max};
+      // First pass: frame the first frame's water and every frame's containers.
+      Box extent;
+      std::vector<double> first_times;  // of the first two frames: the GIF's frame delay
+      for (std::size_t k = 0; k < files.size(); ++k) {
+        const Frame frame = read_frame(files[k]);
+        const render::RenderView view = render::make_render_view(frame, spacing, bounds);
+        if (k == 0) extent = render::view_extent(view);
+        for (const render::ContainerView& c : view.containers)
+          extent = render::box_union(extent, render::container_world_box(c));
+        if (k < 2) first_times.push_back(frame.time);
+      }
+      if (first_times.size() == 2)
+        options.gif_delay_centiseconds =
+            std::max(2, static_cast<int>(std::lround(100 * (first_times[1] - first_times[0]))));
+      options.expected_frames = static_cast<int>(files.size());
+      render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
+      Progress progress("render", static_cast<long long>(files.size()));
+      for (std::size_t k = 0; k < files.size(); ++k) {
+        const Frame frame = read_frame(files[k]);
+        recorder.record(render::make_render_view(frame, spacing, bounds));
+        if (!quiet) progress.update(static_cast<long long>(k + 1));
+      }
+      if (!quiet) progress.finish();
+      print_outputs(recorder, recorder.finish(), size, camera_spec);
+      return kExitOk;
+    }
+
+    Simulation sim(*scene, threads);
+    std::optional<ActionSchedule> actions;
+    if (!actions_path.empty()) {
+      actions = load_actions_csv(actions_path, sim.model());
+      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step()));
+    }
+    const render::RenderView initial = render::make_render_view(sim.model(), sim.state());
+    const Box extent =
+        render::rollout_extent(initial, sim.model().controllable_index(), actions ? &*actions : nullptr, steps);
+    options.expected_frames = 1 + steps / every + (steps % every != 0);
+    options.gif_delay_centiseconds =
+        std::max(2, static_cast<int>(std::lround(100.0 * every * sim.model().solver().time_step)));
+    render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
+    recorder.record(initial);
+    Progress progress("render", steps);
+    long long rejected = 0;
+    for (int k = 1; k <= steps; ++k) {
+      if (!sim.step(actions ? actions->at(k) : PoseIncrement{})) ++rejected;
+      if (k % every == 0 || k == steps) recorder.record(render::make_render_view(sim.model(), sim.state()));
+      if (!quiet) progress.update(k);
+    }
+    if (!quiet) progress.finish();
+    print_outputs(recorder, recorder.finish(), size, camera_spec);
+    std::printf("water after %d steps: %s\n", steps, format_water(sim.measure(), sim.model()).c_str());
+    if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
+    return kExitOk;
+  }, is_input_error);
 }
 
 }  // namespace decant::cli

@@ -13,6 +13,7 @@ add_library(decant_render STATIC
   image.cpp
   render_view.cpp
   renderer.cpp
+  rollout.cpp
   visible_particles.cpp
 )
 target_link_libraries(decant_render

@@ -195,20 +195,41 @@ void GifWriter::add_frame(const Image& image) {
   EGifGCBToExtension(&control, control_bytes);
   check(EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, control_bytes), gif, path_);
 
-  const QuantisedImage q = quantise(image);
+  // The rectangle where this frame differs from the last one (the whole first frame); at
+  // least one pixel, so that every frame keeps its delay.
+  int x0 = 0, y0 = 0, x1 = width_ - 1, y1 = height_ - 1;
+  if (frames_ > 0) {
+    x0 = width_;
+    y0 = height_;
+    x1 = y1 = -1;
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x)
+        if (!(image.at(x, y) == previous_.at(x, y))) {
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          y0 = std::min(y0, y);
+          y1 = std::max(y1, y);
+        }
+    if (x1 < 0) x0 = x1 = y0 = y1 = 0;
+  }
+  Image changed(x1 - x0 + 1, y1 - y0 + 1);
+  changed.blit(image, -x0, -y0);
+  previous_ = image;
+
+  const QuantisedImage q = quantise(changed);
   std::array<GifColorType, 256> colours{};
   int size = 2;
   while (size < static_cast<int>(q.palette.size())) size *= 2;  // a GIF palette is a power of two
   for (std::size_t k = 0; k < q.palette.size(); ++k) colours[k] = {q.palette[k].r, q.palette[k].g, q.palette[k].b};
   ColorMapObject* map = GifMakeMapObject(size, colours.data());
   if (!map) throw std::runtime_error(path_ + ": GIF encoder: out of memory");
-  const int status = EGifPutImageDesc(gif, 0, 0, width_, height_, false, map);  // copies the map
+  const int status = EGifPutImageDesc(gif, x0, y0, changed.width, changed.height, false, map);  // copies the map
   GifFreeMapObject(map);
   check(status, gif, path_);
-  std::vector<GifPixelType> line(width_);
-  for (int y = 0; y < height_; ++y) {
-    std::copy_n(&q.indices[static_cast<std::size_t>(y) * width_], width_, line.begin());
-    check(EGifPutLine(gif, line.data(), width_), gif, path_);
+  std::vector<GifPixelType> line(changed.width);
+  for (int y = 0; y < changed.height; ++y) {
+    std::copy_n(&q.indices[static_cast<std::size_t>(y) * changed.width], changed.width, line.begin());
+    check(EGifPutLine(gif, line.data(), changed.width), gif, path_);
   }
   ++frames_;
 }

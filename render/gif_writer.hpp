@@ -1,5 +1,6 @@
-// Render: an animated GIF of a rollout, written frame by frame with giflib; each frame gets
-// its own 256-colour palette (median cut), and the file appears only when it is complete.
+// Render: an animated GIF of a rollout, written frame by frame with giflib: each frame stores
+// only the rectangle that changed, with its own 256-colour palette (median cut); the file
+// appears only when it is complete.
 #pragma once
 
 #include <array>
@@ -38,6 +39,7 @@ class GifWriter {
   std::string path_;
   int width_, height_, delay_;
   int frames_ = 0;
+  Image previous_;  // the last frame added: later frames store only what differs from it
   std::unique_ptr<Encoder> encoder_;
 };
 

@@ -80,11 +80,20 @@ TEST(Quantise, ManyColoursBeatAUniformPalette) {
   EXPECT_LT(error, 0.7 * uniform_error);
 }
 
+// Frames that change only in part: a moving square over a gradient, and one repeated frame.
+Image moving_square(int k) {
+  Image im = gradient(40, 30);
+  for (int y = 5; y < 15; ++y)
+    for (int x = 4 + 6 * k; x < 14 + 6 * k; ++x) im.set(x, y, {250, 20, 20});
+  return im;
+}
+
 TEST(Gif, FramesReadBackWithTheirSizeDelayAndColours) {
   const auto path = temporary_path("anim.gif");
+  const std::vector<Image> frames = {moving_square(0), moving_square(1), moving_square(1), moving_square(3)};
   {
     GifWriter gif(path, 40, 30, 7);
-    for (int k = 0; k < 3; ++k) gif.add_frame(gradient(40, 30, 60 * k));
+    for (const Image& f : frames) gif.add_frame(f);
     EXPECT_THROW(gif.add_frame(gradient(41, 30)), std::invalid_argument);
     EXPECT_FALSE(std::filesystem::exists(path));  // nothing until finished
     gif.finish();
@@ -95,20 +104,32 @@ TEST(Gif, FramesReadBackWithTheirSizeDelayAndColours) {
   ASSERT_EQ(DGifSlurp(gif), GIF_OK);
   EXPECT_EQ(gif->SWidth, 40);
   EXPECT_EQ(gif->SHeight, 30);
-  ASSERT_EQ(gif->ImageCount, 3);
-  for (int k = 0; k < 3; ++k) {
+  ASSERT_EQ(gif->ImageCount, 4);
+  // Paint each frame's rectangle over the last picture, as a viewer does, and compare.
+  Image canvas(40, 30);
+  for (int k = 0; k < 4; ++k) {
     const SavedImage& frame = gif->SavedImages[k];
     GraphicsControlBlock control;
     ASSERT_EQ(DGifSavedExtensionToGCB(gif, k, &control), GIF_OK);
     EXPECT_EQ(control.DelayTime, 7);
+    EXPECT_EQ(control.DisposalMode, DISPOSE_DO_NOT);
     ASSERT_NE(frame.ImageDesc.ColorMap, nullptr);
-    const Image original = gradient(40, 30, 60 * k);
+    const GifImageDesc& d = frame.ImageDesc;
+    for (int y = 0; y < d.Height; ++y)
+      for (int x = 0; x < d.Width; ++x) {
+        const GifColorType c = d.ColorMap->Colors[frame.RasterBits[y * d.Width + x]];
+        canvas.set(d.Left + x, d.Top + y, {c.Red, c.Green, c.Blue});
+      }
+    if (k == 1) {
+      EXPECT_LT(d.Width * d.Height, 40 * 30 / 2) << "only the changed rectangle";
+    } else if (k == 2) {
+      EXPECT_EQ(d.Width * d.Height, 1) << "an unchanged frame stores one pixel";
+    }
     double error_sum = 0;
     for (int y = 0; y < 30; ++y)
       for (int x = 0; x < 40; ++x) {
-        const GifColorType c = frame.ImageDesc.ColorMap->Colors[frame.RasterBits[y * 40 + x]];
-        const Rgb o = original.at(x, y);
-        error_sum += std::abs(c.Red - o.r) + std::abs(c.Green - o.g) + std::abs(c.Blue - o.b);
+        const Rgb c = canvas.at(x, y), o = frames[k].at(x, y);
+        error_sum += std::abs(c.r - o.r) + std::abs(c.g - o.g) + std::abs(c.b - o.b);
       }
     EXPECT_LT(error_sum / (40 * 30 * 3), 6.0) << "frame " << k;
   }

@@ -2,3 +2,4 @@ find_package(benchmark REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(models)
+add_subdirectory(plugins)

@@ -126,12 +126,14 @@ std::vector<HighLevelState> ModelInstance::predict(std::span<const HighLevelStat
                                                    std::span<const double> params) const {
   check_batch(s, params, ModelKind::Effect, "predict");
   std::vector<decant_state> in, out(s.size());
+  in.reserve(s.size());
   for (const HighLevelState& row : s) in.push_back(to_c_state(row));
   detail::call_plugin(type_.library(), subject(), "predict", [&](decant_error* e) {
     return type_.data_->c.predict(instance_, static_cast<std::uint32_t>(in.size()), in.data(), params.data(),
                                   out.data(), e);
   });
   std::vector<HighLevelState> next;
+  next.reserve(out.size());
   for (const decant_state& row : out) {
     const HighLevelState h = from_c_state(row);
     for (double v : h.as_array())
@@ -145,6 +147,7 @@ std::vector<Deviation> ModelInstance::predict_deviation(std::span<const HighLeve
                                                         std::span<const double> params) const {
   check_batch(s, params, ModelKind::Deviation, "predict_deviation");
   std::vector<decant_state> in;
+  in.reserve(s.size());
   for (const HighLevelState& row : s) in.push_back(to_c_state(row));
   std::vector<double> mean(s.size()), stddev(s.size());
   detail::call_plugin(type_.library(), subject(), "predict_deviation", [&](decant_error* e) {
@@ -152,6 +155,7 @@ std::vector<Deviation> ModelInstance::predict_deviation(std::span<const HighLeve
                                             params.data(), mean.data(), stddev.data(), e);
   });
   std::vector<Deviation> out;
+  out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!std::isfinite(mean[i]) || !(stddev[i] >= 0) || !std::isfinite(stddev[i]))
       throw PluginError(type_.library(), DECANT_ERROR,

@@ -21,6 +21,7 @@ constexpr double kMaxTilt = 0.1;    // rad: start upright
 // the tilted pourer clear of the target for every theta_d (the engine would refuse the move).
 constexpr double kGapMin = 0.23, kGapMax = 0.28;
 constexpr double kHeightMin = 0.26, kHeightMax = 0.36;
+constexpr double kSlack = 1e-6;  // m: poses are floats in the engine, so edges are not exact
 
 class Pour {
  public:
@@ -33,8 +34,8 @@ class Pour {
         scene.target_position[0] - scene.target_inner_size[0] / 2 - scene.target_wall_thickness;
     const double rim = scene.target_position[2] + scene.target_inner_size[2];
     const double gap = near_wall - s.x, height = s.z - rim;
-    return s.w_cc >= kMinWater && std::abs(s.theta) <= kMaxTilt && gap >= kGapMin && gap <= kGapMax &&
-           height >= kHeightMin && height <= kHeightMax;
+    return s.w_cc >= kMinWater && std::abs(s.theta) <= kMaxTilt && gap >= kGapMin - kSlack &&
+           gap <= kGapMax + kSlack && height >= kHeightMin - kSlack && height <= kHeightMax + kSlack;
   }
 
   Pour(const decant_scene_info& scene, const decant_state& s0, decant::sdk::Params p)

@@ -27,22 +27,25 @@ RowMatrix scale_by_length(const RowMatrix& inputs, const MaternKernel& kernel) {
   return inputs.array().rowwise() / l.array();
 }
 
-double squared_distance(const double* a, const double* b, Eigen::Index d) {
-  double s = 0;
-  for (Eigen::Index k = 0; k < d; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return s;
+// Squared distances from every row of `points` to `x` (both already divided by the length scales).
+Eigen::ArrayXd squared_distances(const Eigen::Ref<const RowMatrix>& points, const double* x) {
+  const Eigen::Map<const Eigen::RowVectorXd> query(x, points.cols());
+  return (points.rowwise() - query).array().square().rowwise().sum();
 }
 
-// Lower triangle of K = c * Matern(scaled) + diagonal_extra * I.
+// Lower triangle of K = c * Matern(scaled) + diagonal_extra * I, column by column.
 void build_covariance(const RowMatrix& xs, const MaternKernel& kernel, double diagonal_extra, Eigen::MatrixXd& k) {
-  const Eigen::Index n = xs.rows(), d = xs.cols();
+  const Eigen::Index n = xs.rows();
   const double c = kernel.amplitude();
   k.resize(n, n);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, kColumnChunk), [&](const tbb::blocked_range<Eigen::Index>& r) {
+    Eigen::ArrayXd correlation;
     for (Eigen::Index j = r.begin(); j < r.end(); ++j) {
       k(j, j) = c + diagonal_extra;
-      for (Eigen::Index i = j + 1; i < n; ++i)
-        k(i, j) = c * matern_correlation(kernel.nu, std::sqrt(squared_distance(&xs(i, 0), &xs(j, 0), d)));
+      const Eigen::Index below = n - j - 1;
+      if (below == 0) continue;
+      matern_correlations(kernel.nu, squared_distances(xs.bottomRows(below), &xs(j, 0)).sqrt(), correlation);
+      k.col(j).tail(below) = c * correlation.matrix();
     }
   });
 }
@@ -117,24 +120,28 @@ LogMarginalLikelihood GaussianProcessRegressor::evaluate(const MaternKernel& ker
   Eigen::MatrixXd partial = Eigen::MatrixXd::Zero(2 + length_terms, chunks);
   tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
     auto sums = partial.col(chunk);
-    Eigen::VectorXd diff(d);
+    Eigen::ArrayXd correlation, factor;
     const Eigen::Index j_end = std::min(n, (chunk + 1) * kColumnChunk);
     for (Eigen::Index j = chunk * kColumnChunk; j < j_end; ++j) {
       const double w_diagonal = weights.row(j).squaredNorm() - static_cast<double>(m) * inverse(j, j);
       sums[0] += w_diagonal * c;
       sums[1 + length_terms] += w_diagonal * noise;
-      for (Eigen::Index i = j + 1; i < n; ++i) {
-        const double w = 2 * (weights.row(i).dot(weights.row(j)) - static_cast<double>(m) * inverse(i, j));
-        for (Eigen::Index k = 0; k < d; ++k) diff[k] = xs(i, k) - xs(j, k);
-        const double r2 = diff.squaredNorm(), r = std::sqrt(r2);
-        if (free_c) sums[0] += w * c * matern_correlation(nu, r);
-        if (length_terms == 0) continue;
-        const double g = w * c * matern_gradient_factor(nu, r);
-        if (aniso) {
-          for (Eigen::Index k = 0; k < d; ++k) sums[1 + k] += g * diff[k] * diff[k];
-        } else {
-          sums[1] += g * r2;
-        }
+      const Eigen::Index below = n - j - 1;
+      if (below == 0) continue;
+      // Column j below the diagonal, counted twice for the upper triangle.
+      const Eigen::ArrayXd w =
+          2.0 * ((weights.bottomRows(below) * weights.row(j).transpose()).array() -
+                 static_cast<double>(m) * inverse.col(j).tail(below).array());
+      const RowMatrix diff = xs.bottomRows(below).rowwise() - xs.row(j);
+      const Eigen::ArrayXd r2 = diff.array().square().rowwise().sum();
+      matern_correlations(nu, r2.sqrt(), correlation, &factor);
+      if (free_c) sums[0] += c * (w * correlation).sum();
+      if (length_terms == 0) continue;
+      const Eigen::ArrayXd wg = c * w * factor;
+      if (aniso) {
+        sums.segment(1, d) += (diff.array().square().colwise() * wg).colwise().sum().transpose().matrix();
+      } else {
+        sums[1] += (wg * r2).sum();
       }
     }
   });
@@ -231,10 +238,9 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
 }
 
 void GaussianProcessRegressor::kernel_row(const double* scaled_input, double* out) const {
-  const Eigen::Index n = scaled_inputs_.rows(), d = scaled_inputs_.cols();
-  const double c = kernel_.amplitude();
-  for (Eigen::Index i = 0; i < n; ++i)
-    out[i] = c * matern_correlation(kernel_.nu, std::sqrt(squared_distance(scaled_input, &scaled_inputs_(i, 0), d)));
+  Eigen::ArrayXd correlation;
+  matern_correlations(kernel_.nu, squared_distances(scaled_inputs_, scaled_input).sqrt(), correlation);
+  Eigen::Map<Eigen::VectorXd>(out, scaled_inputs_.rows()) = kernel_.amplitude() * correlation.matrix();
 }
 
 void GaussianProcessRegressor::predict_one(const double* input, double* mean, double* std, PredictiveStd kind) const {
@@ -250,9 +256,7 @@ void GaussianProcessRegressor::predict_one(const double* input, double* mean, do
   kernel_row(x.data(), k_star.data());
   for (Eigen::Index o = 0; o < m; ++o) mean[o] = k_star.dot(weights_.col(o)) * output_scale_[o] + output_mean_[o];
   if (!std) return;
-  // v = L^-1 k*, row by row: each row of the row-major factor is contiguous.
-  for (Eigen::Index i = 0; i < n; ++i)
-    k_star[i] = (k_star[i] - cholesky_.row(i).head(i).dot(k_star.head(i))) / cholesky_(i, i);
+  cholesky_.triangularView<Eigen::Lower>().solveInPlace(k_star);  // v = L^-1 k*
   const double prior = kernel_.amplitude() + (kind == PredictiveStd::WithNoise ? kernel_.noise() : 0.0);
   const double variance = std::max(0.0, prior - k_star.squaredNorm());
   for (Eigen::Index o = 0; o < m; ++o) std[o] = std::sqrt(variance) * output_scale_[o];

@@ -48,21 +48,19 @@ struct MaternKernel {
   static MaternKernel read(ByteReader& in);
 };
 
-// The Matern correlation at scaled distance r, and the factor g(r) with
-// d corr / d log(l_k) = g(r) * (dx_k / l_k)^2.
-inline double matern_correlation(double nu, double r) {
+// Matern correlations at scaled distances r (vectorised), and, if `factor` is given, the
+// factor g(r) with d corr / d log(l_k) = g(r) * (dx_k / l_k)^2.
+inline void matern_correlations(double nu, const Eigen::ArrayXd& r, Eigen::ArrayXd& correlation,
+                                Eigen::ArrayXd* factor = nullptr) {
+  const double root = nu == 1.5 ? std::sqrt(3.0) : std::sqrt(5.0);
+  const Eigen::ArrayXd a = root * r, e = (-a).exp();
   if (nu == 1.5) {
-    const double a = std::sqrt(3.0) * r;
-    return (1.0 + a) * std::exp(-a);
+    correlation = (1.0 + a) * e;
+    if (factor) *factor = 3.0 * e;
+  } else {
+    correlation = (1.0 + a + a.square() / 3.0) * e;
+    if (factor) *factor = 5.0 / 3.0 * (1.0 + a) * e;
   }
-  const double a = std::sqrt(5.0) * r;
-  return (1.0 + a + a * a / 3.0) * std::exp(-a);
-}
-
-inline double matern_gradient_factor(double nu, double r) {
-  if (nu == 1.5) return 3.0 * std::exp(-std::sqrt(3.0) * r);
-  const double a = std::sqrt(5.0) * r;
-  return 5.0 / 3.0 * (1.0 + a) * std::exp(-a);
 }
 
 }  // namespace decant

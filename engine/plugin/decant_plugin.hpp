@@ -92,7 +92,7 @@ class Registrar {
 
 // Defines a library's two exported entry points; the body that follows registers its
 // skills and models, and any exception it throws becomes the library's load error:
-//   DECANT_PLUGIN(registrar) { registrar.add(decant::sdk::make_skill<Tilt>()); }
+//   DECANT_PLUGIN(registrar) { registrar.add(decant::sdk::make_skill<MySkill>()); }
 #define DECANT_PLUGIN(registrar)                                                                       \
   static void decant_plugin_register_body(const ::decant::sdk::Registrar& registrar);                  \
   extern "C" DECANT_PLUGIN_EXPORT uint32_t decant_plugin_abi_version(void) {                           \

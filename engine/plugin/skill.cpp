@@ -40,11 +40,15 @@ const std::string& Skill::library() const { return data_->library; }
 const std::vector<ParamSpec>& Skill::params() const { return data_->params; }
 std::uint32_t Skill::max_steps() const { return data_->c.max_steps; }
 
+void Skill::check_count(std::size_t count) const {
+  if (count != num_params())
+    throw std::invalid_argument("skill '" + name() + "' takes " + std::to_string(num_params()) + " parameters, got " +
+                                std::to_string(count));
+}
+
 void Skill::check_params(std::span<const double> params) const {
+  check_count(params.size());
   const auto& specs = data_->params;
-  if (params.size() != specs.size())
-    throw std::invalid_argument("skill '" + name() + "' takes " + std::to_string(specs.size()) + " parameters, got " +
-                                std::to_string(params.size()));
   for (std::size_t i = 0; i < specs.size(); ++i)
     if (!std::isfinite(params[i]) || params[i] < specs[i].lower || params[i] > specs[i].upper) {
       std::ostringstream msg;
@@ -83,7 +87,7 @@ std::vector<double> Skill::sample(const decant_scene_info& scene, const HighLeve
 
 bool Skill::precondition(const decant_scene_info& scene, const HighLevelState& s,
                          std::span<const double> params) const {
-  if (params.size() != num_params()) check_params(params);  // throws the count message
+  check_count(params.size());
   const decant_state cs = to_c_state(s);
   int holds = 0;
   detail::call_plugin(library(), data_->subject, "precondition", [&](decant_error* e) {

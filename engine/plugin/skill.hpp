@@ -77,6 +77,8 @@ class Skill {
                         std::span<const double> params) const;
 
  private:
+  void check_count(std::size_t count) const;
+
   std::shared_ptr<const SkillData> data_;
 };
 

@@ -115,7 +115,8 @@ void ModelInstance::fit(const Transitions& data, std::uint64_t seed) {
 void ModelInstance::check_batch(std::span<const HighLevelState> s, std::span<const double> params, ModelKind kind,
                                 const char* callback) const {
   if (type_.kind() != kind)
-    throw std::invalid_argument(subject() + " is a " + model_kind_name(type_.kind()) + "; it has no " + callback);
+    throw std::invalid_argument(subject() + (type_.kind() == ModelKind::Effect ? " is an " : " is a ") +
+                                model_kind_name(type_.kind()) + "; it has no " + callback);
   if (params.size() != s.size() * num_params_)
     throw std::invalid_argument(subject() + ": " + callback + " needs " + std::to_string(num_params_) +
                                 " parameters per row");

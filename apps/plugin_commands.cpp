@@ -25,7 +25,7 @@ using plugin::ModelType;
 using plugin::PluginRegistry;
 using plugin::Skill;
 
-constexpr const char* kPluginOptionHelp = "also load this plugin library (or every *.so in this folder); repeatable";
+constexpr const char* kPluginOptionHelp = "also load this plugin library (or every *.so in this folder)";
 constexpr const char* kSearchEpilog =
     "Plugins are loaded from the folder next to the decant binary (plugins/, or\n"
     "lib/decant/plugins/ when installed), then from each folder of DECANT_PLUGIN_PATH\n"
@@ -171,7 +171,7 @@ int run_skill_command(int argc, char** argv) {
                                 "limit) and prints s, the parameters and s' as one JSON object.");
     args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
         .option("skill", "NAME", "the skill to run (see 'decant plugins')", &skill_name)
-        .repeated("param", "NAME=VALUE", "a parameter of the skill; repeatable. Parameters not given are sampled",
+        .repeated("param", "NAME=VALUE", "a parameter of the skill; those not given are sampled",
                   &param_pairs)
         .option("seed", "S", "seed of the skill's sampler for parameters not given (default 0)", &seed)
         .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)

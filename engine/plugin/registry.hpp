@@ -26,6 +26,8 @@ std::vector<std::string> plugin_path_from_environment();
 // Libraries are opened with dlopen(RTLD_NOW | RTLD_LOCAL) and never closed, so every
 // handle the registry gives out stays valid for the life of the process. A library is
 // loaded whole or not at all; a failure is recorded in errors() and loading goes on.
+// References returned by skill() and friends last until the next load(); the handles
+// themselves are cheap to copy and stay valid for good.
 class PluginRegistry {
  public:
   // The built-in folders, then DECANT_PLUGIN_PATH, then `extra_paths` (files or folders).

@@ -316,26 +316,38 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
   }
 }
 
-const double* RandomForestRegressor::leaf_of(std::size_t tree, const float* input) const {
-  const Node* node = &nodes_[tree_roots_[tree]];
-  while (node->feature != kLeaf) node = input[node->feature] <= node->threshold ? node + 1 : &nodes_[node->next];
-  return &leaf_values_[node->next];
+void RandomForestRegressor::descend(std::uint32_t* cursor, const float* const* input, std::size_t walks) const {
+  // The walks are independent, so advancing all of them one level per sweep lets the
+  // processor overlap their node loads instead of waiting for one path at a time.
+  for (bool moving = true; moving;) {
+    moving = false;
+    for (std::size_t w = 0; w < walks; ++w) {
+      const Node& node = nodes_[cursor[w]];
+      if (node.feature == kLeaf) continue;
+      cursor[w] = input[w][node.feature] <= node.threshold ? cursor[w] + 1 : node.next;
+      moving = true;
+    }
+  }
 }
 
 void RandomForestRegressor::predict_one(const double* input, double* output) const {
   if (!fitted()) throw std::logic_error("random forest: predict before fit");
-  constexpr int kStackInputs = 64;
-  float stack_buffer[kStackInputs];
-  std::vector<float> heap_buffer(inputs_ > kStackInputs ? static_cast<std::size_t>(inputs_) : 0);
-  float* x = inputs_ > kStackInputs ? heap_buffer.data() : stack_buffer;
+  std::vector<float> x(static_cast<std::size_t>(inputs_));
   for (int f = 0; f < inputs_; ++f) {
     if (!std::isfinite(input[f])) throw std::invalid_argument("random forest: input contains NaN or infinity");
-    x[f] = static_cast<float>(input[f]);
+    x[static_cast<std::size_t>(f)] = static_cast<float>(input[f]);
   }
   std::fill(output, output + outputs_, 0.0);
-  for (std::size_t t = 0; t < tree_roots_.size(); ++t) {
-    const double* values = leaf_of(t, x);
-    for (int k = 0; k < outputs_; ++k) output[k] += values[k];
+  constexpr std::size_t kTreesAtOnce = 16;
+  std::uint32_t cursor[kTreesAtOnce];
+  const float* inputs[kTreesAtOnce];
+  std::fill(inputs, inputs + kTreesAtOnce, x.data());
+  for (std::size_t t0 = 0; t0 < tree_roots_.size(); t0 += kTreesAtOnce) {
+    const std::size_t walks = std::min(kTreesAtOnce, tree_roots_.size() - t0);
+    std::copy_n(&tree_roots_[t0], walks, cursor);
+    descend(cursor, inputs, walks);
+    for (std::size_t w = 0; w < walks; ++w)  // trees in order: the same sums as predict()
+      for (int k = 0; k < outputs_; ++k) output[k] += leaf_values_[nodes_[cursor[w]].next + static_cast<std::size_t>(k)];
   }
   const auto tree_count = static_cast<double>(tree_roots_.size());
   for (int k = 0; k < outputs_; ++k) output[k] /= tree_count;
@@ -349,19 +361,26 @@ RowMatrix RandomForestRegressor::predict(const RowMatrix& inputs) const {
   check_finite(inputs, "inputs");
   const Eigen::Index n = inputs.rows();
   RowMatrix out = RowMatrix::Zero(n, outputs_);
-  constexpr Eigen::Index kBlock = 64;  // samples per task: a tree stays in cache across the block
+  constexpr Eigen::Index kBlock = 256;  // samples per task: a tree stays in cache across the block
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    const Eigen::Index rows = r.end() - r.begin();
-    std::vector<float> x(static_cast<std::size_t>(rows * inputs_));
-    for (Eigen::Index i = 0; i < rows; ++i)
-      for (int f = 0; f < inputs_; ++f) x[static_cast<std::size_t>(i * inputs_ + f)] = static_cast<float>(inputs(r.begin() + i, f));
-    // Trees in the same order as predict_one, so both give bitwise-equal sums.
-    for (std::size_t t = 0; t < tree_roots_.size(); ++t)
-      for (Eigen::Index i = 0; i < rows; ++i) {
-        const double* values = leaf_of(t, &x[static_cast<std::size_t>(i * inputs_)]);
-        for (int k = 0; k < outputs_; ++k) out(r.begin() + i, k) += values[k];
-      }
-    out.middleRows(r.begin(), rows) /= static_cast<double>(tree_roots_.size());
+    const auto rows = static_cast<std::size_t>(r.end() - r.begin());
+    const auto features = static_cast<std::size_t>(inputs_);
+    std::vector<float> x(rows * features);
+    std::vector<const float*> sample(rows);
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t f = 0; f < features; ++f)
+        x[i * features + f] = static_cast<float>(inputs(r.begin() + static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)));
+      sample[i] = &x[i * features];
+    }
+    std::vector<std::uint32_t> cursor(rows);
+    for (std::size_t t = 0; t < tree_roots_.size(); ++t) {
+      std::fill(cursor.begin(), cursor.end(), tree_roots_[t]);
+      descend(cursor.data(), sample.data(), rows);
+      for (std::size_t i = 0; i < rows; ++i)
+        for (int k = 0; k < outputs_; ++k)
+          out(r.begin() + static_cast<Eigen::Index>(i), k) += leaf_values_[nodes_[cursor[i]].next + static_cast<std::size_t>(k)];
+    }
+    out.middleRows(r.begin(), static_cast<Eigen::Index>(rows)) /= static_cast<double>(tree_roots_.size());
   });
   return out;
 }

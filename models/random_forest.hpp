@@ -29,7 +29,8 @@ struct RandomForestStats {
 
 // Fit is parallel over trees, batch prediction over samples (TBB); results do not depend
 // on the number of threads. Inputs are compared in single precision, as scikit-learn
-// does, so a prediction touches 12-byte nodes laid out depth-first (left child next).
+// does, so a prediction touches 12-byte nodes laid out depth-first (left child next),
+// and several trees (or samples) are walked at once to overlap their memory loads.
 class RandomForestRegressor {
  public:
   explicit RandomForestRegressor(RandomForestOptions options = {});
@@ -61,7 +62,8 @@ class RandomForestRegressor {
   static constexpr std::uint32_t kLeaf = 0xFFFFFFFFu;
 
  private:
-  const double* leaf_of(std::size_t tree, const float* input) const;
+  // Moves each cursor (a node index, initially a root) down to the leaf its input reaches.
+  void descend(std::uint32_t* cursor, const float* const* input, std::size_t walks) const;
 
   RandomForestOptions options_;
   int inputs_ = 0, outputs_ = 0;

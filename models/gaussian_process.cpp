@@ -301,6 +301,12 @@ void GaussianProcessRegressor::write(ByteWriter& out) const {
   out.u8(options_.optimize ? 1 : 0);
   out.u32(static_cast<std::uint32_t>(options_.restarts));
   out.u64(options_.seed);
+  // The options' starting point; their nu, terms and bounds are the kernel's.
+  out.u8(options_.anisotropic ? 1 : 0);
+  out.f64(options_.initial_signal_variance);
+  out.u64(options_.initial_length_scales.size());
+  out.f64_array(options_.initial_length_scales.data(), options_.initial_length_scales.size());
+  out.f64(options_.initial_noise_level);
   kernel_.write(out);
   input_scaler_.write(out);
   out.u64(static_cast<std::uint64_t>(output_mean_.size()));
@@ -333,12 +339,18 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
   if (restarts > (1u << 20)) in.fail("gp.restarts", "out of range");
   options.restarts = static_cast<int>(restarts);
   options.seed = in.u64("gp.seed");
+  options.anisotropic = flag("gp.anisotropic");
+  options.initial_signal_variance = in.finite_f64("gp.initial_signal_variance");
+  options.initial_length_scales =
+      in.f64_array("gp.initial_length_scales", in.count("gp.initial_length_scale_count", 8, 1));
+  options.initial_noise_level = in.finite_f64("gp.initial_noise_level");
   MaternKernel kernel = MaternKernel::read(in);
   options.nu = kernel.nu;
-  options.anisotropic = kernel.anisotropic();
   options.signal_variance = kernel.has_signal_variance;
   options.white_noise = kernel.has_white_noise;
-  options.initial_length_scales = {kernel.length_scales[0]};
+  options.signal_variance_bounds = kernel.signal_variance_bounds;
+  options.length_scale_bounds = kernel.length_scale_bounds;
+  options.noise_level_bounds = kernel.noise_level_bounds;
   if (options.alpha < 0) in.fail("gp.alpha", "must not be negative");
   try {
     options.validate();

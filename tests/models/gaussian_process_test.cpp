@@ -174,7 +174,14 @@ TEST(GaussianProcess, SameSeedGivesTheSameFitForAnyThreadCount) {
 TEST(GaussianProcess, SaveThenLoadPredictsBitwiseIdentically) {
   const test::TemporaryDirectory dir;
   const DataSet d = test::smooth_two_output_data(120, 25, 0.1);
-  const GaussianProcessRegressor gp = fitted_paper_gp(d);
+  GaussianProcessOptions o;
+  o.anisotropic = true;
+  o.initial_length_scales = {0.5, 1.0, 2.0};
+  o.noise_level_bounds = {1e-4, 10, false};
+  o.restarts = 1;
+  o.seed = 9;
+  GaussianProcessRegressor gp(o);
+  gp.fit(d.inputs, d.outputs);
   gp.save(dir.file("gp.model"));
   const GaussianProcessRegressor loaded = GaussianProcessRegressor::load(dir.file("gp.model"));
   const DataSet queries = test::smooth_two_output_data(50, 26, 0.0);
@@ -185,9 +192,14 @@ TEST(GaussianProcess, SaveThenLoadPredictsBitwiseIdentically) {
   EXPECT_TRUE(test::same_bits(std_a, std_b));
   EXPECT_EQ(loaded.log_marginal_likelihood_value(), gp.log_marginal_likelihood_value());
   EXPECT_EQ(loaded.kernel().describe(), gp.kernel().describe());
+  // The options come back too, so a loaded model refits as the original would.
+  EXPECT_EQ(loaded.options().restarts, gp.options().restarts);
+  EXPECT_EQ(loaded.options().seed, gp.options().seed);
+  EXPECT_EQ(loaded.options().noise_level_bounds.lower, gp.options().noise_level_bounds.lower);
+  EXPECT_EQ(loaded.options().initial_length_scales, gp.options().initial_length_scales);
 }
 
-TEST(GaussianProcess, TruncatedFilesAreRejectedNamingTheFile) {
+TEST(GaussianProcess, DamagedFilesAreRejectedNamingTheFile) {
   const test::TemporaryDirectory dir;
   const GaussianProcessRegressor gp = fitted_paper_gp(test::smooth_two_output_data(30, 27, 0.1), 0);
   gp.save(dir.file("gp.model"));
@@ -201,6 +213,19 @@ TEST(GaussianProcess, TruncatedFilesAreRejectedNamingTheFile) {
     } catch (const ModelFileError& e) {
       EXPECT_NE(std::string(e.what()).find("cut.model"), std::string::npos) << e.what();
     }
+  }
+  // A well-formed file (valid checksum) whose kernel is impossible: nu = 0.5. Payload:
+  // alpha, 3 flags, restarts, seed, anisotropic, signal variance, 1 length scale (count +
+  // value), noise level, then the kernel's nu at byte 56.
+  std::string payload = read_model_file(dir.file("gp.model"), ModelKind::GaussianProcess);
+  const double half = 0.5;
+  std::memcpy(&payload[56], &half, sizeof half);
+  write_model_file(dir.file("odd.model"), ModelKind::GaussianProcess, payload);
+  try {
+    GaussianProcessRegressor::load(dir.file("odd.model"));
+    ADD_FAILURE() << "nu = 0.5 was accepted";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("nu"), std::string::npos) << e.what();
   }
 }
 

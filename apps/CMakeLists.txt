@@ -9,6 +9,7 @@ add_executable(decant
   ml_command.cpp
   render_command.cpp
   plan_commands.cpp
+  experiment_figures.cpp
 )
 target_compile_definitions(decant PRIVATE DECANT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(decant PRIVATE decant_cli decant_engine decant_models decant_render decant_planners)

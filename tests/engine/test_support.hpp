@@ -2,6 +2,7 @@
 // directories, and settling or driving a Simulation.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>

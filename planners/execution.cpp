@@ -1,0 +1,30 @@
+#include "planners/execution.hpp"
+
+namespace decant::planning {
+
+Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
+                       const Task& task, const decant_scene_info& scene, const ExecutionSettings& settings,
+                       const plugin::SkillStepObserver& observer) {
+  Execution result;
+  for (const PlanStep& step : plan) {
+    const plugin::Skill& skill = registry.skill(step.skill);
+    const HighLevelState s = sim.high_level_state();
+    if (!skill.precondition(scene, s, step.params)) {
+      result.aborted = true;
+      result.note = "the precondition of " + step.skill + " did not hold in the measured state";
+      break;
+    }
+    const plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, step.params, observer);
+    result.transitions.push_back({step.skill, outcome.params, outcome.s, outcome.s_next, outcome.steps,
+                                  outcome.terminated});
+  }
+  for (int k = 0; k < settings.settle_steps; ++k) {
+    sim.step();
+    if (observer) observer(sim, {static_cast<std::uint32_t>(k), {}, true});
+  }
+  result.final_state = sim.high_level_state();
+  result.success = !result.aborted && task.is_goal(result.final_state);
+  return result;
+}
+
+}  // namespace decant::planning

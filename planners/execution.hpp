@@ -1,0 +1,42 @@
+// Planning: executing a plan skill by skill in the engine with the plugins' closed-loop
+// controllers; the outcome is judged on the measured state, never the predicted one.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/plugin/registry.hpp"
+#include "engine/plugin/skill_runner.hpp"
+#include "planners/planner.hpp"
+
+namespace decant::planning {
+
+// One executed skill: the transition (s, skill, params, s') the models learn from.
+struct Transition {
+  std::string skill;
+  std::vector<double> params;
+  HighLevelState s, s_next;
+  std::uint32_t steps = 0;
+  bool terminated = true;  // false: stopped at the skill's step limit
+};
+
+struct Execution {
+  std::vector<Transition> transitions;
+  HighLevelState final_state;  // measured after the plan (and the settling time)
+  bool success = false;        // the task's goal test on final_state
+  bool aborted = false;        // a skill's precondition did not hold in the measured state
+  std::string note;
+};
+
+struct ExecutionSettings {
+  // Steps with the pourer held still after the plan before judging, so that water in
+  // flight lands (in the target or on the floor) before it is counted.
+  int settle_steps = 50;
+};
+
+// Runs `plan` from the simulation's current state. `observer` sees every engine step.
+Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
+                       const Task& task, const decant_scene_info& scene, const ExecutionSettings& settings = {},
+                       const plugin::SkillStepObserver& observer = {});
+
+}  // namespace decant::planning

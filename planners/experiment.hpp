@@ -1,0 +1,108 @@
+// Planning: the paper's protocol end to end: collect D_f with the prior models, fit the
+// forest, collect D_MDE, fit one GP MDE per skill, evaluate "ours" against "control".
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/plugin/registry.hpp"
+#include "planners/execution.hpp"
+#include "planners/planner.hpp"
+#include "planners/task.hpp"
+
+namespace decant::planning {
+
+struct SkillConfig {
+  std::string name;
+  std::string model;          // effect model used once fitted (e.g. "random_forest")
+  std::string initial_model;  // used before `model` has data (e.g. "pour_prior"); may be empty
+  std::string model_options = "{}";
+  double beta = 1.0, d_max = 0.1;
+};
+
+struct ExperimentConfig {
+  std::string scene = "scenes/pour_water.json";
+  int rounds = 1;
+  std::uint64_t seed = 0;
+  int threads = 2;
+  int collect_f = 20;      // N_f goals (WaterInBox: the data the Pour model learns from)
+  int collect_mde = 100;   // N_MDE goals, alternating BoxAtLocation and WaterInBox
+  double validation_fraction = 0.1;
+  int test_goals = 50;     // per task, planned with and without preconditions
+  std::vector<SkillConfig> skills;
+  std::string mde_model = "gaussian_process_mde";
+  std::string mde_options = "{}";
+  PlannerSettings planner;
+  GoalRegions regions;
+  TaskLimits box_limits, water_limits;
+  PourPoint pour_point;
+  ExecutionSettings execution;
+  std::vector<std::string> plugins;  // extra plugin libraries or folders
+};
+
+// The paper's settings: beta = 1, d_max = 0.08 m for MovePourer and 0.3 for Pour.
+ExperimentConfig default_experiment_config();
+// A JSON object overriding any of the defaults; unknown keys are errors naming the field.
+ExperimentConfig load_experiment_config(const std::string& path);
+ExperimentConfig parse_experiment_config(const std::string& json_text, const std::string& source);
+std::string experiment_config_to_json(const ExperimentConfig& config);
+
+// One goal planned (and, if a plan was found, executed).
+struct GoalRecord {
+  int round = 1;
+  std::string phase;    // "collect_f", "collect_mde", "test"
+  std::string planner;  // "prior-models", "ours", "control"
+  int index = 0;
+  TaskKind task = TaskKind::BoxAtLocation;
+  std::vector<double> goal;
+  PlanResult plan;
+  bool executed = false;
+  Execution execution;
+};
+
+struct SummaryRow {
+  int round = 1;
+  std::string task, planner;
+  int goals = 0, plans_found = 0, successes = 0;
+  double plan_found_rate = 0, success_given_plan = 0;
+  double mean_spill = 0;           // over executed plans, share of all water
+  double median_plan_seconds = 0;  // over all goals
+  double mean_plan_seconds = 0;
+};
+
+struct MdeValidation {
+  int round = 1;
+  std::string skill, model;
+  int train = 0, validation = 0;
+  double mean_absolute_error = 0;  // |mu - d| on the held-out transitions
+  double within_one_sigma = 0;     // share of held-out d inside mu +- sigma
+  double mean_deviation = 0;       // mean d on the held-out transitions
+};
+
+struct ExperimentResults {
+  std::vector<SummaryRow> summary;
+  std::vector<MdeValidation> validation;
+  std::vector<GoalRecord> records;  // every goal of every phase
+  double seconds = 0;
+};
+
+// Progress of long phases and messages for the log; all callbacks optional.
+struct ExperimentObserver {
+  std::function<void(const std::string& phase, int total)> begin_phase;
+  std::function<void(int done, const std::string& detail)> advance;
+  std::function<void()> end_phase;
+  std::function<void(const std::string& line)> message;
+};
+
+// Runs (or resumes) the experiment in `out_dir`: every finished goal is kept on disk, so
+// a re-run with the same directory and config continues where it stopped and gives the
+// same results. Writes datasets/, models/, results.json, results.csv, figure4.png, log.txt.
+ExperimentResults run_experiment(const ExperimentConfig& config, const std::string& out_dir,
+                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer = {});
+
+// The Figure-4 table as text.
+std::string format_summary(const std::vector<SummaryRow>& rows);
+
+}  // namespace decant::planning

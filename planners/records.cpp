@@ -1,0 +1,120 @@
+#include "planners/records.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/atomic_file.hpp"
+
+namespace decant::planning {
+
+using nlohmann::json;
+
+namespace {
+// JSON has no NaN: absent MDE values are written as null.
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
+}  // namespace
+
+json to_json(const HighLevelState& s) { return json::array({s.x, s.z, s.theta, s.w_cc, s.w_tc}); }
+
+HighLevelState state_from_json(const json& j) {
+  if (!j.is_array() || j.size() != 5) throw std::runtime_error("a state is an array of 5 numbers");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>(), j[3].get<double>(), j[4].get<double>()};
+}
+
+json to_json(const GoalRecord& r) {
+  json steps = json::array();
+  for (const PlanStep& s : r.plan.steps)
+    steps.push_back({{"skill", s.skill},
+                     {"model", s.model},
+                     {"params", s.params},
+                     {"predicted", to_json(s.predicted)},
+                     {"deviation_mean", number_or_null(s.deviation_mean)},
+                     {"deviation_std", number_or_null(s.deviation_std)}});
+  json transitions = json::array();
+  for (const Transition& t : r.execution.transitions)
+    transitions.push_back({{"skill", t.skill},
+                           {"params", t.params},
+                           {"s", to_json(t.s)},
+                           {"s_next", to_json(t.s_next)},
+                           {"steps", t.steps},
+                           {"terminated", t.terminated}});
+  return {{"round", r.round},
+          {"phase", r.phase},
+          {"planner", r.planner},
+          {"index", r.index},
+          {"task", task_kind_name(r.task)},
+          {"goal", r.goal},
+          {"plan",
+           {{"found", r.plan.found},
+            {"steps", steps},
+            {"expansions", r.plan.expansions},
+            {"generated", r.plan.generated},
+            {"refused_by_preconditions", r.plan.refused_by_preconditions},
+            {"seconds", r.plan.seconds},
+            {"timed_out", r.plan.timed_out},
+            {"reason", r.plan.reason}}},
+          {"executed", r.executed},
+          {"execution",
+           {{"transitions", transitions},
+            {"final_state", to_json(r.execution.final_state)},
+            {"success", r.execution.success},
+            {"aborted", r.execution.aborted},
+            {"note", r.execution.note}}}};
+}
+
+GoalRecord record_from_json(const json& j) {
+  GoalRecord r;
+  r.round = j.at("round").get<int>();
+  r.phase = j.at("phase").get<std::string>();
+  r.planner = j.at("planner").get<std::string>();
+  r.index = j.at("index").get<int>();
+  r.task = parse_task_kind(j.at("task").get<std::string>());
+  r.goal = j.at("goal").get<std::vector<double>>();
+  const json& p = j.at("plan");
+  r.plan.found = p.at("found").get<bool>();
+  for (const json& s : p.at("steps"))
+    r.plan.steps.push_back({s.at("skill").get<std::string>(), s.at("model").get<std::string>(),
+                            s.at("params").get<std::vector<double>>(), state_from_json(s.at("predicted")),
+                            number_or_nan(s.at("deviation_mean")), number_or_nan(s.at("deviation_std"))});
+  r.plan.expansions = p.at("expansions").get<int>();
+  r.plan.generated = p.at("generated").get<int>();
+  r.plan.refused_by_preconditions = p.at("refused_by_preconditions").get<int>();
+  r.plan.seconds = p.at("seconds").get<double>();
+  r.plan.timed_out = p.at("timed_out").get<bool>();
+  r.plan.reason = p.at("reason").get<std::string>();
+  r.executed = j.at("executed").get<bool>();
+  const json& e = j.at("execution");
+  for (const json& t : e.at("transitions"))
+    r.execution.transitions.push_back({t.at("skill").get<std::string>(), t.at("params").get<std::vector<double>>(),
+                                       state_from_json(t.at("s")), state_from_json(t.at("s_next")),
+                                       t.at("steps").get<std::uint32_t>(), t.at("terminated").get<bool>()});
+  r.execution.final_state = state_from_json(e.at("final_state"));
+  r.execution.success = e.at("success").get<bool>();
+  r.execution.aborted = e.at("aborted").get<bool>();
+  r.execution.note = e.at("note").get<std::string>();
+  return r;
+}
+
+std::vector<GoalRecord> load_records(const std::filesystem::path& path) {
+  std::vector<GoalRecord> records;
+  if (!std::filesystem::exists(path)) return records;
+  std::ifstream in(path);
+  try {
+    const json root = json::parse(in);
+    for (const json& r : root.at("records")) records.push_back(record_from_json(r));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": cannot resume from this progress file (" + e.what() +
+                             "); remove it to redo the phase");
+  }
+  return records;
+}
+
+void save_records(const std::filesystem::path& path, const std::vector<GoalRecord>& records) {
+  json list = json::array();
+  for (const GoalRecord& r : records) list.push_back(to_json(r));
+  write_file_atomically(path.string(), json{{"records", list}}.dump() + "\n");
+}
+
+}  // namespace decant::planning

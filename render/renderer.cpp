@@ -14,6 +14,12 @@
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa's OSMesa never frees a few objects of its own (the screen, a framebuffer per context):
+// every program that renders would fail LeakSanitizer's exit check in sanitizer builds.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 namespace decant::render {
 namespace {
 
@@ -224,7 +230,7 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     glBindVertexArray(0);
     glEnable(GL_PROGRAM_POINT_SIZE);
     glCullFace(GL_BACK);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // glass and edges give premultiplied colour
     g.readback.resize(static_cast<std::size_t>(width) * height * 4);
     if (const GLenum error = glGetError(); error != GL_NO_ERROR)
       throw RenderError("OpenGL error " + std::to_string(error) + " while setting up the renderer");
@@ -266,8 +272,10 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glBindVertexArray(g.floor_vao);
   upload(g.floor_buffer, floor);
   glDrawArrays(GL_TRIANGLES, 0, 6);
+
   const SpriteRaster raster{width_, height_, g.max_point_size};
-  const std::vector<std::uint32_t> drawn = visible_particles_front_to_back(view, camera, raster, style.cull_hidden_particles);
+  const std::vector<std::uint32_t> drawn =
+      visible_particles_front_to_back(view, camera, raster, style.cull_hidden_particles);
   if (!drawn.empty()) {
     g.particles.resize(drawn.size() * 4);
     const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
@@ -327,10 +335,16 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
       glUseProgram(g.glass_program);
       set(g.glass_program, "u_eye_local", c->pose.to_local(camera.eye));
       set(g.glass_program, "u_forward_local", c->pose.rotate_to_local(camera.forward()));
-      set(g.glass_program, "u_outer_min", Vec3{-A, -B, -c->wall_thickness});
-      set(g.glass_program, "u_outer_max", Vec3{A, B, c->inner_size.z});
-      set(g.glass_program, "u_cavity_min", Vec3{-c->inner_size.x / 2, -c->inner_size.y / 2, 0});
-      set(g.glass_program, "u_cavity_max", Vec3{c->inner_size.x / 2, c->inner_size.y / 2, c->inner_size.z});
+      // Perspective rays all start at the eye: the corners relative to it are the same for
+      // every fragment.
+      const Vec3 origin = camera.orthographic ? Vec3{} : c->pose.to_local(camera.eye);
+      const Vec3 cavity_half{c->inner_size.x / 2, c->inner_size.y / 2, 0};
+      set(g.glass_program, "u_outer_min", Vec3{-A, -B, -c->wall_thickness} - origin);
+      set(g.glass_program, "u_outer_max", Vec3{A, B, c->inner_size.z} - origin);
+      set(g.glass_program, "u_cavity_min", Vec3{-cavity_half.x, -cavity_half.y, 0} - origin);
+      set(g.glass_program, "u_cavity_max", Vec3{cavity_half.x, cavity_half.y, c->inner_size.z} - origin);
+      set(g.glass_program, "u_cavity_top", c->inner_size.z);
+      glUniform2f(glGetUniformLocation(g.glass_program, "u_cavity_half"), cavity_half.x, cavity_half.y);
       set(g.glass_program, "u_glass", style.glass[static_cast<int>(c->role)]);
       const std::vector<GlassVertex> box = outer_box_triangles(*c);
       glBindVertexArray(g.glass_vao);

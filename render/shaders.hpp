@@ -59,16 +59,16 @@ void main() {
   colour = vec4(v_colour * (0.35 + 0.65 * diffuse) + vec3(0.3 * highlight), 1.0);
 })";
 
-// Depth-buffer values back to distances in front of the eye (u_near_far_product = n f,
-// u_depth_range = f - n).
-#define DECANT_OPAQUE_VIEW_DEPTH                                                \
+// The distance to the first opaque surface along this pixel's ray, as a multiple of
+// `view_depth` (the fragment's own depth): one division for the linearisation and the ratio.
+#define DECANT_OPAQUE_RATIO                                                     \
   "uniform sampler2D u_opaque_depth;\n"                                         \
   "uniform float u_near, u_far;\n"                                              \
   "uniform bool u_orthographic;\n"                                              \
-  "float opaque_view_depth() {\n"                                               \
+  "float opaque_ratio(float view_depth) {\n"                                    \
   "  float d = texelFetch(u_opaque_depth, ivec2(gl_FragCoord.xy), 0).r;\n"      \
-  "  return u_orthographic ? u_near + d * (u_far - u_near)\n"                   \
-  "                        : u_near * u_far / (u_far - d * (u_far - u_near));\n" \
+  "  return u_orthographic ? (u_near + d * (u_far - u_near)) / view_depth\n"    \
+  "                        : u_near * u_far / ((u_far - d * (u_far - u_near)) * view_depth);\n" \
   "}\n"
 
 inline constexpr const char* kGlassVertex = R"(#version 330 core
@@ -89,37 +89,43 @@ void main() {
 
 // Glass as absorbing material, ray-cast over the front faces of the outer box: the length
 // of the ray inside the solid (outer box minus cavity) up to the first opaque surface, and
-// Beer-Lambert cover 1 - exp(-k length). Seen edge-on, the side walls are long and look solid.
+// Beer-Lambert cover 1 - exp(-x), x = k length, as 1 - 1 / (1 + x + x^2 / 2) (within 1% for
+// thin walls; exp is dear on llvmpipe). Seen edge-on, the side walls are long and look solid.
 // The ray is scaled so that t = 1 at this fragment, where it enters the outer box.
 // A faint sheen that follows the light shades the walls' faces (not the opening).
-inline constexpr const char* kGlassFragment = "#version 330 core\n" DECANT_OPAQUE_VIEW_DEPTH R"(
+// Output is premultiplied by alpha.
+inline constexpr const char* kGlassFragment = "#version 330 core\n" DECANT_OPAQUE_RATIO R"(
 in vec3 v_local;
 in float v_view_depth;
 flat in float v_lit;
-uniform vec3 u_eye_local;      // perspective: the eye in the container's frame
+uniform vec3 u_eye_local;      // perspective: the eye (the rays' origin) in the container's frame
 uniform vec3 u_forward_local;  // orthographic: the view direction in the container's frame
+// The boxes' corners relative to the eye (perspective) or to the container's origin (orthographic).
 uniform vec3 u_outer_min, u_outer_max, u_cavity_min, u_cavity_max;
+uniform float u_cavity_top;
+uniform vec2 u_cavity_half;
 uniform vec3 u_glass;
 uniform float u_absorption;
 out vec4 colour;
 void main() {
-  float t_end = opaque_view_depth() / v_view_depth;
+  float t_end = opaque_ratio(v_view_depth);
   if (t_end < 0.9999) discard;  // something opaque stands in front of the glass
   vec3 ray = u_orthographic ? u_forward_local * v_view_depth : v_local - u_eye_local;
-  vec3 origin = v_local - ray;
+  vec3 shift = u_orthographic ? ray - v_local : vec3(0.0);  // corners relative to the ray's origin
   vec3 inverse_ray = 1.0 / mix(vec3(1e-9), ray, greaterThan(abs(ray), vec3(1e-9)));
-  vec3 to_outer = max((u_outer_min - origin) * inverse_ray, (u_outer_max - origin) * inverse_ray);
+  vec3 to_outer = max((u_outer_min + shift) * inverse_ray, (u_outer_max + shift) * inverse_ray);
   float leave_outer = min(min(to_outer.x, to_outer.y), min(to_outer.z, t_end));
-  vec3 c0 = (u_cavity_min - origin) * inverse_ray, c1 = (u_cavity_max - origin) * inverse_ray;
+  vec3 c0 = (u_cavity_min + shift) * inverse_ray, c1 = (u_cavity_max + shift) * inverse_ray;
   vec3 c_near = min(c0, c1), c_far = max(c0, c1);
   float in_cavity = max(min(min(c_far.x, c_far.y), min(c_far.z, t_end)) - max(max(c_near.x, c_near.y), max(c_near.z, 1.0)), 0.0);
   float glass = max(leave_outer - 1.0 - in_cavity, 0.0) * length(ray);
-  float cover = 1.0 - exp(-u_absorption * glass);
-  bool opening = v_local.z > u_cavity_max.z - 1e-5 && all(lessThan(abs(v_local.xy), u_cavity_max.xy));
+  float x = u_absorption * glass;
+  float cover = 1.0 - 1.0 / (1.0 + x + 0.5 * x * x);
+  bool opening = v_local.z > u_cavity_top - 1e-5 && all(lessThan(abs(v_local.xy), u_cavity_half));
   float sheen = opening ? 0.0 : 0.10;
   float alpha = 1.0 - (1.0 - cover) * (1.0 - sheen);
   if (alpha < 0.002) discard;
-  colour = vec4((u_glass * cover * (1.0 - sheen) + vec3(v_lit) * sheen) / alpha, alpha);
+  colour = vec4(u_glass * (cover * (1.0 - sheen)) + vec3(v_lit * sheen), alpha);
 })";
 
 // Edges are screen-space quads built on the CPU (clip coordinates in, no transform).
@@ -136,19 +142,20 @@ void main() {
 })";
 
 // Anti-aliased by the distance to the line's centre; hidden behind opaque water and floor.
-inline constexpr const char* kEdgeFragment = "#version 330 core\n" DECANT_OPAQUE_VIEW_DEPTH R"(
+// Output is premultiplied by alpha.
+inline constexpr const char* kEdgeFragment = "#version 330 core\n" DECANT_OPAQUE_RATIO R"(
 in float v_offset;
 in float v_view_depth;
 uniform vec3 u_edge_colour;
 uniform float u_half_width;
 out vec4 colour;
 void main() {
-  if (v_view_depth > opaque_view_depth() * 1.0005 + 1e-4) discard;
-  float coverage = clamp(u_half_width + 0.5 - abs(v_offset), 0.0, 1.0);
-  if (coverage <= 0.0) discard;
-  colour = vec4(u_edge_colour, 0.85 * coverage);
+  if (opaque_ratio(v_view_depth) < 0.9995) discard;
+  float alpha = 0.85 * clamp(u_half_width + 0.5 - abs(v_offset), 0.0, 1.0);
+  if (alpha <= 0.0) discard;
+  colour = vec4(u_edge_colour * alpha, alpha);
 })";
 
-#undef DECANT_OPAQUE_VIEW_DEPTH
+#undef DECANT_OPAQUE_RATIO
 
 }  // namespace decant::render::shaders

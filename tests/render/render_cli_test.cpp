@@ -1,0 +1,113 @@
+// Render tests: `decant render` — the files a rollout produces, exported PLY frames rendered
+// like the simulation they came from, and the exit codes of bad input and of a missing
+// OpenGL 3.3 context.
+#include <gif_lib.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "render/image.hpp"
+#include "tests/engine/test_support.hpp"
+
+namespace decant::render {
+namespace {
+
+using decant::testing::decant_binary;
+using decant::testing::run_command;
+using decant::testing::temporary_directory;
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string q = p.string();
+  q.insert(q.begin(), '\'');
+  q.push_back('\'');
+  return q;
+}
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(RenderCommand, RolloutWritesFramesFilmstripAndGif) {
+  const auto dir = temporary_directory("render-rollout");
+  const auto r = run_command(decant_binary() + " render scenes/pour_water.json --steps 20 --every 10 --size 64x48 " +
+                             "--filmstrip 3 --gif --quiet --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"frame_000000.png", "frame_000010.png", "frame_000020.png"}) {
+    const Image frame = read_png((dir / name).string());
+    EXPECT_EQ(frame.width, 64);
+    EXPECT_EQ(frame.height, 48);
+  }
+  const Image strip = read_png((dir / "filmstrip.png").string());
+  EXPECT_GT(strip.width, 3 * 64);
+  EXPECT_LT(strip.width, 3 * 64 + 40);
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName((dir / "rollout.gif").c_str(), &error);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  EXPECT_EQ(gif->ImageCount, 3);
+  EXPECT_EQ(gif->SWidth, 64);
+  DGifCloseFile(gif, &error);
+  EXPECT_NE(r.output.find("rendered 3 frames"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderCommand, ExportedFramesRenderLikeTheSimulation) {
+  const auto dir = temporary_directory("render-frames");
+  const auto exported = run_command(decant_binary() + " simulate scenes/pour_water.json --steps 20 --export-every 10 " +
+                                    "--quiet --export " + quoted(dir / "ply"));
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const auto from_frames = run_command(decant_binary() + " render --frames " + quoted(dir / "ply") +
+                                       " scenes/pour_water.json --size 96x64 --quiet --out " + quoted(dir / "a"));
+  ASSERT_EQ(from_frames.exit_code, 0) << from_frames.output;
+  const auto simulated = run_command(decant_binary() + " render scenes/pour_water.json --steps 20 --every 10 " +
+                                     "--size 96x64 --quiet --out " + quoted(dir / "b"));
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.output;
+  for (const char* name : {"frame_000000.png", "frame_000010.png", "frame_000020.png"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir / "a" / name)) << name;
+    EXPECT_EQ(read_all(dir / "a" / name), read_all(dir / "b" / name)) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
+  const auto dir = temporary_directory("render-bad");
+  const std::string base = decant_binary() + " render scenes/pour_water.json --steps 2 --quiet";
+  const std::string out = " --out " + quoted(dir);
+  const std::pair<std::string, std::string> cases[] = {
+      {base + " --size 64x" + out, "--size '64x'"},
+      {base + " --size 8x8" + out, "16 to 16384"},
+      {base + " --camera top" + out, "camera 'top'"},
+      {base + " --camera 1,2,3" + out, "expected 6 or 7 numbers"},
+      {base, "--out DIR is required"},
+      {base + " --every 0" + out, "--every"},
+      {base + " --filmstrip 9" + out, "needs at least 9 rendered frames"},
+      {decant_binary() + " render --frames " + quoted(dir / "missing") + out, "not a directory"},
+      {decant_binary() + " render --frames " + quoted(dir) + out, "no .ply frames"},
+      {decant_binary() + " render no/such/scene.json" + out, "no/such/scene.json"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = run_command(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << command << "\n" << r.output;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderCommand, NoOpenGlContextExitsOne) {
+  const auto dir = temporary_directory("render-no-context");
+  // Mesa refuses a 3.3 core context when told to offer at most OpenGL 3.0.
+  const auto r = run_command("MESA_GL_VERSION_OVERRIDE=3.0 " + decant_binary() +
+                             " render scenes/pour_water.json --steps 2 --quiet --out " + quoted(dir));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("OSMesa cannot create an OpenGL 3.3 core context"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_000000.png"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace decant::render

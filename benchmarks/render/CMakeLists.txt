@@ -1,0 +1,2 @@
+add_executable(render_benchmarks render_benchmarks.cpp)
+target_link_libraries(render_benchmarks PRIVATE decant_render benchmark::benchmark)

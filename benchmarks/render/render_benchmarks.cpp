@@ -1,0 +1,83 @@
+// Renderer frame time at 720x720 for dam breaks of 10k and 100k particles (the column at
+// rest and mid-collapse), beside the simulation step of the same scene, and PourWater.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "benchmarks/scene_builders.hpp"
+#include "engine/simulation.hpp"
+#include "render/renderer.hpp"
+#include "render/visible_particles.hpp"
+
+namespace {
+
+using namespace decant;
+
+constexpr int kSize = 720;
+constexpr int kCollapseSteps = 60;  // 0.3 s into the dam break: a splashing front
+
+render::Renderer& renderer() {
+  static render::Renderer r(kSize, kSize);
+  return r;
+}
+
+// One simulation per particle count, and the states it passes through (at rest, collapsing).
+struct DamBreak {
+  std::unique_ptr<Simulation> sim;
+  State at_rest, collapsing;
+};
+
+DamBreak& dam_break(int particles) {
+  static std::map<int, DamBreak> cache;
+  DamBreak& d = cache[particles];
+  if (!d.sim) {
+    d.sim = std::make_unique<Simulation>(scenes::dam_break(particles), 2);
+    d.at_rest = d.sim->state();
+    for (int k = 0; k < kCollapseSteps; ++k) d.sim->step();
+    d.collapsing = d.sim->state();
+  }
+  return d;
+}
+
+void render_frame(benchmark::State& bm, const Model& model, const State& state, bool three_quarter) {
+  const render::RenderView view = render::make_render_view(model, state);
+  const Box extent = render::view_extent(view);
+  const render::Camera camera = three_quarter ? render::three_quarter_camera(extent, 1) : render::side_camera(extent, 1);
+  for (auto _ : bm) benchmark::DoNotOptimize(renderer().render(view, camera).rgb.data());
+  bm.counters["particles"] = static_cast<double>(view.size());
+  bm.counters["drawn"] = static_cast<double>(
+      render::visible_particles_front_to_back(view, camera, {kSize, kSize, 255}).size());
+}
+
+void BM_RenderDamBreakAtRest(benchmark::State& bm) {
+  DamBreak& d = dam_break(static_cast<int>(bm.range(0)));
+  render_frame(bm, d.sim->model(), d.at_rest, bm.range(1) != 0);
+}
+void BM_RenderDamBreakCollapsing(benchmark::State& bm) {
+  DamBreak& d = dam_break(static_cast<int>(bm.range(0)));
+  render_frame(bm, d.sim->model(), d.collapsing, bm.range(1) != 0);
+}
+
+// The same scene's simulation step (2 threads), from the collapsing state.
+void BM_SimulationStepDamBreak(benchmark::State& bm) {
+  DamBreak& d = dam_break(static_cast<int>(bm.range(0)));
+  d.sim->set_state(d.collapsing);
+  for (auto _ : bm) d.sim->step();
+  bm.counters["particles"] = static_cast<double>(d.collapsing.size());
+}
+
+void BM_RenderPourWater(benchmark::State& bm) {
+  static Simulation sim(scenes::pour_water());
+  render_frame(bm, sim.model(), sim.state(), bm.range(0) != 0);
+}
+
+// Wall-clock time: llvmpipe rasterises on its own threads. Arguments {particles, 3/4 view?}.
+BENCHMARK(BM_RenderDamBreakAtRest)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderDamBreakCollapsing)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimulationStepDamBreak)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderPourWater)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -75,7 +75,7 @@ Image render_filmstrip(Renderer& renderer, const std::vector<RenderView>& frames
     captions.push_back(time_caption(view));
   }
   Image strip = compose_filmstrip(images, captions);
-  write_png(path, strip);
+  if (!path.empty()) write_png(path, strip);
   return strip;
 }
 

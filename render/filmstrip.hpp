@@ -33,9 +33,10 @@ Image stack_rows(const std::vector<Image>& rows, const std::vector<std::string>&
 // A caption for a view: its time, e.g. "t = 1.20 s".
 std::string time_caption(const RenderView& view);
 
-// Renders every view with one camera and writes them as one filmstrip PNG (atomically),
-// captioned with the views' times. The experiment calls it for a Figure-5 pair.
+// Renders every view with one camera into one filmstrip captioned with the views' times, and
+// writes it as a PNG (atomically) unless `path` is empty. For a Figure-5 pair, render two
+// strips with the same camera and stack_rows() them under titles.
 Image render_filmstrip(Renderer& renderer, const std::vector<RenderView>& frames, const Camera& camera,
-                       const Style& style, const std::string& path);
+                       const Style& style = {}, const std::string& path = "");
 
 }  // namespace decant::render

@@ -252,6 +252,33 @@ TEST(Renderer, ColourBySpeedLightensFastWater) {
   EXPECT_GT(static_cast<double>(coloured_red - plain_red) / water, 60);
 }
 
+TEST(Renderer, FilmstripFramesAreTheViewsRendered) {
+  const Simulation& sim = pour_water_after(200);
+  State tilted = sim.state(), lifted = sim.state();
+  tilted.container_poses[sim.model().controllable_index()].theta = 0.5f;
+  lifted.container_poses[sim.model().controllable_index()].z += 0.2f;
+  const std::vector<RenderView> views = {make_render_view(sim.model(), sim.state()),
+                                         make_render_view(sim.model(), tilted),
+                                         make_render_view(sim.model(), lifted)};
+  Box extent = view_extent(views[0]);
+  for (const RenderView& v : views) extent = box_union(extent, view_extent(v));
+  const Camera camera = side_camera(extent, 1);
+  Renderer& renderer = shared_renderer(120, 120);
+  std::random_device rd;
+  const auto path = std::filesystem::temp_directory_path() / ("decant-render-strip-" + std::to_string(rd()) + ".png");
+  const Image strip = render_filmstrip(renderer, views, camera, {}, path);
+  EXPECT_EQ(read_png(path).rgb, strip.rgb);
+  std::filesystem::remove(path);
+  const FilmstripLayout layout;
+  for (int k = 0; k < 3; ++k) {
+    const Image alone = renderer.render(views[k], camera);
+    Image cut(120, 120);
+    cut.blit(strip, -(layout.gap + k * (120 + layout.gap)), -layout.gap);
+    EXPECT_EQ(cut.rgb, alone.rgb) << "frame " << k;
+  }
+  EXPECT_NE(renderer.render(views[0], camera).rgb, renderer.render(views[1], camera).rgb);
+}
+
 TEST(Renderer, ImpossibleSizesAreRefusedWithTheLimit) {
   try {
     Renderer r(100000, 8);

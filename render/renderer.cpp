@@ -87,6 +87,14 @@ void upload(GLuint buffer, const std::vector<T>& data) {
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), GL_STREAM_DRAW);
 }
 
+// A vertex array reading one buffer, left bound for attribute() calls.
+void make_vertex_array(GLuint& vao, GLuint& buffer) {
+  glGenVertexArrays(1, &vao);
+  glGenBuffers(1, &buffer);
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+}
+
 void attribute(GLuint location, int components, std::size_t stride, std::size_t offset) {
   glEnableVertexAttribArray(location);
   glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
@@ -102,7 +110,8 @@ struct EdgeVertex {
   float view_depth;
 };
 
-// Each edge as a screen-aligned quad `half_width` (+1 px of fringe) either side of the line.
+// Each edge as a screen-aligned quad `half_width` (+1 px of fringe) either side of the line,
+// capped square (half_width past its ends) so that edges meet cleanly at corners.
 std::vector<EdgeVertex> edge_quads(const std::vector<std::array<Vec3, 2>>& edges, const Mat4& clip_of,
                                    const Camera& camera, int width, int height, float half_width) {
   std::vector<EdgeVertex> out;
@@ -131,7 +140,7 @@ std::vector<EdgeVertex> edge_quads(const std::vector<std::array<Vec3, 2>>& edges
     EdgeVertex corner[4];
     for (int k = 0; k < 2; ++k)
       for (int side = 0; side < 2; ++side) {
-        const float sign = side ? 1.0f : -1.0f, along = k ? reach : -reach;
+        const float sign = side ? 1.0f : -1.0f, along = k ? half_width : -half_width;
         const float px = sx[k] + ux * along + nx * sign * reach, py = sy[k] + uy * along + ny * sign * reach;
         const float w = c[k][3];
         corner[k * 2 + side] = {{(px / width * 2 - 1) * w, (py / height * 2 - 1) * w, c[k][2], w}, sign * reach,
@@ -160,6 +169,108 @@ struct Renderer::Gl {
   void make_current() {
     if (!OSMesaMakeCurrent(context, unused_buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
       throw RenderError("OSMesa: cannot make the OpenGL context current");
+  }
+
+  // The floor covers the simulation domain.
+  void draw_floor(const RenderView& view, const Mat4& view_projection, const Style& style) {
+    const Box& b = view.bounds;
+    const float z = view.floor_z();
+    const std::vector<float> corners = {b.min.x, b.min.y, z, b.max.x, b.min.y, z, b.max.x, b.max.y, z,
+                                        b.min.x, b.min.y, z, b.max.x, b.max.y, z, b.min.x, b.max.y, z};
+    set(floor_program, "u_view_projection", view_projection);
+    set(floor_program, "u_colour", style.floor);
+    glBindVertexArray(floor_vao);
+    upload(floor_buffer, corners);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+  }
+
+  // The particles that can be seen, nearest first, as sphere impostors in one draw call.
+  void draw_water(const RenderView& view, const Camera& camera, const Mat4& view_projection, const Style& style,
+                  int width, int height) {
+    const std::vector<std::uint32_t> drawn =
+        visible_particles_front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
+    if (drawn.empty()) return;
+    const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
+                            view.vz.size() == view.size();
+    particles.resize(drawn.size() * 4);
+    for (std::size_t k = 0; k < drawn.size(); ++k) {
+      const std::uint32_t i = drawn[k];
+      float* p = &particles[k * 4];
+      p[0] = view.x[i];
+      p[1] = view.y[i];
+      p[2] = view.z[i];
+      p[3] = with_speed ? std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i] + view.vz[i] * view.vz[i]) : 0;
+    }
+    set(particle_program, "u_view_projection", view_projection);
+    set(particle_program, "u_point_scale", sprite_point_scale(view, camera, height));
+    set(particle_program, "u_slow", style.water);
+    set(particle_program, "u_fast", style.fast_water);
+    set(particle_program, "u_inverse_speed_scale", with_speed ? 1 / style.speed_for_full_colour : 0.0f);
+    set(particle_program, "u_light", kLight);
+    set(particle_program, "u_half_vector", (kLight + Vec3{0, 0, 1}) / length(kLight + Vec3{0, 0, 1}));
+    glBindVertexArray(particle_vao);
+    upload(particle_buffer, particles);
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(drawn.size()));
+  }
+
+  // Farthest container first, each one's glass then its edges, blended over what is behind.
+  void draw_containers(const RenderView& view, const Camera& camera, const Mat4& view_matrix,
+                       const Mat4& view_projection, const Style& style, int width, int height) {
+    glBindFramebuffer(GL_FRAMEBUFFER, glass_fbo);
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, depth_texture);
+    for (GLuint program : {glass_program, edge_program}) {
+      set(program, "u_opaque_depth", 0);
+      set(program, "u_near", camera.near_plane);
+      set(program, "u_far", camera.far_plane);
+      set(program, "u_orthographic", camera.orthographic ? 1 : 0);
+    }
+    set(glass_program, "u_view", view_matrix);
+    set(glass_program, "u_view_projection", view_projection);
+    set(glass_program, "u_absorption", style.glass_absorption);
+    set(glass_program, "u_light", kLight);
+    set(edge_program, "u_edge_colour", style.edge);
+    set(edge_program, "u_half_width", 0.5f * style.edge_pixels);
+
+    std::vector<std::pair<float, const ContainerView*>> by_distance;
+    for (const ContainerView& c : view.containers) {
+      const Box box = container_world_box(c);
+      by_distance.push_back({length((box.min + box.max) * 0.5f - camera.eye), &c});
+    }
+    std::stable_sort(by_distance.begin(), by_distance.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [distance, c] : by_distance) {
+      const Vec3 eye = c->pose.to_local(camera.eye);
+      // Perspective rays all start at the eye: the boxes' corners relative to it are the same
+      // for every fragment.
+      const Vec3 origin = camera.orthographic ? Vec3{} : eye;
+      const float a = c->inner_size.x / 2, b = c->inner_size.y / 2, t = c->wall_thickness;
+      set(glass_program, "u_eye_local", eye);
+      set(glass_program, "u_forward_local", c->pose.rotate_to_local(camera.forward()));
+      set(glass_program, "u_outer_min", Vec3{-a - t, -b - t, -t} - origin);
+      set(glass_program, "u_outer_max", Vec3{a + t, b + t, c->inner_size.z} - origin);
+      set(glass_program, "u_cavity_min", Vec3{-a, -b, 0} - origin);
+      set(glass_program, "u_cavity_max", Vec3{a, b, c->inner_size.z} - origin);
+      set(glass_program, "u_cavity_top", c->inner_size.z);
+      glUniform2f(glGetUniformLocation(glass_program, "u_cavity_half"), a, b);
+      set(glass_program, "u_glass", style.glass[static_cast<int>(c->role)]);
+      const std::vector<GlassVertex> box = outer_box_triangles(*c);
+      glBindVertexArray(glass_vao);
+      upload(glass_buffer, box);
+      glEnable(GL_CULL_FACE);  // the front faces: one fragment per pixel
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(box.size()));
+      glDisable(GL_CULL_FACE);
+
+      const std::vector<EdgeVertex> edges =
+          edge_quads(container_edges(*c), view_projection, camera, width, height, 0.5f * style.edge_pixels);
+      glUseProgram(edge_program);
+      glBindVertexArray(edge_vao);
+      upload(edge_buffer, edges);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(edges.size()));
+    }
   }
 };
 
@@ -205,28 +316,18 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     g.glass_program = link(shaders::kGlassVertex, shaders::kGlassFragment, "glass");
     g.edge_program = link(shaders::kEdgeVertex, shaders::kEdgeFragment, "edge");
 
-    const std::pair<GLuint*, GLuint*> vaos[] = {{&g.floor_vao, &g.floor_buffer},
-                                                {&g.particle_vao, &g.particle_buffer},
-                                                {&g.glass_vao, &g.glass_buffer},
-                                                {&g.edge_vao, &g.edge_buffer}};
-    for (auto [vao, buffer] : vaos) {
-      glGenVertexArrays(1, vao);
-      glGenBuffers(1, buffer);
-      glBindVertexArray(*vao);
-      glBindBuffer(GL_ARRAY_BUFFER, *buffer);
-      if (vao == &g.floor_vao) attribute(0, 3, 3 * sizeof(float), 0);
-      if (vao == &g.particle_vao) attribute(0, 4, 4 * sizeof(float), 0);
-      if (vao == &g.glass_vao) {
-        attribute(0, 3, sizeof(GlassVertex), offsetof(GlassVertex, world));
-        attribute(1, 3, sizeof(GlassVertex), offsetof(GlassVertex, local));
-        attribute(2, 3, sizeof(GlassVertex), offsetof(GlassVertex, normal));
-      }
-      if (vao == &g.edge_vao) {
-        attribute(0, 4, sizeof(EdgeVertex), offsetof(EdgeVertex, clip));
-        attribute(1, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, offset_pixels));
-        attribute(2, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, view_depth));
-      }
-    }
+    make_vertex_array(g.floor_vao, g.floor_buffer);
+    attribute(0, 3, 3 * sizeof(float), 0);
+    make_vertex_array(g.particle_vao, g.particle_buffer);
+    attribute(0, 4, 4 * sizeof(float), 0);
+    make_vertex_array(g.glass_vao, g.glass_buffer);
+    attribute(0, 3, sizeof(GlassVertex), offsetof(GlassVertex, world));
+    attribute(1, 3, sizeof(GlassVertex), offsetof(GlassVertex, local));
+    attribute(2, 3, sizeof(GlassVertex), offsetof(GlassVertex, normal));
+    make_vertex_array(g.edge_vao, g.edge_buffer);
+    attribute(0, 4, sizeof(EdgeVertex), offsetof(EdgeVertex, clip));
+    attribute(1, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, offset_pixels));
+    attribute(2, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, view_depth));
     glBindVertexArray(0);
     glEnable(GL_PROGRAM_POINT_SIZE);
     glCullFace(GL_BACK);
@@ -260,106 +361,9 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
-
-  // The floor covers the simulation domain.
-  const Box& b = view.bounds;
-  const float fz = view.floor_z();
-  const std::vector<float> floor = {b.min.x, b.min.y, fz, b.max.x, b.min.y, fz, b.max.x, b.max.y, fz,
-                                    b.min.x, b.min.y, fz, b.max.x, b.max.y, fz, b.min.x, b.max.y, fz};
-  glUseProgram(g.floor_program);
-  set(g.floor_program, "u_view_projection", view_projection);
-  set(g.floor_program, "u_colour", style.floor);
-  glBindVertexArray(g.floor_vao);
-  upload(g.floor_buffer, floor);
-  glDrawArrays(GL_TRIANGLES, 0, 6);
-
-  const SpriteRaster raster{width_, height_, g.max_point_size};
-  const std::vector<std::uint32_t> drawn =
-      visible_particles_front_to_back(view, camera, raster, style.cull_hidden_particles);
-  if (!drawn.empty()) {
-    g.particles.resize(drawn.size() * 4);
-    const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
-                            view.vz.size() == view.size();
-    for (std::size_t k = 0; k < drawn.size(); ++k) {
-      const std::uint32_t i = drawn[k];
-      float* p = &g.particles[k * 4];
-      p[0] = view.x[i];
-      p[1] = view.y[i];
-      p[2] = view.z[i];
-      p[3] = with_speed ? std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i] + view.vz[i] * view.vz[i]) : 0;
-    }
-    glUseProgram(g.particle_program);
-    set(g.particle_program, "u_view_projection", view_projection);
-    set(g.particle_program, "u_point_scale", sprite_point_scale(view, camera, height_));
-    set(g.particle_program, "u_slow", style.water);
-    set(g.particle_program, "u_fast", style.fast_water);
-    set(g.particle_program, "u_inverse_speed_scale", with_speed ? 1 / style.speed_for_full_colour : 0.0f);
-    set(g.particle_program, "u_light", kLight);
-    set(g.particle_program, "u_half_vector", (kLight + Vec3{0, 0, 1}) / length(kLight + Vec3{0, 0, 1}));
-    glBindVertexArray(g.particle_vao);
-    upload(g.particle_buffer, g.particles);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(drawn.size()));
-  }
-
-  if (!view.containers.empty()) {
-    glBindFramebuffer(GL_FRAMEBUFFER, g.glass_fbo);
-    glDisable(GL_DEPTH_TEST);
-    glDepthMask(GL_FALSE);
-    glEnable(GL_BLEND);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, g.depth_texture);
-    for (GLuint program : {g.glass_program, g.edge_program}) {
-      set(program, "u_opaque_depth", 0);
-      set(program, "u_near", camera.near_plane);
-      set(program, "u_far", camera.far_plane);
-      set(program, "u_orthographic", camera.orthographic ? 1 : 0);
-    }
-    set(g.glass_program, "u_view", view_matrix);
-    set(g.glass_program, "u_view_projection", view_projection);
-    set(g.glass_program, "u_absorption", style.glass_absorption);
-    set(g.glass_program, "u_light", kLight);  // used by the vertex shader
-    set(g.edge_program, "u_edge_colour", style.edge);
-    set(g.edge_program, "u_half_width", 0.5f * style.edge_pixels);
-
-    // Farthest container first, each one's glass then its edges, blended over what is behind.
-    std::vector<const ContainerView*> back_to_front;
-    for (const ContainerView& c : view.containers) back_to_front.push_back(&c);
-    auto distance = [&](const ContainerView* c) {
-      const Box box = container_world_box(*c);
-      return length((box.min + box.max) * 0.5f - camera.eye);
-    };
-    std::stable_sort(back_to_front.begin(), back_to_front.end(),
-                     [&](const ContainerView* a, const ContainerView* c) { return distance(a) > distance(c); });
-    for (const ContainerView* c : back_to_front) {
-      const float A = c->inner_size.x / 2 + c->wall_thickness, B = c->inner_size.y / 2 + c->wall_thickness;
-      glUseProgram(g.glass_program);
-      set(g.glass_program, "u_eye_local", c->pose.to_local(camera.eye));
-      set(g.glass_program, "u_forward_local", c->pose.rotate_to_local(camera.forward()));
-      // Perspective rays all start at the eye: the corners relative to it are the same for
-      // every fragment.
-      const Vec3 origin = camera.orthographic ? Vec3{} : c->pose.to_local(camera.eye);
-      const Vec3 cavity_half{c->inner_size.x / 2, c->inner_size.y / 2, 0};
-      set(g.glass_program, "u_outer_min", Vec3{-A, -B, -c->wall_thickness} - origin);
-      set(g.glass_program, "u_outer_max", Vec3{A, B, c->inner_size.z} - origin);
-      set(g.glass_program, "u_cavity_min", Vec3{-cavity_half.x, -cavity_half.y, 0} - origin);
-      set(g.glass_program, "u_cavity_max", Vec3{cavity_half.x, cavity_half.y, c->inner_size.z} - origin);
-      set(g.glass_program, "u_cavity_top", c->inner_size.z);
-      glUniform2f(glGetUniformLocation(g.glass_program, "u_cavity_half"), cavity_half.x, cavity_half.y);
-      set(g.glass_program, "u_glass", style.glass[static_cast<int>(c->role)]);
-      const std::vector<GlassVertex> box = outer_box_triangles(*c);
-      glBindVertexArray(g.glass_vao);
-      upload(g.glass_buffer, box);
-      glEnable(GL_CULL_FACE);  // the front faces: one fragment per pixel
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(box.size()));
-      glDisable(GL_CULL_FACE);
-      const std::vector<EdgeVertex> edges =
-          edge_quads(container_edges(*c), view_projection, camera, width_, height_, 0.5f * style.edge_pixels);
-      glUseProgram(g.edge_program);
-      glBindVertexArray(g.edge_vao);
-      upload(g.edge_buffer, edges);
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(edges.size()));
-    }
-  }
+  g.draw_floor(view, view_projection, style);
+  g.draw_water(view, camera, view_projection, style, width_, height_);
+  if (!view.containers.empty()) g.draw_containers(view, camera, view_matrix, view_projection, style, width_, height_);
 
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.readback.data());

@@ -76,6 +76,8 @@ TEST(RenderCommand, ExportedFramesRenderLikeTheSimulation) {
 
 TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
   const auto dir = temporary_directory("render-bad");
+  std::filesystem::create_directories(dir / "junk");
+  std::ofstream(dir / "junk" / "frame_000000.ply") << "not a ply file\n";
   const std::string base = decant_binary() + " render scenes/pour_water.json --steps 2 --quiet";
   const std::string out = " --out " + quoted(dir);
   const std::pair<std::string, std::string> cases[] = {
@@ -88,6 +90,7 @@ TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
       {base + " --filmstrip 9" + out, "needs at least 9 rendered frames"},
       {decant_binary() + " render --frames " + quoted(dir / "missing") + out, "not a directory"},
       {decant_binary() + " render --frames " + quoted(dir) + out, "no .ply frames"},
+      {decant_binary() + " render --frames " + quoted(dir / "junk") + out, "not a PLY file"},
       {decant_binary() + " render no/such/scene.json" + out, "no/such/scene.json"},
   };
   for (const auto& [command, message] : cases) {

@@ -18,4 +18,4 @@ add_library(decant_render STATIC
 )
 target_link_libraries(decant_render
   PUBLIC decant_engine decant_options
-  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF)
+  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF TBB::tbb)

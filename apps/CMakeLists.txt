@@ -12,5 +12,6 @@ add_executable(decant
   experiment_figures.cpp
 )
 target_compile_definitions(decant PRIVATE DECANT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(decant PRIVATE decant_cli decant_engine decant_models decant_render decant_planners)
+target_link_libraries(decant PRIVATE decant_cli decant_engine decant_plugin_host decant_models decant_render
+                                     decant_planners)
 install(TARGETS decant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,12 +21,3 @@ add_library(decant_plugin_host
 file(RELATIVE_PATH decant_plugin_dir_from_bindir "/${CMAKE_INSTALL_BINDIR}" "/${DECANT_PLUGIN_SUBDIR}")
 target_compile_definitions(decant_plugin_host PRIVATE DECANT_PLUGIN_DIR_FROM_BINDIR="${decant_plugin_dir_from_bindir}")
 target_link_libraries(decant_plugin_host PUBLIC decant_engine decant_plugin_sdk PRIVATE ${CMAKE_DL_LIBS})
-
-# The decant binary lists and runs plugins (apps/plugin_commands.cpp). Linked from here,
-# once every target exists, until apps/CMakeLists.txt names decant_plugin_host itself.
-function(decant_link_cli_to_plugin_host)
-  if(TARGET decant)
-    target_link_libraries(decant PRIVATE decant_plugin_host)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL decant_link_cli_to_plugin_host)

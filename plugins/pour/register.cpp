@@ -8,7 +8,7 @@
 namespace {
 
 constexpr decant_param_spec kParams[] = {
-    {"theta_d", 1.2, 2.0, "pour angle, rad (positive tips the pourer towards the target)"},
+    {"theta_d", 0.6, 2.0, "pour angle, rad (positive tips the pourer towards the target)"},
 };
 
 // Phase durations in seconds; the ramps stay under 3 rad/s for every theta_d.

@@ -30,7 +30,7 @@ TEST(PourPrior, ShareMovedGrowsLinearlyFromNoneToAllAcrossThetaD) {
   const PluginRegistry registry = test::builtin_registry();
   const ModelInstance model = registry.model_type("pour_prior").create("pour", 1);
   const std::vector<HighLevelState> s(3, HighLevelState{0.12, 0.47, 0.0, 0.8, 0.1});
-  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{1.2, 1.6, 2.0});
+  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{0.6, 1.3, 2.0});
   EXPECT_NEAR(next[0].w_tc, 0.1, 1e-12);
   EXPECT_NEAR(next[1].w_cc, 0.4, 1e-12);  // half of the pourer's water at the middle of the range
   EXPECT_NEAR(next[1].w_tc, 0.5, 1e-12);

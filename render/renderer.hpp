@@ -32,7 +32,7 @@ struct Style {
   bool cull_hidden_particles = true;
   // Glass tints by ContainerRole: pourer amber, target green, others grey.
   std::array<Colour, 3> glass{{{0.95f, 0.55f, 0.10f}, {0.15f, 0.65f, 0.30f}, {0.55f, 0.55f, 0.55f}}};
-  float glass_absorption = 6;  // 1/m: a 2 cm wall covers 11%, a 30 cm wall seen edge-on 83%
+  float glass_absorption = 6;  // 1/m: a 2 cm wall covers 11%, a 30 cm wall seen edge-on 77%
   Colour edge{0.12f, 0.12f, 0.14f};
   float edge_pixels = 1.5f;    // width of the drawn container edges
 };

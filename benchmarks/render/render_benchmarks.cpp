@@ -2,8 +2,10 @@
 // rest and mid-collapse), beside the simulation step of the same scene, and PourWater.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "benchmarks/scene_builders.hpp"
 #include "engine/simulation.hpp"
@@ -72,11 +74,19 @@ void BM_RenderPourWater(benchmark::State& bm) {
   render_frame(bm, sim.model(), sim.state(), bm.range(0) != 0);
 }
 
+// On a shared machine the fastest of several repetitions (--benchmark_repetitions=N) is the
+// closest to the uncontended time; it is reported beside mean and median.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
 // Wall-clock time: llvmpipe rasterises on its own threads. Arguments {particles, 3/4 view?}.
-BENCHMARK(BM_RenderDamBreakAtRest)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderDamBreakCollapsing)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SimulationStepDamBreak)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderPourWater)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderDamBreakAtRest)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_RenderDamBreakCollapsing)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_SimulationStepDamBreak)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_RenderPourWater)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->ComputeStatistics("min", fastest);
 
 }  // namespace
 

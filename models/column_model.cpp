@@ -70,6 +70,10 @@ std::string ColumnModel::describe() const {
         << ", inputs " << (o.normalize_inputs ? "standardised" : "raw") << ", outputs "
         << (o.normalize_outputs ? "standardised" : "raw");
     if (gp.jitter() > 0) out << ", jitter " << gp.jitter();
+    if (!gp.restart_values().empty()) {
+      out << "\n  log marginal likelihood reached by each optimiser run:";
+      for (const double v : gp.restart_values()) out << " " << -v;
+    }
     out << "\n";
   }
   return out.str();

@@ -166,12 +166,6 @@ std::vector<double> ByteReader::f64_array(const char* field, std::size_t n) {
   return values;
 }
 
-void ByteReader::raw(const char* field, void* out, std::size_t size) {
-  need(field, size);
-  std::memcpy(out, bytes_.data() + offset_, size);
-  offset_ += size;
-}
-
 void ByteReader::expect_end() {
   if (remaining() != 0) fail("payload", std::to_string(remaining()) + " unexpected bytes after the model");
 }

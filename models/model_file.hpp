@@ -73,13 +73,11 @@ class ByteReader {
   // A u64 element count whose elements (element_size bytes each) must still fit in the payload.
   std::size_t count(const char* field, std::size_t element_size, std::size_t min = 0);
   std::vector<double> f64_array(const char* field, std::size_t count);  // finite values only
-  void raw(const char* field, void* out, std::size_t size);
   void expect_end();
   std::size_t remaining() const { return bytes_.size() - offset_; }
 
   // Throws ModelFileError("<source>: <field>: <what>").
   [[noreturn]] void fail(const char* field, const std::string& what) const;
-  const std::string& source() const { return source_; }
 
  private:
   void need(const char* field, std::size_t size) const;

@@ -25,14 +25,6 @@ RowMatrix Standardizer::transform(const RowMatrix& data) const {
   return (data.rowwise() - mean_.transpose()).array().rowwise() / scale_.transpose().array();
 }
 
-void Standardizer::transform_row(const double* in, double* out) const {
-  for (Eigen::Index c = 0; c < mean_.size(); ++c) out[c] = (in[c] - mean_[c]) / scale_[c];
-}
-
-RowMatrix Standardizer::inverse_transform(const RowMatrix& data) const {
-  return (data.array().rowwise() * scale_.transpose().array()).rowwise() + mean_.transpose().array();
-}
-
 void Standardizer::write(ByteWriter& out) const {
   out.u64(static_cast<std::uint64_t>(mean_.size()));
   out.f64_array(mean_.data(), mean_.size());

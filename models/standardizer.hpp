@@ -19,8 +19,6 @@ class Standardizer {
   static Standardizer fit(const RowMatrix& data);
 
   RowMatrix transform(const RowMatrix& data) const;
-  void transform_row(const double* in, double* out) const;
-  RowMatrix inverse_transform(const RowMatrix& data) const;
 
   Eigen::Index columns() const { return mean_.size(); }
   const Eigen::VectorXd& mean() const { return mean_; }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -371,16 +372,14 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     throw RenderError("OpenGL error " + std::to_string(error) + " while rendering");
 
-  // OpenGL's rows run bottom to top.
+  // OpenGL's rows run bottom to top. Each pixel is copied as 4 bytes, the 4th overwritten by
+  // the next pixel (the last one of a row is copied as 3).
   Image image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
     std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
-    for (int x = 0; x < width_; ++x, src += 4, dst += 3) {
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
-    }
+    for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+    std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
   }
   return image;
 }

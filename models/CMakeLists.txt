@@ -15,13 +15,13 @@ target_link_libraries(decant_models PUBLIC decant_options Eigen3::Eigen TBB::tbb
 set_target_properties(decant_models PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-# The learned models as effect-model plugins (models/plugins/README in models/README.md).
+# The learned models as effect-model plugins: random_forest and gaussian_process_mde (README.md).
 foreach(plugin random_forest gaussian_process)
   decant_add_plugin(decant_${plugin} plugins/${plugin}_plugin.cpp plugins/plugin_support.cpp)
   target_link_libraries(decant_${plugin} PRIVATE decant_models nlohmann_json::nlohmann_json)
 endforeach()
 
-# The kinematic MovePourer model lives in its own folder, added when it exists.
+# The analytic models (kinematic/) are a plugin of their own, added when the folder exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kinematic/CMakeLists.txt)
   add_subdirectory(kinematic)
 endif()

@@ -2,7 +2,7 @@
 // camera with known parameters, and classifiers for water and glass-wall pixels.
 #pragma once
 
-#include <memory>
+#include <map>
 #include <string>
 
 #include "engine/simulation.hpp"
@@ -11,14 +11,21 @@
 
 namespace decant::render::test {
 
-// The shipped scene, stepped `steps` times from rest (once per test binary; read-only).
-inline const Simulation& pour_water_after(int steps) {
-  static std::unique_ptr<Simulation> sim;
-  static int stepped = 0;
-  if (!sim) sim = std::make_unique<Simulation>(load_scene_file("scenes/pour_water.json"));
-  if (steps < stepped) throw std::logic_error("pour_water_after: steps must not decrease");
-  for (; stepped < steps; ++stepped) sim->step();
-  return *sim;
+// The shipped scene (its Model is what the tests render with).
+inline Simulation& pour_water() {
+  static Simulation sim(load_scene_file("scenes/pour_water.json"));
+  return sim;
+}
+
+// Its State after `steps` steps from rest, computed once per test binary.
+inline const State& pour_water_state(int steps) {
+  static std::map<int, State> states;
+  auto it = states.find(steps);
+  if (it != states.end()) return it->second;
+  Simulation& sim = pour_water();
+  sim.reset();
+  for (int k = 0; k < steps; ++k) sim.step();
+  return states.emplace(steps, sim.state()).first->second;
 }
 
 // Orthographic, looking along +y at (cx, 0, cz): column of world x is

@@ -22,7 +22,8 @@ using test::column_of;
 using test::is_dense_amber;
 using test::is_water;
 using test::orthographic_side_camera;
-using test::pour_water_after;
+using test::pour_water;
+using test::pour_water_state;
 using test::row_of;
 
 Renderer& shared_renderer(int w, int h) {
@@ -49,12 +50,13 @@ std::vector<std::pair<int, int>> runs(const Image& im, int row, F&& inside) {
 TEST(Renderer, PourerWallsAppearAtTheirProjectedColumns) {
   const int W = 400, H = 300;
   const float cx = 0.25f, cz = 0.2f, height_m = 0.75f;
-  const Simulation& sim = pour_water_after(0);
-  const Image im = shared_renderer(W, H).render(make_render_view(sim.model(), sim.state()),
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(0);
+  const Image im = shared_renderer(W, H).render(make_render_view(model, state),
                                                 orthographic_side_camera(cx, cz, height_m));
-  const ContainerGeometry& pourer = sim.model().containers()[sim.model().controllable_index()];
+  const ContainerGeometry& pourer = model.containers()[model.controllable_index()];
   const float a = pourer.inner_size().x / 2, A = a + pourer.wall_thickness();
-  const Pose pose = sim.state().container_poses[sim.model().controllable_index()];
+  const Pose pose = state.container_poses[model.controllable_index()];
   // Rows above the water (top at 0.257 m) and through it: the walls are the same columns.
   for (float z : {pose.z + 0.27f, pose.z + 0.1f}) {
     const int row = static_cast<int>(row_of(z, cz, height_m, H));
@@ -71,15 +73,16 @@ TEST(Renderer, PourerWallsAppearAtTheirProjectedColumns) {
 }
 
 TEST(Renderer, WaterAtRestShowsOnlyInsideThePourer) {
-  const Simulation& sim = pour_water_after(200);
-  const Measurement m = sim.measure();
-  ASSERT_GT(m.fraction_in[sim.model().controllable_index()], 0.99) << "the water should rest in the pourer";
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(120);  // 1.2 s: the seeded block has settled
+  const Measurement m = measure(model, state);
+  ASSERT_GT(m.fraction_in[model.controllable_index()], 0.99) << "the water should rest in the pourer";
   const int W = 480, H = 360;
-  const RenderView view = make_render_view(sim.model(), sim.state());
+  const RenderView view = make_render_view(model, state);
   for (const Camera& camera : {side_camera(view_extent(view), 4.0f / 3), three_quarter_camera(view_extent(view), 4.0f / 3)}) {
     const Image im = shared_renderer(W, H).render(view, camera);
     // The projected cavity: the bounding rectangle of its eight corners.
-    const ContainerView& pourer = view.containers[sim.model().controllable_index()];
+    const ContainerView& pourer = view.containers[model.controllable_index()];
     float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
     for (float x : {-pourer.inner_size.x / 2, pourer.inner_size.x / 2})
       for (float y : {-pourer.inner_size.y / 2, pourer.inner_size.y / 2})
@@ -151,8 +154,9 @@ TEST(Renderer, EmptySceneIsBackgroundAndFloorOnly) {
 }
 
 TEST(Renderer, TheSameStateGivesTheSameBytes) {
-  const Simulation& sim = pour_water_after(200);
-  const RenderView view = make_render_view(sim.model(), sim.state());
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(0);
+  const RenderView view = make_render_view(model, state);
   const Camera camera = three_quarter_camera(view_extent(view), 1.5f);
   const Image first = shared_renderer(300, 200).render(view, camera);
   const Image again = shared_renderer(300, 200).render(view, camera);
@@ -182,8 +186,9 @@ TEST(Renderer, CullingHiddenParticlesLeavesTheImageUnchanged) {
   block.vx = block.vy = block.vz = zero;
   block.particle_radius = 0.01f;
   block.bounds = {{-0.5f, -0.5f, 0}, {1, 0.5f, 1}};
-  const Simulation& sim = pour_water_after(200);
-  const RenderView pour = make_render_view(sim.model(), sim.state());
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(30);  // no longer a lattice
+  const RenderView pour = make_render_view(model, state);
   for (const RenderView* view : {static_cast<const RenderView*>(&block), &pour}) {
     const Camera camera = three_quarter_camera(view_extent(*view), 1);
     Style all, culled;
@@ -211,14 +216,15 @@ TEST(Renderer, RenderingNeverChangesTheSimulation) {
 }
 
 TEST(Renderer, ExportedFramesRenderLikeTheStateTheyCameFrom) {
-  const Simulation& sim = pour_water_after(200);
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(0);
   std::random_device rd;
   const auto path = std::filesystem::temp_directory_path() / ("decant-render-frame-" + std::to_string(rd()) + ".ply");
-  write_ply_frame(path, sim.model(), sim.state());
+  write_ply_frame(path, model, state);
   const Frame frame = read_ply_frame(path);
   std::filesystem::remove(path);
-  const RenderView from_state = make_render_view(sim.model(), sim.state());
-  const RenderView from_frame = make_render_view(frame, sim.model().solver().particle_spacing, sim.model().bounds());
+  const RenderView from_state = make_render_view(model, state);
+  const RenderView from_frame = make_render_view(frame, model.solver().particle_spacing, model.bounds());
   ASSERT_EQ(from_frame.containers.size(), from_state.containers.size());
   for (std::size_t c = 0; c < from_frame.containers.size(); ++c)
     EXPECT_EQ(from_frame.containers[c].role, from_state.containers[c].role);
@@ -228,10 +234,11 @@ TEST(Renderer, ExportedFramesRenderLikeTheStateTheyCameFrom) {
 }
 
 TEST(Renderer, ColourBySpeedLightensFastWater) {
-  const Simulation& sim = pour_water_after(200);
-  State fast = sim.state();
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(0);
+  State fast = state;
   std::fill(fast.vz.begin(), fast.vz.end(), -3.0f);
-  const RenderView view = make_render_view(sim.model(), fast);
+  const RenderView view = make_render_view(model, fast);
   const Camera camera = side_camera(view_extent(view), 1);
   Style by_speed;
   by_speed.colour_by_speed = true;
@@ -253,13 +260,14 @@ TEST(Renderer, ColourBySpeedLightensFastWater) {
 }
 
 TEST(Renderer, FilmstripFramesAreTheViewsRendered) {
-  const Simulation& sim = pour_water_after(200);
-  State tilted = sim.state(), lifted = sim.state();
-  tilted.container_poses[sim.model().controllable_index()].theta = 0.5f;
-  lifted.container_poses[sim.model().controllable_index()].z += 0.2f;
-  const std::vector<RenderView> views = {make_render_view(sim.model(), sim.state()),
-                                         make_render_view(sim.model(), tilted),
-                                         make_render_view(sim.model(), lifted)};
+  const Model& model = pour_water().model();
+  const State& state = pour_water_state(0);
+  State tilted = state, lifted = state;
+  tilted.container_poses[model.controllable_index()].theta = 0.5f;
+  lifted.container_poses[model.controllable_index()].z += 0.2f;
+  const std::vector<RenderView> views = {make_render_view(model, state),
+                                         make_render_view(model, tilted),
+                                         make_render_view(model, lifted)};
   Box extent = view_extent(views[0]);
   for (const RenderView& v : views) extent = box_union(extent, view_extent(v));
   const Camera camera = side_camera(extent, 1);

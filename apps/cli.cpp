@@ -167,7 +167,8 @@ std::string ArgParser::help() const {
     out << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << o.help
         << (o.repeatable ? " (repeatable)" : "") << "\n";
   }
-  out << "  --help" << std::string(22, ' ') << "show this help and exit\n";
+  const std::string help_flag = "  --help";
+  out << help_flag << std::string(28 - help_flag.size(), ' ') << "show this help and exit\n";
   if (!epilog_.empty()) out << "\n" << epilog_ << (epilog_.back() == '\n' ? "" : "\n");
   return out.str();
 }

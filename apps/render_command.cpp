@@ -103,7 +103,7 @@ int render_command(int argc, char** argv) {
         .option("actions", "FILE", "CSV step,dx,dz,dtheta driving the controllable container", &actions_path)
         .option("steps", "N", "time steps to simulate (default 200, or the last step of --actions if later)", &steps)
         .option("every", "K", "render every K-th step (default 5), or every K-th PLY frame (default 1)", &every)
-        .option("camera", "SPEC", "side (default), three-quarter, or ex,ey,ez,tx,ty,tz[,fov]: eye, look-at point, "
+        .option("camera", "SPEC", "side (default, or the scene's \"camera\"), three-quarter, or ex,ey,ez,tx,ty,tz[,fov]: eye, look-at point, "
                                   "vertical field of view in degrees",
                 &camera_spec)
         .option("size", "WxH", "image size in pixels (default 720x720)", &size_text)
@@ -133,10 +133,10 @@ int render_command(int argc, char** argv) {
     if (!frames_dir.empty() && !args.given("every")) every = 1;
     const ImageSize size = parse_size(size_text);
     const float aspect = static_cast<float>(size.width) / size.height;
-    render::camera_from_spec(camera_spec, Box{{-1, -1, 0}, {1, 1, 1}}, aspect);  // a bad spec fails before any work
-
     std::optional<SceneDef> scene;
     if (!scene_path.empty()) scene = load_scene_file(scene_path);
+    if (scene && !scene->camera.empty() && !args.given("camera")) camera_spec = scene->camera;
+    render::camera_from_spec(camera_spec, Box{{-1, -1, 0}, {1, 1, 1}}, aspect);  // a bad spec fails before any work
     render::Renderer renderer(size.width, size.height);  // fails (exit 1) before the simulation if it must
     render::RecordingOptions options;
     options.directory = out_dir;

@@ -1,6 +1,5 @@
 add_library(decant_engine
   actions.cpp
-  atomic_file.cpp
   container.cpp
   csv.cpp
   embree_mesh.cpp

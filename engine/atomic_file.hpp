@@ -1,12 +1,12 @@
-// Engine: writing files so that nothing half-written is ever left behind: the content
-// goes to a temporary file beside the target, which is then renamed into place.
+// Engine: writing files so that nothing half-written is ever left behind (the SDK's
+// implementation: a temporary file beside the target, synced, then renamed into place).
 #pragma once
 
-#include <string>
+#include "engine/plugin/decant_files.hpp"
 
 namespace decant {
 
 // Throws std::runtime_error naming the path when the file cannot be written.
-void write_file_atomically(const std::string& path, const std::string& content);
+using sdk::write_file_atomically;
 
 }  // namespace decant

@@ -211,6 +211,7 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.finish();
     scene.fluid_blocks.push_back(b);
   }
+  top.read("camera", scene.camera);
   for (const char* key : {"solver", "bounds", "containers", "fluid_blocks"}) top.known(key);
   top.finish();
   validate_scene(scene);
@@ -342,6 +343,7 @@ std::string scene_to_json(const SceneDef& scene) {
   root["fluid_blocks"] = json::array();
   for (const FluidBlockDef& b : scene.fluid_blocks)
     root["fluid_blocks"].push_back({{"min", vec(b.min)}, {"max", vec(b.max)}});
+  if (!scene.camera.empty()) root["camera"] = scene.camera;
   return root.dump(2) + "\n";
 }
 

@@ -58,6 +58,9 @@ struct SceneDef {
   BoundsDef bounds;
   std::vector<ContainerDef> containers;
   std::vector<FluidBlockDef> fluid_blocks;
+  // The renderer's default view: "side", "three-quarter" or "ex,ey,ez,tx,ty,tz[,fov]";
+  // empty: the renderer's own default. The engine does not read it.
+  std::string camera;
   std::string source = "<memory>";  // file the scene came from, for messages
 
   // Index of the controllable container, or -1.

@@ -1,14 +1,12 @@
 #include "models/model_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+
+#include "engine/plugin/decant_files.hpp"
 
 namespace decant {
 namespace {
@@ -36,34 +34,6 @@ T load_little_endian(const char* data) {
 }
 
 std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
-
-// Temporary name beside the target, unique per process and call (matches *.tmp.* ignores).
-std::string temporary_path_for(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-}
-
-void write_file_atomically(const std::string& path, std::string_view content) {
-  const std::string temporary = temporary_path_for(path);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw ModelFileError(system_error(path + ": cannot create a temporary file"));
-  std::size_t written = 0;
-  bool ok = true;
-  while (ok && written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) ok = false;
-    else written += static_cast<std::size_t>(n);
-  }
-  ok = ok && ::fsync(fd) == 0;
-  const std::string failure = ok ? "" : system_error(path + ": cannot write");
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || ::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string message = failure.empty() ? system_error(path + ": cannot write") : failure;
-    ::unlink(temporary.c_str());
-    throw ModelFileError(message);
-  }
-}
 
 }  // namespace
 
@@ -179,7 +149,11 @@ void write_model_file(const std::string& path, ModelKind kind, const std::string
   append_little_endian(file, static_cast<std::uint64_t>(payload.size()));
   file.append(payload);
   append_little_endian(file, fnv1a64(file));
-  write_file_atomically(path, file);
+  try {
+    sdk::write_file_atomically(path, file);
+  } catch (const std::runtime_error& e) {
+    throw ModelFileError(e.what());
+  }
 }
 
 ModelFileContents read_model_file(const std::string& path) {

@@ -2,8 +2,6 @@
 // guarded trampolines, plus atomic file writing for save(). Header-only.
 #pragma once
 
-#include <unistd.h>  // getpid
-
 #include <cerrno>
 #include <concepts>
 #include <cstdint>
@@ -14,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "decant_files.hpp"
 #include "decant_plugin.hpp"
 
 namespace decant::sdk {
@@ -134,25 +133,6 @@ decant_model_type make_model_type() {
     type.load = &detail::load<M>;
   }
   return type;
-}
-
-// Writes `content` to a temporary file beside `path` and renames it into place, so a
-// failed save never leaves a half-written model file (plugins do not link the engine).
-inline void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": write failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot move the finished file into place: " + why);
-  }
 }
 
 // The whole file; throws InvalidArgument naming the path when it cannot be read.

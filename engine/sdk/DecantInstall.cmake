@@ -9,6 +9,7 @@ install(FILES
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_skill.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_model.hpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_files.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/decant)
 install(TARGETS decant_plugin_sdk EXPORT DecantTargets)
 install(EXPORT DecantTargets NAMESPACE Decant:: DESTINATION ${DECANT_PACKAGE_DIR})

@@ -72,9 +72,12 @@ TEST(SceneValidation, TheShippedSceneIsValidAndUsesDocumentedDefaults) {
 }
 
 TEST(SceneValidation, SerialisedSceneParsesBackToTheSameScene) {
-  const SceneDef scene = load_scene_file("scenes/pour_water.json");
+  SceneDef scene = load_scene_file("scenes/pour_water.json");
+  scene.camera = "three-quarter";
   const SceneDef again = parse_scene_json(scene_to_json(scene), "round-trip");
   EXPECT_EQ(scene_to_json(again), scene_to_json(scene));
+  EXPECT_EQ(again.camera, "three-quarter");
+  EXPECT_THROW(parse_scene_json(R"({"camera": 3, "containers": [], "fluid_blocks": []})", "c"), SceneError);
 }
 
 TEST(InitialState, FluidBlocksAreFilledOnTheSpacingLattice) {

@@ -8,6 +8,7 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -232,14 +233,28 @@ void sort_by_cell(Workspace& w, State& state) {
   state.id.swap(w.scratch_ids);
 }
 
-// Appends to `list` (capacity `capacity`) offset + j for each j in [begin, end) within h
-// of (xi, yi, zi), skipping j == skip. Four candidates at a time: SSE distances and a bit
-// mask, then only the hits are written. Reads up to three slots past `end`, which the
-// callers' padding makes safe.
+// For a 4-bit mask, the positions of its set bits in order (the rest padded with 0).
+constexpr std::array<std::array<std::uint8_t, 4>, 16> kSetBitPositions = [] {
+  std::array<std::array<std::uint8_t, 4>, 16> table{};
+  for (unsigned m = 0; m < 16; ++m) {
+    int k = 0;
+    for (std::uint8_t b = 0; b < 4; ++b)
+      if (m & (1u << b)) table[m][k++] = b;
+  }
+  return table;
+}();
+
+// Appends to `list` offset + j for each j in [begin, end) within h of (xi, yi, zi),
+// skipping j == skip. Four candidates at a time: SSE distances give a bit mask, and the
+// hits are compacted through kSetBitPositions without a branch (four slots are always
+// written; `count` advances by the hits). The list keeps four slots of slack: at most
+// `capacity` - 4 entries are kept; more only raise `count`, which the caller reports.
+// Reads up to three candidates past `end`, which the callers' padding makes safe.
 inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
                            std::uint32_t skip, float xi, float yi, float zi, float h2, std::uint32_t begin,
                            std::uint32_t end, std::uint32_t offset, std::uint32_t* __restrict list, int capacity,
                            int count) {
+  const int last_write = capacity - 4;
 #if defined(__SSE2__)
   const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
   for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
@@ -250,25 +265,25 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
     unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(r2, radius2)));
     if (end - j0 < 4) bits &= (1u << (end - j0)) - 1u;
     if (skip - j0 < 4) bits &= ~(1u << (skip - j0));
-    while (bits) {
-      list[std::min(count, capacity - 1)] = offset + j0 + static_cast<std::uint32_t>(__builtin_ctz(bits));
-      ++count;
-      bits &= bits - 1;
-    }
+    std::uint32_t* out = list + std::min(count, last_write);
+    const auto& lane = kSetBitPositions[bits];
+    for (int k = 0; k < 4; ++k) out[k] = offset + j0 + lane[k];
+    count += __builtin_popcount(bits);
   }
 #else
   for (std::uint32_t j = begin; j < end; ++j) {
     const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-    list[std::min(count, capacity - 1)] = offset + j;
+    list[std::min(count, last_write)] = offset + j;
     count += (dx * dx + dy * dy + dz * dz < h2) & (j != skip);
   }
 #endif
   return count;
 }
 
-// Pads a list of `count` entries with `sentinel` up to a multiple of kLanes.
+// Pads a list of `count` entries (at most `capacity` - 4 are kept) with `sentinel` up to a
+// multiple of kLanes; returns the padded length.
 inline int pad_list(std::uint32_t* list, int count, int capacity, std::uint32_t sentinel) {
-  count = std::min(count, capacity - 1);
+  count = std::min(count, capacity - 4);
   const int padded = (count + kLanes - 1) / kLanes * kLanes;
   for (int q = count; q < padded; ++q) list[q] = sentinel;
   return padded;
@@ -295,7 +310,7 @@ DECANT_SIMD_CLONES void find_neighbours_block(const Model& model, const std::vec
                                 g.cell_start[row + std::min(cx + 1, g.nx - 1) + 1], 0, list, kMaxFluidNeighbours,
                                 count);
       }
-    bool overflow = count > kMaxFluidNeighbours - 1;
+    bool overflow = count > kMaxFluidNeighbours - 4;
     w.neighbour_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kMaxFluidNeighbours, fluid_sentinel));
 
     // Boundary samples, looked up in each container's own static grid.
@@ -317,7 +332,7 @@ DECANT_SIMD_CLONES void find_neighbours_block(const Model& model, const std::vec
                                  kMaxBoundaryNeighbours, bcount);
       });
     }
-    overflow = overflow || bcount > kMaxBoundaryNeighbours - 1;
+    overflow = overflow || bcount > kMaxBoundaryNeighbours - 4;
     w.boundary_count[i] =
         static_cast<std::uint8_t>(pad_list(blist, bcount, kMaxBoundaryNeighbours, boundary_sentinel));
     w.overflowed[i] = overflow;

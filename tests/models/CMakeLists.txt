@@ -5,7 +5,7 @@ decant_add_test(decant_models_test
   random_forest_test.cpp
   gaussian_process_test.cpp
 )
-target_link_libraries(decant_models_test PRIVATE decant_models nlohmann_json::nlohmann_json)
+target_link_libraries(decant_models_test PRIVATE decant_models decant_engine nlohmann_json::nlohmann_json)
 
 # The plugins through their C ABI: the test dlopens the built libraries.
 decant_add_test(decant_models_plugins_test plugins_test.cpp)

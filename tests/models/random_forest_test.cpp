@@ -1,7 +1,9 @@
 // Random forest: exact facts on tiny data sets, determinism, persistence, and the
-// test-set R² of scikit-learn's RandomForestRegressor with the same settings.
+// test-set R² of scikit-learn's RandomForestRegressor with the same settings, on
+// synthetic data and on Pour transitions recorded from the engine.
 #include <tbb/global_control.h>
 
+#include "engine/csv.hpp"
 #include "models/random_forest.hpp"
 #include "tests/models/model_test_support.hpp"
 
@@ -170,6 +172,46 @@ TEST_P(RandomForestVersusScikitLearn, TestSetR2AgreesWithin002) {
   const double theirs = oracle.at("r2").get<double>();
   EXPECT_NEAR(ours, theirs, 0.02) << "scikit-learn R² " << theirs << ", ours " << ours;
   EXPECT_GT(ours, 0.5);  // the data are learnable: a broken forest would score near 0
+}
+
+// Data the engine really produced: 73 executions of the Pour skill (tests/models/data).
+// Both forests learn the water shares after the pour from (s, theta_d); their mean
+// test-set R² over three folds agrees within 0.02.
+TEST(RandomForestVersusScikitLearnOnEngineData, PourTransitionsR2AgreesWithin002) {
+  const CsvTable table = read_csv("tests/models/data/engine_pour_transitions.csv");
+  const std::vector<std::string> inputs{"x", "z", "theta", "w_cc", "w_tc", "theta_d"};
+  const std::vector<std::string> outputs{"w_cc_next", "w_tc_next"};
+  const auto matrix = [&](const std::vector<std::string>& names) {
+    const std::vector<double> values = table.select(names);
+    return RowMatrix(Eigen::Map<const RowMatrix>(values.data(), static_cast<Eigen::Index>(table.rows.size()),
+                                                 static_cast<Eigen::Index>(names.size())));
+  };
+  const DataSet all{inputs, outputs, matrix(inputs), matrix(outputs)};
+  ASSERT_GE(all.inputs.rows(), 60);
+  const int rows = static_cast<int>(all.inputs.rows()), folds = 3;
+  double ours = 0, theirs = 0;
+  for (int f = 0; f < folds; ++f) {
+    // Fold f tests on rows r with r % 3 == f and trains on the others.
+    DataSet train{inputs, outputs, RowMatrix(0, 6), RowMatrix(0, 2)}, test_set = train;
+    for (int r = 0; r < rows; ++r) {
+      DataSet& d = r % folds == f ? test_set : train;
+      d.inputs.conservativeResize(d.inputs.rows() + 1, Eigen::NoChange);
+      d.outputs.conservativeResize(d.outputs.rows() + 1, Eigen::NoChange);
+      d.inputs.row(d.inputs.rows() - 1) = all.inputs.row(r);
+      d.outputs.row(d.outputs.rows() - 1) = all.outputs.row(r);
+    }
+    RandomForestRegressor forest(RandomForestOptions{});  // 100 trees, depth 20: the paper's
+    forest.fit(train.inputs, train.outputs);
+    ours += test::r2_score(test_set.outputs, forest.predict(test_set.inputs)) / folds;
+    const test::TemporaryDirectory dir;
+    const nlohmann::json oracle = test::run_sklearn_oracle(
+        dir, "forest", train, test_set,
+        {{"trees", 100}, {"max_depth", 20}, {"min_samples_split", 2}, {"min_samples_leaf", 1}, {"seed", 0}});
+    ASSERT_FALSE(oracle.is_null());
+    theirs += oracle.at("r2").get<double>() / folds;
+  }
+  EXPECT_NEAR(ours, theirs, 0.02) << "scikit-learn mean R² " << theirs << ", ours " << ours;
+  EXPECT_GT(ours, 0.8);  // the share poured is learnable from theta_d
 }
 
 INSTANTIATE_TEST_SUITE_P(Settings, RandomForestVersusScikitLearn,

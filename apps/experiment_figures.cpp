@@ -86,7 +86,7 @@ void write_figure5(const planning::ExperimentConfig& config, const plugin::Plugi
     return;
   }
   try {
-    render::Renderer renderer(360, 300);
+    render::Renderer renderer(300, 250);
     const render::Image accurate = render_pour(config, registry, best, renderer, 6);
     const render::Image inaccurate = render_pour(config, registry, worst, renderer, 6);
     char top[160], bottom[160];

@@ -149,6 +149,12 @@ struct ForestCase {
   double noise;
 };
 
+std::string case_name(const ForestCase& c) {
+  return "depth" + std::to_string(c.max_depth) + "_split" + std::to_string(c.min_samples_split) + "_leaf" +
+         std::to_string(c.min_samples_leaf) + "_noise" + std::to_string(static_cast<int>(c.noise * 10)) + "tenths";
+}
+void PrintTo(const ForestCase& c, std::ostream* os) { *os << case_name(c); }
+
 class RandomForestVersusScikitLearn : public ::testing::TestWithParam<ForestCase> {};
 
 // Same settings (100 trees, bootstrap, every feature at each split): the test-set R²
@@ -216,7 +222,8 @@ TEST(RandomForestVersusScikitLearnOnEngineData, PourTransitionsR2AgreesWithin002
 
 INSTANTIATE_TEST_SUITE_P(Settings, RandomForestVersusScikitLearn,
                          ::testing::Values(ForestCase{20, 2, 1, 0.1}, ForestCase{6, 10, 4, 0.3},
-                                           ForestCase{0, 2, 1, 0.0}));
+                                           ForestCase{0, 2, 1, 0.0}),
+                         [](const ::testing::TestParamInfo<ForestCase>& p) { return case_name(p.param); });
 
 }  // namespace
 }  // namespace decant

@@ -4,6 +4,8 @@ target_link_libraries(decant_cli PUBLIC decant_options)
 # One source file per group of subcommands, each owned by the module it drives.
 add_executable(decant
   main.cpp
+  input_errors.cpp
+  plugin_options.cpp
   simulate_command.cpp
   plugin_commands.cpp
   ml_command.cpp

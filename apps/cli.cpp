@@ -10,6 +10,19 @@
 
 namespace decant::cli {
 
+double parse_number(const std::string& what, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value))
+    throw UsageError(what + ": expected a number, got '" + text + "'");
+  return value;
+}
+
 ArgParser::ArgParser(std::string command, std::string summary)
     : command_(std::move(command)), summary_(std::move(summary)) {}
 
@@ -56,18 +69,7 @@ ArgParser& ArgParser::option(const std::string& name, const std::string& metavar
 
 ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help,
                              double* out) {
-  options_.push_back({name, metavar, help, [out, name](const std::string& v) {
-                        std::size_t used = 0;
-                        double value = 0;
-                        try {
-                          value = std::stod(v, &used);
-                        } catch (const std::exception&) {
-                          used = 0;
-                        }
-                        if (used != v.size() || v.empty() || !std::isfinite(value))
-                          throw UsageError("--" + name + ": expected a number, got '" + v + "'");
-                        *out = value;
-                      }});
+  options_.push_back({name, metavar, help, [out, name](const std::string& v) { *out = parse_number("--" + name, v); }});
   return *this;
 }
 

@@ -15,6 +15,9 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A finite number, or UsageError("<what>: expected a number, got '<text>'").
+double parse_number(const std::string& what, const std::string& text);
+
 // Exit codes of every command (DESIGN.md): 0 success, 1 internal failure, 2 bad input.
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
 

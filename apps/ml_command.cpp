@@ -7,16 +7,13 @@
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "apps/input_errors.hpp"
 #include "engine/csv.hpp"
 #include "models/column_model.hpp"
 
 namespace decant::cli {
 
 namespace {
-
-bool is_input_error(const std::exception& e) {
-  return dynamic_cast<const CsvError*>(&e) || dynamic_cast<const ModelFileError*>(&e);
-}
 
 RowMatrix columns_of(const CsvTable& table, const std::vector<std::string>& names) {
   const std::vector<double> values = table.select(names);
@@ -216,10 +213,10 @@ int ml_command(int argc, char** argv) {
     print_ml_help();
     return sub.empty() ? kExitBadInput : kExitOk;
   }
-  if (sub == "fit") return run_guarded("ml fit", [&] { return fit_command(argc - 1, argv + 1); }, is_input_error);
+  if (sub == "fit") return run_guarded("ml fit", [&] { return fit_command(argc - 1, argv + 1); }, is_bad_input);
   if (sub == "predict")
-    return run_guarded("ml predict", [&] { return predict_command(argc - 1, argv + 1); }, is_input_error);
-  if (sub == "info") return run_guarded("ml info", [&] { return info_command(argc - 1, argv + 1); }, is_input_error);
+    return run_guarded("ml predict", [&] { return predict_command(argc - 1, argv + 1); }, is_bad_input);
+  if (sub == "info") return run_guarded("ml info", [&] { return info_command(argc - 1, argv + 1); }, is_bad_input);
   std::cerr << "decant ml: unknown command '" << sub << "' (see 'decant ml --help')\n";
   return kExitBadInput;
 }

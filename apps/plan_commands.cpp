@@ -9,6 +9,8 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/experiment_figures.hpp"
+#include "apps/input_errors.hpp"
+#include "apps/plugin_options.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
 #include "engine/plugin/registry.hpp"
@@ -21,33 +23,9 @@ namespace decant::cli {
 
 namespace {
 
-constexpr const char* kPluginHelp = "also load this plugin library (or every *.so in this folder); repeatable";
-
-bool is_bad_input(const std::exception& e) {
-  if (dynamic_cast<const SceneError*>(&e) || dynamic_cast<const CsvError*>(&e)) return true;
-  const auto* p = dynamic_cast<const plugin::PluginError*>(&e);
-  return p && p->status() == DECANT_INVALID_ARGUMENT;
-}
-
-plugin::PluginRegistry load_registry(const std::vector<std::string>& extra) {
-  plugin::PluginRegistry registry = plugin::PluginRegistry::with_default_plugins(extra);
-  for (const plugin::LoadError& e : registry.errors()) std::cerr << "plugin load error: " << e.message() << "\n";
-  return registry;
-}
-
 std::vector<double> parse_goal(const std::string& text) {
   std::vector<double> values;
-  for (const std::string& part : split_names(text)) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != part.size()) throw UsageError("--goal: not a number: '" + part + "'");
-    values.push_back(v);
-  }
+  for (const std::string& part : split_names(text)) values.push_back(parse_number("--goal", part));
   return values;
 }
 
@@ -98,7 +76,7 @@ int plan_command(int argc, char** argv) {
         .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
         .option("threads", "T", "engine threads (default: the configuration's)", &threads)
         .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
-        .repeated("plugin", "PATH", kPluginHelp, &plugins)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Without --models the prior models are used (the kinematic MovePourer model and the\n"
                 "round-1 Pour model); they have no MDEs, so add --no-preconditions.\n"
                 "Example: decant plan --task water-in-box --goal 0.3 --models results/");
@@ -173,7 +151,7 @@ int experiment_command(int argc, char** argv) {
         .option("seed", "S", "seed of all randomness (default 0)", &seed)
         .option("threads", "T", "engine threads (default 2)", &threads)
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
-        .repeated("plugin", "PATH", kPluginHelp, &plugins)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
                 "files), mde_validation.json, results.json, results.csv, figure4.png and\n"
                 "figure5_accurate.png / figure5_inaccurate.png. Interrupt at any time: re-running\n"

@@ -10,6 +10,8 @@
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "apps/input_errors.hpp"
+#include "apps/plugin_options.hpp"
 #include "engine/frames.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
@@ -24,24 +26,6 @@ using json = nlohmann::ordered_json;
 using plugin::ModelType;
 using plugin::PluginRegistry;
 using plugin::Skill;
-
-constexpr const char* kPluginOptionHelp = "also load this plugin library (or every *.so in this folder)";
-constexpr const char* kSearchEpilog =
-    "Plugins are loaded from the folder next to the decant binary (plugins/, or\n"
-    "lib/decant/plugins/ when installed), then from each folder of DECANT_PLUGIN_PATH\n"
-    "(colon-separated), then from every --plugin PATH.\n";
-
-bool is_bad_input(const std::exception& e) {
-  if (dynamic_cast<const SceneError*>(&e)) return true;
-  const auto* p = dynamic_cast<const plugin::PluginError*>(&e);
-  return p && p->status() == DECANT_INVALID_ARGUMENT;
-}
-
-PluginRegistry load_registry(const std::vector<std::string>& extra) {
-  PluginRegistry registry = PluginRegistry::with_default_plugins(extra);
-  for (const plugin::LoadError& e : registry.errors()) std::cerr << "plugin load error: " << e.message() << "\n";
-  return registry;
-}
 
 json state_json(const HighLevelState& s) {
   return {{"x", s.x}, {"z", s.z}, {"theta", s.theta}, {"w_cc", s.w_cc}, {"w_tc", s.w_tc}};
@@ -141,7 +125,7 @@ int plugins_command(int argc, char** argv) {
                               "parameters with bounds and step limits, models by kind and skill served.");
     args.repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("json", "print one JSON object instead of the listing", &as_json)
-        .epilog(std::string(kSearchEpilog) +
+        .epilog(std::string(kPluginSearchEpilog) +
                 "Libraries that fail to load are reported on stderr; the listing still succeeds (exit 0).");
     if (!args.parse(argc, argv)) return kExitOk;
     const PluginRegistry registry = load_registry(extra);
@@ -181,7 +165,7 @@ int run_skill_command(int argc, char** argv) {
         .repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("ignore-precondition", "run even when the skill's precondition does not hold", &ignore_precondition)
         .flag("quiet", "no progress bar", &quiet)
-        .epilog(std::string(kSearchEpilog) +
+        .epilog(std::string(kPluginSearchEpilog) +
                 "Missing parameters take the first of 100 seeded samples whose precondition holds.\n"
                 "Increments beyond 1 m/s and 3 rad/s are scaled down to those limits.\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");

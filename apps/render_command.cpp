@@ -9,6 +9,7 @@
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "apps/input_errors.hpp"
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -18,10 +19,6 @@
 namespace decant::cli {
 
 namespace {
-
-bool is_input_error(const std::exception& e) {
-  return dynamic_cast<const SceneError*>(&e) || dynamic_cast<const CsvError*>(&e);
-}
 
 struct ImageSize {
   int width = 720, height = 720;
@@ -203,7 +200,7 @@ int render_command(int argc, char** argv) {
     std::printf("water after %d steps: %s\n", steps, format_water(sim.measure(), sim.model()).c_str());
     if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
     return kExitOk;
-  }, is_input_error);
+  }, is_bad_input);
 }
 
 }  // namespace decant::cli

@@ -7,6 +7,7 @@
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "apps/input_errors.hpp"
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -15,10 +16,6 @@
 namespace decant::cli {
 
 namespace {
-bool is_input_error(const std::exception& e) {
-  return dynamic_cast<const SceneError*>(&e) || dynamic_cast<const CsvError*>(&e);
-}
-
 void print_accounting(const Simulation& sim) {
   const Measurement m = sim.measure();
   std::printf("water accounting after %lld steps (%.3f s), %zu particles:\n", static_cast<long long>(m.step), m.time,
@@ -92,7 +89,7 @@ int simulate_command(int argc, char** argv) {
     std::printf("\n");
     if (exporter) std::printf("exported %d frames to %s\n", exporter->frames_written(), export_dir.c_str());
     return kExitOk;
-  }, is_input_error);
+  }, is_bad_input);
 }
 
 }  // namespace decant::cli

@@ -58,15 +58,9 @@ class LocalGrid {
   // Calls f(index) for every point (of the ordered set) in the 27 cells around p.
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
-    const int cx = coord(p.x - region_.min.x, nx_), cy = coord(p.y - region_.min.y, ny_),
-              cz = coord(p.z - region_.min.z, nz_);
-    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
-      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
-        const std::size_t row = (static_cast<std::size_t>(z) * ny_ + y) * nx_;
-        const std::uint32_t begin = cell_start_[row + std::max(cx - 1, 0)];
-        const std::uint32_t end = cell_start_[row + std::min(cx + 1, nx_ - 1) + 1];
-        for (std::uint32_t k = begin; k < end; ++k) f(k);
-      }
+    for_each_run(p, [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t k = begin; k < end; ++k) f(k);
+    });
   }
 
   const Box& region() const { return region_; }

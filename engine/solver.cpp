@@ -353,6 +353,18 @@ void find_neighbours(const Model& model, const std::vector<Pose>& poses, Workspa
 // particle): poly6 as (h^2 - r^2)^3, the spiky gradient as (h - r)^2 / r times the offset.
 // Out-of-range pairs contribute exactly zero through the max(., 0) clamps.
 
+// The spiky gradient's radial factor (h - r)^2 / r, zero beyond h.
+inline float spiky_term(float r2, float h) {
+  const float r = std::sqrt(std::max(r2, kTinySquared));
+  const float e = std::max(h - r, 0.0f);
+  return e * e / r;
+}
+// The poly6 kernel's (h^2 - r^2)^3, zero beyond h.
+inline float poly6_term(float r2, float h2) {
+  const float d = std::max(h2 - r2, 0.0f);
+  return d * d * d;
+}
+
 struct DensityArgs {
   const float *px, *py, *pz, *bx, *by, *bz, *bvolume;
   const std::uint32_t *neighbours, *boundary_neighbours;
@@ -373,11 +385,8 @@ DECANT_SIMD_CLONES void density_block(const DensityArgs& a, std::size_t begin, s
       const std::uint32_t j = list[q];
       const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
       const float r2 = dx * dx + dy * dy + dz * dz;
-      const float d = std::max(a.h2 - r2, 0.0f);
-      w_sum += d * d * d;
-      const float r = std::sqrt(std::max(r2, kTinySquared));
-      const float e = std::max(a.h - r, 0.0f);
-      const float s = e * e / r;
+      w_sum += poly6_term(r2, a.h2);
+      const float s = spiky_term(r2, a.h);
       gx += s * dx;
       gy += s * dy;
       gz += s * dz;
@@ -392,11 +401,8 @@ DECANT_SIMD_CLONES void density_block(const DensityArgs& a, std::size_t begin, s
       const float dx = xi - a.bx[b], dy = yi - a.by[b], dz = zi - a.bz[b];
       const float r2 = dx * dx + dy * dy + dz * dz;
       const float vb = a.bvolume[b];
-      const float d = std::max(a.h2 - r2, 0.0f);
-      bw_sum += vb * d * d * d;
-      const float r = std::sqrt(std::max(r2, kTinySquared));
-      const float e = std::max(a.h - r, 0.0f);
-      const float s = vb * e * e / r;
+      bw_sum += vb * poly6_term(r2, a.h2);
+      const float s = vb * spiky_term(r2, a.h);
       bgx += s * dx;
       bgy += s * dy;
       bgz += s * dz;
@@ -445,9 +451,7 @@ DECANT_SIMD_CLONES void position_block(const PositionArgs& a, std::size_t begin,
         const float d = std::max(a.h2 - r2, 0.0f);
         const float ratio = d * d * d * a.inv_w_dq_unscaled;
         const float ratio2 = ratio * ratio;
-        const float r = std::sqrt(std::max(r2, kTinySquared));
-        const float e = std::max(a.h - r, 0.0f);
-        const float s = (li + a.lambda[j] - a.tensile_scale * ratio2 * ratio2) * e * e / r;
+        const float s = (li + a.lambda[j] - a.tensile_scale * ratio2 * ratio2) * spiky_term(r2, a.h);
         sx += s * dx;
         sy += s * dy;
         sz += s * dz;
@@ -459,9 +463,7 @@ DECANT_SIMD_CLONES void position_block(const PositionArgs& a, std::size_t begin,
         const float r2 = dx * dx + dy * dy + dz * dz;
         const float d = std::max(a.h2 - r2, 0.0f);
         const float corr = power(d * d * d * a.inv_w_dq_unscaled, a.tensile_n);
-        const float r = std::sqrt(std::max(r2, kTinySquared));
-        const float e = std::max(a.h - r, 0.0f);
-        const float s = (li + a.lambda[j] - a.tensile_scale * corr) * e * e / r;
+        const float s = (li + a.lambda[j] - a.tensile_scale * corr) * spiky_term(r2, a.h);
         sx += s * dx;
         sy += s * dy;
         sz += s * dz;
@@ -475,9 +477,7 @@ DECANT_SIMD_CLONES void position_block(const PositionArgs& a, std::size_t begin,
       const std::uint32_t b = blist[q];
       const float dx = xi - a.bx[b], dy = yi - a.by[b], dz = zi - a.bz[b];
       const float r2 = dx * dx + dy * dy + dz * dz;
-      const float r = std::sqrt(std::max(r2, kTinySquared));
-      const float e = std::max(a.h - r, 0.0f);
-      const float s = a.bvolume[b] * e * e / r;
+      const float s = a.bvolume[b] * spiky_term(r2, a.h);
       bsx += s * dx;
       bsy += s * dy;
       bsz += s * dz;
@@ -650,9 +650,7 @@ DECANT_SIMD_CLONES void vorticity_block(const VelocityArgs& a, std::size_t begin
       const std::uint32_t j = list[q];
       const float dx = xi - a.px[j], dy = yi - a.py[j], dz = zi - a.pz[j];
       const float r2 = dx * dx + dy * dy + dz * dz;
-      const float r = std::sqrt(std::max(r2, kTinySquared));
-      const float e = std::max(a.h - r, 0.0f);
-      const float s = e * e / r;
+      const float s = spiky_term(r2, a.h);
       const float gx = s * dx, gy = s * dy, gz = s * dz;
       const float ux = a.vx[j] - vxi, uy = a.vy[j] - vyi, uz = a.vz[j] - vzi;
       ox += gy * uz - gz * uy;

@@ -545,30 +545,32 @@ class Runner {
   }
 
   void write_results(const ExperimentResults& results) {
+    const std::vector<std::string> columns{"round",      "task",      "planner",
+                                           "goals",      "plans_found", "plan_found_rate",
+                                           "successes",  "success_given_plan", "mean_spill",
+                                           "median_plan_seconds", "mean_plan_seconds"};
     json rows = json::array();
-    CsvTable csv;
-    csv.columns = {"round", "task", "planner", "goals", "plans_found", "plan_found_rate", "successes",
-                   "success_given_plan", "mean_spill", "median_plan_seconds", "mean_plan_seconds"};
-    std::ostringstream text;
-    text << "round,task,planner,goals,plans_found,plan_found_rate,successes,success_given_plan,mean_spill,"
-            "median_plan_seconds,mean_plan_seconds\n";
+    std::ostringstream text;  // results.csv: the same rows, one line each
+    for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
+    text << "\n";
     for (const SummaryRow& r : results.summary) {
-      rows.push_back({{"round", r.round},
-                      {"task", r.task},
-                      {"planner", r.planner},
-                      {"goals", r.goals},
-                      {"plans_found", r.plans_found},
-                      {"plan_found_rate", r.plan_found_rate},
-                      {"successes", r.successes},
-                      {"success_given_plan", r.success_given_plan},
-                      {"mean_spill", r.mean_spill},
-                      {"median_plan_seconds", r.median_plan_seconds},
-                      {"mean_plan_seconds", r.mean_plan_seconds}});
-      char line[512];
-      std::snprintf(line, sizeof line, "%d,%s,%s,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f\n", r.round, r.task.c_str(),
-                    r.planner.c_str(), r.goals, r.plans_found, r.plan_found_rate, r.successes, r.success_given_plan,
-                    r.mean_spill, r.median_plan_seconds, r.mean_plan_seconds);
-      text << line;
+      const json row = {{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"goals", r.goals},
+                        {"plans_found", r.plans_found},
+                        {"plan_found_rate", r.plan_found_rate},
+                        {"successes", r.successes},
+                        {"success_given_plan", r.success_given_plan},
+                        {"mean_spill", r.mean_spill},
+                        {"median_plan_seconds", r.median_plan_seconds},
+                        {"mean_plan_seconds", r.mean_plan_seconds}};
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const json& v = row.at(columns[c]);
+        text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
+      }
+      text << "\n";
+      rows.push_back(row);
     }
     json validation = json::array();
     for (const MdeValidation& v : results.validation)

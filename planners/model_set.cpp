@@ -39,10 +39,6 @@ const ModelSet::Slot& ModelSet::slot(const std::string& skill) const {
   return const_cast<ModelSet*>(this)->slot(skill);
 }
 
-const std::string& ModelSet::model_name(const std::string& skill) const {
-  return slot(skill).effect->type().name();
-}
-
 void ModelSet::use_initial_models() {
   for (Slot& s : slots_) {
     const bool learned = registry_.model_type(s.config.model).needs_fit();

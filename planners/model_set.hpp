@@ -35,7 +35,6 @@ class ModelSet {
   std::vector<SkillEntry> entries(bool with_deviation_estimators) const;
   // d(s', M(s, params)) of the skill's current model on one transition.
   double deviation_of(const std::string& skill, const Transition& t) const;
-  const std::string& model_name(const std::string& skill) const;
 
   // models/manifest.json: which files hold each skill's model and MDE, so that
   // `decant plan --models DIR` can load them.

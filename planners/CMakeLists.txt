@@ -7,6 +7,7 @@ add_library(decant_planners STATIC
   figure.cpp
   model_set.cpp
   planner.cpp
+  plot.cpp
   records.cpp
   task.cpp
 )

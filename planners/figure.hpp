@@ -1,16 +1,29 @@
-// Planning: the Figure-4-style bar chart of an experiment (plan-found rate and execution
-// success given a plan, with and without model preconditions), as a PNG.
+// Planning: the paper's Figure 4 (plan-found rate and execution success given a plan,
+// with and without model preconditions) as a PNG, drawn on the plotting canvas.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "planners/experiment.hpp"
+#include "planners/plot.hpp"
 
 namespace decant::planning {
 
-// Draws the rows of one round (two panels, a bar per task and planner) and writes the
-// PNG atomically. Throws std::runtime_error when the file cannot be written.
+// One bar of each panel: a task and planner's two rates (shares in [0, 1]) with the ends
+// of their 95% intervals (NaN: no error bar).
+struct Figure4Bar {
+  std::string task{}, planner{};  // "box-at-location" / "water-in-box"; "ours" / "control"
+  double plan_found = 0, plan_found_low = plot::kAuto, plan_found_high = plot::kAuto;
+  double success_given_plan = 0, success_low = plot::kAuto, success_high = plot::kAuto;
+};
+
+// Two panels (plan found, success given a plan), a bar per task and planner.
+plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle);
+// The same, written atomically. Throws std::runtime_error when the file cannot be written.
+void write_figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle,
+                   const std::string& path);
+// The rows of one round of an experiment.
 void write_figure4(const std::vector<SummaryRow>& rows, int round, const std::string& path);
 
 }  // namespace decant::planning

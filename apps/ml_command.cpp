@@ -48,7 +48,8 @@ double r2(const RowMatrix& truth, const RowMatrix& prediction, Eigen::Index colu
   return spread > 0 ? 1.0 - (truth.col(column) - prediction.col(column)).squaredNorm() / spread : 0.0;
 }
 
-constexpr const char* kForestOptions[] = {"trees", "max-depth", "min-samples-split", "min-samples-leaf", "no-bootstrap"};
+constexpr const char* kForestOptions[] = {"trees", "max-depth", "min-samples-split", "min-samples-leaf", "no-bootstrap",
+                                          "features-in-order"};
 constexpr const char* kGpOptions[] = {"nu", "restarts", "anisotropic", "no-signal-variance", "no-white-noise",
                                       "alpha", "length-scale", "signal-variance", "noise-level",
                                       "length-scale-bounds", "signal-variance-bounds", "noise-level-bounds",
@@ -59,7 +60,7 @@ int fit_command(int argc, char** argv) {
   RandomForestOptions forest;
   GaussianProcessOptions gp;
   long long seed = 0;
-  bool no_bootstrap = false, anisotropic = false, no_signal_variance = false, no_white_noise = false;
+  bool no_bootstrap = false, features_in_order = false, anisotropic = false, no_signal_variance = false, no_white_noise = false;
   bool no_optimize = false, raw_inputs = false, raw_outputs = false;
   double length_scale = 1.0;
   std::string length_scale_bounds, signal_variance_bounds, noise_level_bounds;
@@ -78,6 +79,8 @@ int fit_command(int argc, char** argv) {
       .option("min-samples-leaf", "K", "forest: fewest samples in each child of a split (default 1)",
               &forest.min_samples_leaf)
       .flag("no-bootstrap", "forest: every tree sees all rows once", &no_bootstrap)
+      .flag("features-in-order", "forest: try features in column order at each node (default: random, as scikit-learn)",
+            &features_in_order)
       .option("nu", "NU", "GP: Matern smoothness, 1.5 or 2.5 (default 2.5)", &gp.nu)
       .option("restarts", "R", "GP: optimiser restarts from random points (default 0)", &gp.restarts)
       .flag("anisotropic", "GP: one length scale per input", &anisotropic)
@@ -120,6 +123,7 @@ int fit_command(int argc, char** argv) {
   ColumnModel::Regressor regressor = [&]() -> ColumnModel::Regressor {
     if (is_forest) {
       forest.bootstrap = !no_bootstrap;
+      forest.shuffle_features = !features_in_order;
       forest.seed = static_cast<std::uint64_t>(seed);
       RandomForestRegressor model(forest);
       model.fit(x, y);

@@ -41,8 +41,9 @@ struct Tree {
 template <int Outputs>
 class TreeBuilder {
  public:
-  TreeBuilder(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights)
-      : data_(data), options_(options), outputs_(Outputs > 0 ? Outputs : data.outputs), stride_(outputs_ + 1) {
+  TreeBuilder(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights,
+              RandomNumberGenerator& rng)
+      : data_(data), options_(options), outputs_(Outputs > 0 ? Outputs : data.outputs), stride_(outputs_ + 1), rng_(rng) {
     const std::size_t n = data.samples;
     // Per sample, contiguously: its weight (bootstrap count) and weight * target.
     sample_stats_.resize(n * stride_);
@@ -63,6 +64,8 @@ class TreeBuilder {
     }
     goes_left_.resize(n);
     scratch_.resize(present_);
+    feature_order_.resize(data.features);
+    std::iota(feature_order_.begin(), feature_order_.end(), 0u);
     dynamic_sums_.resize(Outputs > 0 ? 0 : 3 * outputs_);
   }
 
@@ -139,11 +142,18 @@ class TreeBuilder {
     }
     if (impurity / static_cast<double>(k_outputs) <= DBL_EPSILON) return {};
 
+    // As scikit-learn, the features are tried in a fresh random order at every node, and
+    // only a strictly better split replaces the best so far: of equally good splits (in
+    // small nodes, often the same partition reached through several features) a random
+    // feature's wins, not always the lowest-numbered one's.
+    if (options_.shuffle_features)
+      for (std::size_t i = data_.features; i > 1; --i)
+        std::swap(feature_order_[i - 1], feature_order_[rng_.below(static_cast<std::uint32_t>(i))]);
     Split best;
     double best_proxy = -std::numeric_limits<double>::infinity();
-    for (std::size_t f = 0; f < data_.features; ++f) {
+    for (const std::uint32_t f : feature_order_) {
       const SortedEntry* e = &entries_[f * present_];
-      if (!(e[end - 1].value > e[begin].value)) continue;  // constant in this node
+      if (!distinct(e[begin].value, e[end - 1].value)) continue;  // constant in this node
       scan_feature(e, begin, end, min_leaf, sums, weight, f, best, best_proxy);
     }
     return best;
@@ -169,7 +179,7 @@ class TreeBuilder {
     for (; p + 1 < begin + min_leaf; ++p) add(p);
     for (; p < end - min_leaf; ++p) {
       add(p);
-      if (!(e[p + 1].value > e[p].value)) continue;  // only between distinct values
+      if (!distinct(e[p].value, e[p + 1].value)) continue;
       double left_squares = 0, right_squares = 0;
       for (std::size_t k = 0; k < k_outputs; ++k) {
         const double right = node_sums[k] - left[k];
@@ -183,6 +193,10 @@ class TreeBuilder {
       }
     }
   }
+
+  // Whether a split may separate sorted values a <= b: as scikit-learn (its
+  // FEATURE_THRESHOLD), values at most 1e-7 apart count as equal.
+  static bool distinct(float a, float b) { return b > a + 1e-7f; }
 
   // Mid-point threshold a < t < b in single precision (scikit-learn falls back to a when
   // the mid-point rounds onto b).
@@ -221,18 +235,25 @@ class TreeBuilder {
   std::vector<std::uint8_t> goes_left_;
   std::vector<SortedEntry> scratch_;
   std::vector<double> dynamic_sums_;      // node, square and left sums when Outputs is 0
+  RandomNumberGenerator& rng_;            // the tree's: the order features are tried in
+  std::vector<std::uint32_t> feature_order_;
 };
 
-Tree build_tree(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights) {
+Tree build_tree(const TrainingData& data, const RandomForestOptions& options, const std::vector<std::uint32_t>& weights,
+                RandomNumberGenerator& rng) {
   switch (data.outputs) {
-    case 1: return TreeBuilder<1>(data, options, weights).build();
-    case 2: return TreeBuilder<2>(data, options, weights).build();
-    case 3: return TreeBuilder<3>(data, options, weights).build();
-    case 4: return TreeBuilder<4>(data, options, weights).build();
-    case 5: return TreeBuilder<5>(data, options, weights).build();
-    default: return TreeBuilder<0>(data, options, weights).build();
+    case 1: return TreeBuilder<1>(data, options, weights, rng).build();
+    case 2: return TreeBuilder<2>(data, options, weights, rng).build();
+    case 3: return TreeBuilder<3>(data, options, weights, rng).build();
+    case 4: return TreeBuilder<4>(data, options, weights, rng).build();
+    case 5: return TreeBuilder<5>(data, options, weights, rng).build();
+    default: return TreeBuilder<0>(data, options, weights, rng).build();
   }
 }
+
+// The options' byte in a model file (once only the bootstrap flag, so older files read as
+// fitted: without shuffled features).
+constexpr std::uint8_t kBootstrapFlag = 1, kShuffleFlag = 2;
 
 void check_finite(const RowMatrix& m, const char* what) {
   if (!m.allFinite()) throw std::invalid_argument(std::string("random forest: ") + what + " contain NaN or infinity");
@@ -282,12 +303,12 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
   std::vector<Tree> trees(static_cast<std::size_t>(options_.trees));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, trees.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      // Tree t's stream draws its bootstrap, then the order features are tried in.
+      RandomNumberGenerator rng(options_.seed, t);
       std::vector<std::uint32_t> weights(n, options_.bootstrap ? 0u : 1u);
-      if (options_.bootstrap) {
-        RandomNumberGenerator rng(options_.seed, t);
+      if (options_.bootstrap)
         for (std::size_t draw = 0; draw < n; ++draw) ++weights[rng.below(static_cast<std::uint32_t>(n))];
-      }
-      trees[t] = build_tree(data, options_, weights);
+      trees[t] = build_tree(data, options_, weights, rng);
     }
   });
 
@@ -416,7 +437,7 @@ void RandomForestRegressor::write(ByteWriter& out) const {
   out.u32(static_cast<std::uint32_t>(options_.max_depth));
   out.u32(static_cast<std::uint32_t>(options_.min_samples_split));
   out.u32(static_cast<std::uint32_t>(options_.min_samples_leaf));
-  out.u8(options_.bootstrap ? 1 : 0);
+  out.u8(static_cast<std::uint8_t>((options_.bootstrap ? kBootstrapFlag : 0) | (options_.shuffle_features ? kShuffleFlag : 0)));
   out.u64(options_.seed);
   out.u32(static_cast<std::uint32_t>(inputs_));
   out.u32(static_cast<std::uint32_t>(outputs_));
@@ -443,9 +464,10 @@ RandomForestRegressor RandomForestRegressor::read(ByteReader& in) {
   options.max_depth = small_int("forest.max_depth", 0);
   options.min_samples_split = small_int("forest.min_samples_split", 2);
   options.min_samples_leaf = small_int("forest.min_samples_leaf", 1);
-  const std::uint8_t bootstrap = in.u8("forest.bootstrap");
-  if (bootstrap > 1) in.fail("forest.bootstrap", "must be 0 or 1");
-  options.bootstrap = bootstrap == 1;
+  const std::uint8_t flags = in.u8("forest.flags");
+  if (flags & ~(kBootstrapFlag | kShuffleFlag)) in.fail("forest.flags", "unknown flags " + std::to_string(flags));
+  options.bootstrap = (flags & kBootstrapFlag) != 0;
+  options.shuffle_features = (flags & kShuffleFlag) != 0;  // files older than the option: index order, as fitted
   options.seed = in.u64("forest.seed");
   RandomForestRegressor forest(options);
   forest.inputs_ = small_int("forest.inputs", 1);

@@ -1,5 +1,6 @@
 // Learned models: a multi-output random-forest regressor with scikit-learn's semantics
-// (bootstrap, every feature tried at each split, mid-point thresholds, MSE impurity).
+// (bootstrap, every feature tried, in a random order, at each split, mid-point
+// thresholds, MSE impurity summed over the outputs).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@ struct RandomForestOptions {
   int min_samples_split = 2;   // a node with fewer (distinct) samples is a leaf
   int min_samples_leaf = 1;    // each child of a split keeps at least this many
   bool bootstrap = true;       // each tree sees n draws with replacement
+  bool shuffle_features = true;  // try the features in a random order at each node (false: index order)
   std::uint64_t seed = 0;
 
   void validate() const;  // throws std::invalid_argument naming the option

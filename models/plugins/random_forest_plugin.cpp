@@ -12,21 +12,23 @@ namespace lp = decant::learned_plugin;
 class RandomForestEffectModel {
  public:
   static constexpr decant::sdk::ModelInfo info{
-      "random_forest", "1.0.0",
+      "random_forest", "1.1.0",
       "random forest (100 trees, depth 20 by default) from standardised (s, params) to s'; "
-      "options: trees, max_depth, min_samples_split, min_samples_leaf, bootstrap",
+      "options: trees, max_depth, min_samples_split, min_samples_leaf, bootstrap, shuffle_features",
       DECANT_MODEL_EFFECT, "*", 1.0};
 
   RandomForestEffectModel(const std::string& skill, uint32_t num_params, const std::string& options_json)
       : served_{skill, num_params} {
     const lp::Options o(info.name, options_json,
-                        {"trees", "max_depth", "min_samples_split", "min_samples_leaf", "bootstrap"});
+                        {"trees", "max_depth", "min_samples_split", "min_samples_leaf", "bootstrap",
+                         "shuffle_features"});
     decant::RandomForestOptions forest;
     forest.trees = o.integer("trees", forest.trees, 1);
     forest.max_depth = o.integer("max_depth", forest.max_depth, 0);
     forest.min_samples_split = o.integer("min_samples_split", forest.min_samples_split, 2);
     forest.min_samples_leaf = o.integer("min_samples_leaf", forest.min_samples_leaf, 1);
     forest.bootstrap = o.boolean("bootstrap", forest.bootstrap);
+    forest.shuffle_features = o.boolean("shuffle_features", forest.shuffle_features);
     forest_ = decant::RandomForestRegressor(forest);
   }
 

@@ -47,20 +47,40 @@ struct DataSet {
   RowMatrix inputs, outputs;
 };
 
+// A standard normal draw (Box-Muller).
+inline double gaussian(RandomNumberGenerator& rng) {
+  const double u = 1.0 - rng.uniform(), v = rng.uniform();
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
+}
+
 // A smooth function of 3 inputs in [-1, 1] with 2 outputs, plus Gaussian noise of the
 // given standard deviation.
 inline DataSet smooth_two_output_data(int rows, std::uint64_t seed, double noise) {
   RandomNumberGenerator rng(seed);
   DataSet d{{"a", "b", "c"}, {"y1", "y2"}, RowMatrix(rows, 3), RowMatrix(rows, 2)};
-  const auto gaussian = [&] {  // Box-Muller
-    const double u = 1.0 - rng.uniform(), v = rng.uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
-  };
+  const auto gaussian = [&] { return test::gaussian(rng); };
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < 3; ++c) d.inputs(r, c) = rng.uniform(-1.0, 1.0);
     const double a = d.inputs(r, 0), b = d.inputs(r, 1), c = d.inputs(r, 2);
     d.outputs(r, 0) = std::sin(2.5 * a) + 0.5 * b * b + noise * gaussian();
     d.outputs(r, 1) = 2.0 * std::cos(a + 1.5 * c) * b + 0.3 * c + noise * gaussian();
+  }
+  return d;
+}
+
+// Two outputs of very different variance from 10 inputs in [0, 1]: Friedman's #1
+// benchmark (inputs 0-4, variance about 24) and sin(2 pi x5) + 0.5 x6 (inputs 5-6,
+// variance about 0.5), each with Gaussian noise (sd 1 and 0.1); inputs 7-9 are noise.
+inline DataSet friedman_and_small_output_data(int rows, std::uint64_t seed) {
+  RandomNumberGenerator rng(seed);
+  DataSet d{{"x0", "x1", "x2", "x3", "x4", "x5", "x6", "x7", "x8", "x9"}, {"friedman1", "small"}, RowMatrix(rows, 10),
+            RowMatrix(rows, 2)};
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < 10; ++c) d.inputs(r, c) = rng.uniform();
+    const auto x = [&](int c) { return d.inputs(r, c); };
+    d.outputs(r, 0) = 10 * std::sin(std::numbers::pi * x(0) * x(1)) + 20 * (x(2) - 0.5) * (x(2) - 0.5) + 10 * x(3) +
+                      5 * x(4) + gaussian(rng);
+    d.outputs(r, 1) = std::sin(2 * std::numbers::pi * x(5)) + 0.5 * x(6) + 0.1 * gaussian(rng);
   }
   return d;
 }
@@ -152,15 +172,18 @@ inline RowMatrix json_matrix(const nlohmann::json& rows) {
   return m;
 }
 
+// Coefficient of determination of one output column.
+inline double r2_of_column(const RowMatrix& truth, const RowMatrix& prediction, Eigen::Index c) {
+  const double mean = truth.col(c).mean();
+  const double residual = (truth.col(c) - prediction.col(c)).squaredNorm();
+  const double spread = (truth.col(c).array() - mean).square().sum();
+  return 1.0 - residual / spread;
+}
+
 // Coefficient of determination averaged over outputs (scikit-learn's r2_score default).
 inline double r2_score(const RowMatrix& truth, const RowMatrix& prediction) {
   double total = 0;
-  for (Eigen::Index c = 0; c < truth.cols(); ++c) {
-    const double mean = truth.col(c).mean();
-    const double residual = (truth.col(c) - prediction.col(c)).squaredNorm();
-    const double spread = (truth.col(c).array() - mean).square().sum();
-    total += 1.0 - residual / spread;
-  }
+  for (Eigen::Index c = 0; c < truth.cols(); ++c) total += r2_of_column(truth, prediction, c);
   return total / static_cast<double>(truth.cols());
 }
 

@@ -1,6 +1,7 @@
 // Random forest: exact facts on tiny data sets, determinism, persistence, and the
 // test-set R² of scikit-learn's RandomForestRegressor with the same settings, on
-// synthetic data and on Pour transitions recorded from the engine.
+// synthetic data (one output per column and two outputs at once) and on Pour transitions
+// recorded from the engine.
 #include <tbb/global_control.h>
 
 #include "engine/csv.hpp"
@@ -57,6 +58,59 @@ TEST(RandomForest, StumpSplitsWhereTheMeanSquaredErrorOverOutputsDropsMost) {
   EXPECT_DOUBLE_EQ(low[1], 0.0);
   EXPECT_DOUBLE_EQ(high[0], 0.5);
   EXPECT_DOUBLE_EQ(high[1], 3.0);
+}
+
+// Two features that order the samples alike give the same partition and so exactly the
+// same split quality. In index order the first feature always wins; tried in a random
+// order at each node (scikit-learn's), either may, depending on the seed.
+TEST(RandomForest, EquallyGoodSplitsGoToARandomFeatureUnlessFeaturesAreTriedInOrder) {
+  RowMatrix x(4, 2), y(4, 1);
+  x << 0, 0, 1, 10, 2, 20, 3, 30;
+  y << 0, 0, 1, 1;
+  const double query[2] = {1.0, 25.0};  // left of feature 0's mid-point 1.5, right of feature 1's 15
+  const auto stump_prediction = [&](bool shuffle, std::uint64_t seed) {
+    RandomForestOptions o;
+    o.trees = 1;
+    o.max_depth = 1;
+    o.bootstrap = false;
+    o.shuffle_features = shuffle;
+    o.seed = seed;
+    RandomForestRegressor stump(o);
+    stump.fit(x, y);
+    double out = -1;
+    stump.predict_one(query, &out);
+    return out;
+  };
+  int on_feature_1 = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    EXPECT_EQ(stump_prediction(false, seed), 0.0) << "in index order feature 0 splits, seed " << seed;
+    const double shuffled = stump_prediction(true, seed);
+    EXPECT_TRUE(shuffled == 0.0 || shuffled == 1.0) << shuffled;
+    on_feature_1 += shuffled == 1.0;
+  }
+  EXPECT_GT(on_feature_1, 0);
+  EXPECT_LT(on_feature_1, 20);
+}
+
+// As scikit-learn's splitter (its FEATURE_THRESHOLD), values at most 1e-7 apart are not
+// split between: 0 and 5e-8 share a leaf even in an unbounded tree.
+TEST(RandomForest, ValuesWithin1e7AreNotSplitBetween) {
+  RowMatrix x(3, 1), y(3, 1);
+  x << 0.0, 5e-8, 1.0;
+  y << 0.0, 1.0, 2.0;
+  RandomForestOptions o;
+  o.trees = 1;
+  o.max_depth = 0;
+  o.bootstrap = false;
+  RandomForestRegressor tree(o);
+  tree.fit(x, y);
+  EXPECT_EQ(tree.stats().leaves, 2u);
+  double out = 0;
+  tree.predict_one(&x(0, 0), &out);
+  EXPECT_DOUBLE_EQ(out, 0.5);
+  x(1, 0) = 2e-7;  // far enough apart: three leaves
+  tree.fit(x, y);
+  EXPECT_EQ(tree.stats().leaves, 3u);
 }
 
 TEST(RandomForest, HonoursMaxDepthAndMinSamplesLeaf) {
@@ -127,6 +181,15 @@ TEST(RandomForest, SaveThenLoadPredictsBitwiseIdentically) {
   forest.save(dir.file("forest.model"));
   const RandomForestRegressor loaded = RandomForestRegressor::load(dir.file("forest.model"));
   EXPECT_EQ(loaded.options().min_samples_leaf, 2);
+  EXPECT_TRUE(loaded.options().bootstrap);
+  EXPECT_TRUE(loaded.options().shuffle_features);
+  o.bootstrap = false;
+  o.shuffle_features = false;
+  RandomForestRegressor in_order(o);
+  in_order.fit(d.inputs, d.outputs);
+  in_order.save(dir.file("in_order.model"));
+  EXPECT_FALSE(RandomForestRegressor::load(dir.file("in_order.model")).options().bootstrap);
+  EXPECT_FALSE(RandomForestRegressor::load(dir.file("in_order.model")).options().shuffle_features);
   EXPECT_EQ(loaded.stats().nodes, forest.stats().nodes);
   const DataSet queries = test::smooth_two_output_data(100, 7, 0.0);
   EXPECT_TRUE(test::same_bits(loaded.predict(queries.inputs), forest.predict(queries.inputs)));
@@ -218,6 +281,42 @@ TEST(RandomForestVersusScikitLearnOnEngineData, PourTransitionsR2AgreesWithin002
   }
   EXPECT_NEAR(ours, theirs, 0.02) << "scikit-learn mean R² " << theirs << ", ours " << ours;
   EXPECT_GT(ours, 0.8);  // the share poured is learnable from theta_d
+}
+
+// Two outputs of very different variance (Friedman #1, variance about 24, and a function
+// of two other inputs, variance about 0.5) fitted at once, as scikit-learn does: the split
+// criterion sums the outputs' squared errors unweighted, so the large output leads the
+// splits, and of equally good splits a random feature's wins. Each output's test-set R²,
+// averaged over 4 seeds on either side, agrees with RandomForestRegressor's within 0.02
+// (the per-seed difference has a spread of about 0.01, so 0.02 is about 4 standard errors
+// of the mean; with the features tried in index order the small output fell 0.048 behind).
+TEST(RandomForestVersusScikitLearnMultiOutput, EachOutputsR2AveragedOverFourSeedsAgreesWithin002) {
+  const DataSet all = test::friedman_and_small_output_data(3000, 12);
+  const DataSet train = test::first_rows(all, 2000), test_set = test::first_rows(all, 1000, 2000);
+  const int seeds = 4;
+  const test::TemporaryDirectory dir;
+  const nlohmann::json oracle = test::run_sklearn_oracle(
+      dir, "forest", train, test_set,
+      {{"trees", 100}, {"max_depth", 20}, {"min_samples_split", 2}, {"min_samples_leaf", 1}, {"seeds", {0, 1, 2, 3}}});
+  ASSERT_FALSE(oracle.is_null());
+  double ours[2] = {0, 0}, theirs[2] = {0, 0};
+  for (int seed = 0; seed < seeds; ++seed) {
+    RandomForestOptions o;  // 100 trees, depth 20
+    o.seed = static_cast<std::uint64_t>(seed);
+    RandomForestRegressor forest(o);
+    forest.fit(train.inputs, train.outputs);
+    const RowMatrix prediction = forest.predict(test_set.inputs);
+    const RowMatrix sk_prediction = test::json_matrix(oracle.at("runs").at(static_cast<std::size_t>(seed)).at("prediction"));
+    for (int k = 0; k < 2; ++k) {
+      ours[k] += test::r2_of_column(test_set.outputs, prediction, k) / seeds;
+      theirs[k] += test::r2_of_column(test_set.outputs, sk_prediction, k) / seeds;
+    }
+  }
+  for (int k = 0; k < 2; ++k)
+    EXPECT_NEAR(ours[k], theirs[k], 0.02) << "output " << all.output_names[static_cast<std::size_t>(k)]
+                                          << ": scikit-learn mean R² " << theirs[k] << ", ours " << ours[k];
+  EXPECT_GT(ours[0], 0.8);  // both outputs are learnt, the small one less well (its splits are few)
+  EXPECT_GT(ours[1], 0.4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Settings, RandomForestVersusScikitLearn,

@@ -6,7 +6,8 @@ CSV and prints, as JSON, what the C++ models are checked against.
   sklearn_oracle.py gp     TRAIN TEST INPUTS OUTPUTS CONFIG_JSON
 
 INPUTS and OUTPUTS are comma-separated column names; CONFIG_JSON holds the settings
-(see forest() and gp() below)."""
+(see forest() and gp() below). A forest config with "seeds": [...] instead of "seed" fits
+one forest per seed (one start-up of scikit-learn) and prints {"runs": [...]}."""
 import csv
 import json
 import sys
@@ -105,7 +106,11 @@ def main():
     inputs, outputs = inputs.split(","), outputs.split(",")
     x_train, y_train = read_columns(train, inputs), read_columns(train, outputs)
     x_test, y_test = read_columns(test, inputs), read_columns(test, outputs)
-    result = {"forest": forest, "gp": gp}[mode](x_train, y_train, x_test, y_test, json.loads(config))
+    config = json.loads(config)
+    if mode == "forest" and "seeds" in config:
+        result = {"runs": [forest(x_train, y_train, x_test, y_test, dict(config, seed=s)) for s in config["seeds"]]}
+    else:
+        result = {"forest": forest, "gp": gp}[mode](x_train, y_train, x_test, y_test, config)
     json.dump(result, sys.stdout)
 
 

@@ -9,15 +9,16 @@ namespace {
 using decant::RowMatrix;
 namespace lp = decant::learned_plugin;
 
-// sigma is the latent (noise-free) standard deviation unless "std_includes_noise" is true:
-// the white noise is the same everywhere, so it would only shift the precondition's
-// threshold, while the latent sigma grows away from the data, where the MDE is unsure.
+// sigma is scikit-learn's predict(return_std=True), the paper's: the standard deviation of
+// an observed deviation, white noise included. "std_includes_noise": false gives the latent
+// (noise-free) one instead, which alone shrinks to 0 near the training data.
 class GaussianProcessMde {
  public:
   static constexpr decant::sdk::ModelInfo info{
-      "gaussian_process_mde", "1.0.0",
+      "gaussian_process_mde", "1.1.0",
       "Gaussian process (Matern nu=2.5 x constant + white noise, standardised inputs and outputs) "
-      "predicting the deviation d with mean and latent std; options: nu, restarts, anisotropic, "
+      "predicting the deviation d with mean and std (with the white noise, as scikit-learn's "
+      "return_std); options: nu, restarts, anisotropic, "
       "signal_variance, white_noise, std_includes_noise, alpha, length_scale_bounds, "
       "signal_variance_bounds, noise_level_bounds",
       DECANT_MODEL_DEVIATION, "*", 1.0};
@@ -37,7 +38,7 @@ class GaussianProcessMde {
     gp.length_scale_bounds = o.bounds("length_scale_bounds");
     gp.signal_variance_bounds = o.bounds("signal_variance_bounds");
     gp.noise_level_bounds = o.bounds("noise_level_bounds");
-    std_kind_ = o.boolean("std_includes_noise", false) ? decant::PredictiveStd::WithNoise : decant::PredictiveStd::Latent;
+    std_kind_ = o.boolean("std_includes_noise", true) ? decant::PredictiveStd::WithNoise : decant::PredictiveStd::Latent;
     lp::reporting_bad_input([&] { gp_ = decant::GaussianProcessRegressor(gp); });
   }
 
@@ -100,7 +101,7 @@ class GaussianProcessMde {
 
  private:
   lp::ServedSkill served_;
-  decant::PredictiveStd std_kind_ = decant::PredictiveStd::Latent;
+  decant::PredictiveStd std_kind_ = decant::PredictiveStd::WithNoise;
   decant::GaussianProcessRegressor gp_;
 };
 

@@ -5,8 +5,11 @@
 
 #include <fstream>
 #include <memory>
+#include <tuple>
 
 #include "engine/plugin/decant_plugin.h"
+#include "models/gaussian_process.hpp"
+#include "models/model_file.hpp"
 #include "tests/models/model_test_support.hpp"
 
 namespace decant {
@@ -60,7 +63,8 @@ Instance create(const decant_model_type& type, const char* skill, std::uint32_t 
 }
 
 // A Pour-like skill with one parameter theta_d: a share of the pourer's water that grows
-// with theta_d moves to the target; the pose returns upright.
+// with theta_d moves to the target; the pose returns upright. The deviation is a smooth
+// function of (s, theta_d) plus uniform noise in [0, noise).
 struct Transitions {
   std::vector<decant_state> s, s_next;
   std::vector<double> params, deviations;
@@ -70,7 +74,7 @@ struct Transitions {
   }
 };
 
-Transitions pour_like_transitions(int rows, std::uint64_t seed) {
+Transitions pour_like_transitions(int rows, std::uint64_t seed, double noise = 0.01) {
   RandomNumberGenerator rng(seed);
   Transitions t;
   for (int i = 0; i < rows; ++i) {
@@ -79,7 +83,7 @@ Transitions pour_like_transitions(int rows, std::uint64_t seed) {
     t.s.push_back(s);
     t.params.push_back(theta_d);
     t.s_next.push_back({s.x, s.z, 0.0, s.w_cc * (1 - share), s.w_cc * share});
-    t.deviations.push_back(0.05 + 0.2 * share * share + 0.1 * s.x + 0.01 * rng.uniform());
+    t.deviations.push_back(0.05 + 0.2 * share * share + 0.1 * s.x + noise * rng.uniform());
   }
   return t;
 }
@@ -187,7 +191,7 @@ TEST_F(GaussianProcessPlugin, RegistersTheDeviationEstimatorForAnySkill) {
   EXPECT_NE(std::string(error.message).find("noise_level_bounds"), std::string::npos) << error.message;
 }
 
-TEST_F(GaussianProcessPlugin, LearnsTheDeviationWithALatentStdThatGrowsAwayFromTheData) {
+TEST_F(GaussianProcessPlugin, LearnsTheDeviationWithAStdThatGrowsAwayFromTheData) {
   const test::TemporaryDirectory dir;
   const Transitions train = pour_like_transitions(150, 4), held_out = pour_like_transitions(40, 5);
   const Instance mde = create(type, "pour", 1, R"({"nu": 2.5, "restarts": 1})");
@@ -237,19 +241,93 @@ TEST_F(GaussianProcessPlugin, LearnsTheDeviationWithALatentStdThatGrowsAwayFromT
   EXPECT_NE(std::string(error.message).find("empty.model"), std::string::npos) << error.message;
 }
 
-TEST_F(GaussianProcessPlugin, StdIncludesNoiseOnlyWhenAskedTo) {
+TEST_F(GaussianProcessPlugin, StdIncludesTheWhiteNoiseUnlessTheLatentOneIsAskedFor) {
   const Transitions train = pour_like_transitions(100, 6);
   const decant_dataset data = train.dataset(true);
   decant_error error{};
   double latent = 0, noisy = 0, mean = 0;
-  for (const auto& [options, out] : {std::pair{R"({"restarts": 0})", &latent},
-                                     {R"({"restarts": 0, "std_includes_noise": true})", &noisy}}) {
+  for (const auto& [options, out] : {std::pair{R"({"restarts": 0})", &noisy},
+                                     {R"({"restarts": 0, "std_includes_noise": false})", &latent}}) {
     const Instance mde = create(type, "pour", 1, options);
     ASSERT_EQ(type.fit(mde.get(), &data, 1, &error), DECANT_OK) << error.message;
     ASSERT_EQ(type.predict_deviation(mde.get(), 1, train.s.data(), train.params.data(), &mean, out, &error), DECANT_OK);
   }
   EXPECT_GT(noisy, latent);
   EXPECT_GT(latent, 0.0);
+}
+
+// The fitted GP inside an MDE model file (after the served skill and the std kind).
+GaussianProcessRegressor gp_in_mde_file(const std::string& path) {
+  const std::string payload = read_model_file(path, ModelKind::GaussianProcessMde);
+  ByteReader in(payload, path);
+  in.string("skill");
+  in.u32("num_params");
+  in.u8("std_includes_noise");
+  return GaussianProcessRegressor::read(in);
+}
+
+test::DataSet as_data_set(const Transitions& t) {
+  test::DataSet d{{"x", "z", "theta", "w_cc", "w_tc", "theta_d"}, {"d"}, RowMatrix(t.s.size(), 6),
+                  RowMatrix(t.s.size(), 1)};
+  for (std::size_t i = 0; i < t.s.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    d.inputs.row(r) << t.s[i].x, t.s[i].z, t.s[i].theta, t.s[i].w_cc, t.s[i].w_tc, t.params[i];
+    d.outputs(r, 0) = t.deviations[i];
+  }
+  return d;
+}
+
+// The paper's MDE is scikit-learn's GaussianProcessRegressor(C * Matern(nu=2.5) +
+// WhiteKernel, normalize_y=True) on standardised inputs, and its
+// predict(return_std=True) includes the white noise. At the hyperparameters the plugin
+// fitted (read back from its model file), the default sigma equals return_std and the
+// "std_includes_noise": false one scikit-learn's noise-free std, both to 1e-6 relative,
+// at held-out states and at states outside the training range.
+TEST_F(GaussianProcessPlugin, DefaultStdIsScikitLearnsReturnStdAndTheLatentOptionItsNoiseFreeStd) {
+  const test::TemporaryDirectory dir;
+  Transitions train = pour_like_transitions(120, 7, 0.05), queries = pour_like_transitions(30, 8, 0.05);
+  for (std::size_t i = 0; i < 10; ++i) {  // a third of the queries away from the data
+    queries.s[i].x += 0.4;
+    queries.s[i].z -= 0.3;
+  }
+  const auto n = static_cast<std::uint32_t>(queries.s.size());
+  const decant_dataset data = train.dataset(true);
+  decant_error error{};
+  std::vector<double> mean(n), noisy(n), latent_mean(n), latent(n);
+  const Instance mde = create(type, "pour", 1, R"({"restarts": 1})");
+  const Instance latent_mde = create(type, "pour", 1, R"({"restarts": 1, "std_includes_noise": false})");
+  for (const auto& [instance, m, sd] : {std::tuple{mde.get(), &mean, &noisy}, {latent_mde.get(), &latent_mean, &latent}}) {
+    ASSERT_EQ(type.fit(instance, &data, 3, &error), DECANT_OK) << error.message;
+    ASSERT_EQ(type.predict_deviation(instance, n, queries.s.data(), queries.params.data(), m->data(), sd->data(), &error),
+              DECANT_OK)
+        << error.message;
+  }
+  ASSERT_EQ(type.save(mde.get(), dir.file("mde.model").c_str(), &error), DECANT_OK) << error.message;
+  ASSERT_EQ(type.save(latent_mde.get(), dir.file("latent.model").c_str(), &error), DECANT_OK) << error.message;
+  const GaussianProcessRegressor gp = gp_in_mde_file(dir.file("mde.model"));
+  const MaternKernel& k = gp.kernel();
+  ASSERT_EQ(gp_in_mde_file(dir.file("latent.model")).kernel().theta(), k.theta()) << "the same fit, either std";
+  ASSERT_GT(k.noise_level, 1e-3) << k.describe();  // the noise is large enough to tell the two sigmas apart
+
+  const nlohmann::json config = {
+      {"nu", 2.5}, {"anisotropic", false}, {"signal_variance", true}, {"white_noise", true},
+      {"normalize_inputs", true}, {"normalize_outputs", true}, {"length_scales", {k.length_scales[0]}},
+      {"signal_variance_value", k.signal_variance}, {"noise_level", k.noise_level},
+      {"signal_variance_bounds", "fixed"}, {"length_scale_bounds", "fixed"}, {"noise_level_bounds", "fixed"},
+      {"alpha", 1e-10}, {"optimize", false}, {"restarts", 0}, {"seed", 0}};
+  const nlohmann::json oracle = test::run_sklearn_oracle(dir, "gp", as_data_set(train), as_data_set(queries), config);
+  ASSERT_FALSE(oracle.is_null());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto relative = [](double ours, double theirs) { return std::abs(ours - theirs) / std::abs(theirs); };
+    const double sk_mean = oracle["mean"][i][0].get<double>(), sk_std = oracle["std"][i][0].get<double>();
+    const double sk_latent = oracle["latent_std"][i][0].get<double>();
+    EXPECT_LE(relative(mean[i], sk_mean), 1e-6) << "query " << i << ": ours " << mean[i] << ", scikit-learn " << sk_mean;
+    EXPECT_EQ(latent_mean[i], mean[i]);
+    EXPECT_LE(relative(noisy[i], sk_std), 1e-6) << "query " << i << ": ours " << noisy[i] << ", scikit-learn " << sk_std;
+    EXPECT_LE(relative(latent[i], sk_latent), 1e-6)
+        << "query " << i << ": ours " << latent[i] << ", scikit-learn " << sk_latent;
+    EXPECT_GT(noisy[i], latent[i] * (i < 10 ? 1.0 : 1.2)) << "query " << i;  // near the data the noise dominates
+  }
 }
 
 }  // namespace

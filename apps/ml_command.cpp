@@ -119,15 +119,12 @@ int fit_command(int argc, char** argv) {
   if (table.rows.empty()) throw CsvError(data_path + ": no data rows");
   const RowMatrix x = columns_of(table, inputs), y = columns_of(table, outputs);
 
-  const auto start = std::chrono::steady_clock::now();
   ColumnModel::Regressor regressor = [&]() -> ColumnModel::Regressor {
     if (is_forest) {
       forest.bootstrap = !no_bootstrap;
       forest.shuffle_features = !features_in_order;
       forest.seed = static_cast<std::uint64_t>(seed);
-      RandomForestRegressor model(forest);
-      model.fit(x, y);
-      return model;
+      return RandomForestRegressor(forest);
     }
     gp.anisotropic = anisotropic;
     gp.signal_variance = !no_signal_variance;
@@ -141,12 +138,11 @@ int fit_command(int argc, char** argv) {
     gp.normalize_inputs = !raw_inputs;
     gp.normalize_outputs = !raw_outputs;
     gp.seed = static_cast<std::uint64_t>(seed);
-    GaussianProcessRegressor model(gp);
-    model.fit(x, y);
-    return model;
+    return GaussianProcessRegressor(gp);
   }();
+  const auto start = std::chrono::steady_clock::now();
+  const ColumnModel model = ColumnModel::fit(inputs, outputs, std::move(regressor), x, y, data_path);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ColumnModel model(inputs, outputs, std::move(regressor));
   model.save(out_path);
 
   std::cout << model.describe();

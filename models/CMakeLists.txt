@@ -2,6 +2,7 @@
 # process as a plain C++ library, and each as an effect-model plugin.
 add_library(decant_models STATIC
   model_file.cpp
+  training_values.cpp
   standardizer.cpp
   random_forest.cpp
   matern_kernel.cpp

@@ -3,10 +3,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "models/training_values.hpp"
+
 namespace decant {
 namespace {
 
 enum class RegressorTag : std::uint32_t { RandomForest = 1, GaussianProcess = 2 };
+constexpr std::size_t kLongestName = 4096;  // bytes of a column name in a model file
 
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
@@ -22,8 +25,17 @@ void write_names(ByteWriter& out, const std::vector<std::string>& names) {
 std::vector<std::string> read_names(ByteReader& in, const char* field) {
   const std::size_t count = in.count(field, 8, 1);
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < count; ++i) names.push_back(in.string(field, 4096));
+  for (std::size_t i = 0; i < count; ++i) names.push_back(in.string(field, kLongestName));
   return names;
+}
+
+// Names the model file could not hold are refused before any work.
+void check_names(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+  for (const auto* names : {&inputs, &outputs})
+    for (const auto& n : *names)
+      if (n.size() > kLongestName)
+        throw std::invalid_argument("column model: a column name of " + std::to_string(n.size()) +
+                                    " bytes is longer than the " + std::to_string(kLongestName) + " a model file holds");
 }
 
 }  // namespace
@@ -34,6 +46,22 @@ ColumnModel::ColumnModel(std::vector<std::string> input_names, std::vector<std::
   const auto [inputs, outputs] = std::visit([](const auto& r) { return std::pair{r.inputs(), r.outputs()}; }, regressor_);
   if (static_cast<std::size_t>(inputs) != input_names_.size() || static_cast<std::size_t>(outputs) != output_names_.size())
     throw std::invalid_argument("column model: the regressor's inputs and outputs do not match the column names");
+  check_names(input_names_, output_names_);
+}
+
+ColumnModel ColumnModel::fit(std::vector<std::string> input_names, std::vector<std::string> output_names,
+                             Regressor regressor, const RowMatrix& inputs, const RowMatrix& outputs,
+                             const std::string& source) {
+  check_names(input_names, output_names);
+  try {
+    std::visit([&](auto& r) { r.fit(inputs, outputs); }, regressor);
+  } catch (const TrainingValueError& e) {
+    const auto& names = e.in_outputs() ? output_names : input_names;
+    const auto column = static_cast<std::size_t>(e.column());
+    throw std::invalid_argument(source + ": column '" + (column < names.size() ? names[column] : "?") +
+                                "', data row " + std::to_string(e.row() + 1) + ": " + e.reason());
+  }
+  return ColumnModel(std::move(input_names), std::move(output_names), std::move(regressor));
 }
 
 std::vector<std::string> ColumnModel::prediction_columns() const {

@@ -17,6 +17,12 @@ class ColumnModel {
 
   // The regressor must be fitted, with as many inputs and outputs as names.
   ColumnModel(std::vector<std::string> input_names, std::vector<std::string> output_names, Regressor regressor);
+  // Fits `regressor` on `inputs` -> `outputs`, the named columns of the data file `source`
+  // (one row per data row). A value it cannot be fitted on (training_values.hpp) is an
+  // std::invalid_argument naming the file, the column and the data row.
+  static ColumnModel fit(std::vector<std::string> input_names, std::vector<std::string> output_names,
+                         Regressor regressor, const RowMatrix& inputs, const RowMatrix& outputs,
+                         const std::string& source);
 
   const std::vector<std::string>& input_names() const { return input_names_; }
   const std::vector<std::string>& output_names() const { return output_names_; }

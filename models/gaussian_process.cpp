@@ -12,9 +12,15 @@
 #include "models/bounded_minimizer.hpp"
 #include "models/dense_cholesky.hpp"
 #include "models/random_number.hpp"
+#include "models/training_values.hpp"
 
 namespace decant {
 namespace {
+
+// The most restarts and training samples a model file holds (so that any GP that can be
+// fitted can be loaded again; 2^20 samples would already need 8 TB for K).
+constexpr int kMostRestarts = 1 << 20;
+constexpr std::size_t kMostSamples = std::size_t{1} << 20;
 
 constexpr double kNotPositiveDefinite = std::numeric_limits<double>::quiet_NaN();
 // Columns of the covariance per task when building it or summing the gradient: a fixed
@@ -81,7 +87,8 @@ double log_likelihood_from(const Eigen::MatrixXd& l, const RowMatrix& y, const R
 
 void GaussianProcessOptions::validate() const {
   if (nu != 1.5 && nu != 2.5) throw std::invalid_argument("gaussian process: nu must be 1.5 or 2.5");
-  if (restarts < 0) throw std::invalid_argument("gaussian process: restarts must not be negative");
+  if (restarts < 0 || restarts > kMostRestarts)
+    throw std::invalid_argument("gaussian process: restarts must be between 0 and 2^20");
   if (!(alpha >= 0) || !std::isfinite(alpha)) throw std::invalid_argument("gaussian process: alpha must be >= 0");
   if (initial_length_scales.empty()) throw std::invalid_argument("gaussian process: no initial length scale");
   if (!anisotropic && initial_length_scales.size() != 1)
@@ -168,8 +175,11 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
                                 std::to_string(outputs.rows()) + " output rows");
   if (inputs.cols() < 1 || outputs.cols() < 1)
     throw std::invalid_argument("gaussian process: needs at least one input and one output column");
-  if (!inputs.allFinite() || !outputs.allFinite())
-    throw std::invalid_argument("gaussian process: training data contain NaN or infinity");
+  if (static_cast<std::size_t>(inputs.rows()) > kMostSamples)
+    throw std::invalid_argument("gaussian process: more than 2^20 training samples");
+  for (const bool in_outputs : {false, true})
+    check_training_values(in_outputs ? outputs : inputs, in_outputs, kLargestTrainingValue,
+                          "beyond it the fit's sums of squares could overflow", "gaussian process");
   const Eigen::Index d = inputs.cols();
 
   MaternKernel kernel;
@@ -336,7 +346,7 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
   options.normalize_outputs = flag("gp.normalize_outputs");
   options.optimize = flag("gp.optimize");
   const std::uint32_t restarts = in.u32("gp.restarts");
-  if (restarts > (1u << 20)) in.fail("gp.restarts", "out of range");
+  if (restarts > static_cast<std::uint32_t>(kMostRestarts)) in.fail("gp.restarts", "out of range");
   options.restarts = static_cast<int>(restarts);
   options.seed = in.u64("gp.seed");
   options.anisotropic = flag("gp.anisotropic");
@@ -375,7 +385,7 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
   gp.output_scale_ = Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(m));
   // Each sample holds d inputs, m outputs, m weights and, on average, more than half a row of L.
   const std::size_t n = in.count("gp.samples", (static_cast<std::size_t>(d) + 2 * m + 1) * sizeof(double), 1);
-  if (n > (std::size_t{1} << 20)) in.fail("gp.samples", "too many training samples");
+  if (n > kMostSamples) in.fail("gp.samples", "too many training samples");
   const auto read_matrix = [&](const char* field, std::size_t rows, std::size_t cols) {
     const std::vector<double> v = in.f64_array(field, rows * cols);
     return RowMatrix(Eigen::Map<const RowMatrix>(v.data(), static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)));

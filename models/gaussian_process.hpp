@@ -48,12 +48,14 @@ class GaussianProcessRegressor {
  public:
   explicit GaussianProcessRegressor(GaussianProcessOptions options = {});
 
-  // Throws std::invalid_argument on empty, mismatched or non-finite data, and
+  // Throws std::invalid_argument on empty or mismatched data, TrainingValueError (one)
+  // for a value beyond kLargestTrainingValue (training_values.hpp), and
   // std::runtime_error when no jitter makes the covariance positive definite.
   void fit(const RowMatrix& inputs, const RowMatrix& outputs);
   bool fitted() const { return training_inputs_.rows() > 0; }
 
-  // mean: rows x outputs; std (if non-null): likewise.
+  // mean: rows x outputs; std (if non-null): likewise. Any finite input: far from the
+  // training data the prediction is the prior's (the data's mean, sqrt(c) * y_std).
   void predict(const RowMatrix& inputs, RowMatrix& mean, RowMatrix* std, PredictiveStd kind) const;
   // One point: `input` has inputs() values; `mean` and `std` (may be null) outputs() values.
   void predict_one(const double* input, double* mean, double* std, PredictiveStd kind) const;

@@ -49,17 +49,21 @@ struct MaternKernel {
 };
 
 // Matern correlations at scaled distances r (vectorised), and, if `factor` is given, the
-// factor g(r) with d corr / d log(l_k) = g(r) * (dx_k / l_k)^2.
+// factor g(r) with d corr / d log(l_k) = g(r) * (dx_k / l_k)^2. Beyond a = sqrt(2 nu) r =
+// 745, where exp(-a) underflows to 0, both are 0: Eigen's vectorised exp stops at
+// exp(-709), and an infinite distance (a query so far out that its squared distance
+// overflows) would otherwise meet inf * 0.
 inline void matern_correlations(double nu, const Eigen::ArrayXd& r, Eigen::ArrayXd& correlation,
                                 Eigen::ArrayXd* factor = nullptr) {
   const double root = nu == 1.5 ? std::sqrt(3.0) : std::sqrt(5.0);
   const Eigen::ArrayXd a = root * r, e = (-a).exp();
+  const auto near = a < 745.0;
   if (nu == 1.5) {
-    correlation = (1.0 + a) * e;
-    if (factor) *factor = 3.0 * e;
+    correlation = near.select((1.0 + a) * e, 0.0);
+    if (factor) *factor = near.select(3.0 * e, 0.0);
   } else {
-    correlation = (1.0 + a + a.square() / 3.0) * e;
-    if (factor) *factor = 5.0 / 3.0 * (1.0 + a) * e;
+    correlation = near.select((1.0 + a + a.square() / 3.0) * e, 0.0);
+    if (factor) *factor = near.select(5.0 / 3.0 * (1.0 + a) * e, 0.0);
   }
 }
 

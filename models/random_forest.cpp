@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "models/random_number.hpp"
+#include "models/training_values.hpp"
 
 namespace decant {
 namespace {
@@ -251,6 +252,10 @@ Tree build_tree(const TrainingData& data, const RandomForestOptions& options, co
   }
 }
 
+// The largest option value, input and output count a model file holds (so that any forest
+// that can be fitted can be loaded again).
+constexpr int kLargestSetting = 1 << 30;
+
 // The options' byte in a model file (once only the bootstrap flag, so older files read as
 // fitted: without shuffled features).
 constexpr std::uint8_t kBootstrapFlag = 1, kShuffleFlag = 2;
@@ -262,10 +267,15 @@ void check_finite(const RowMatrix& m, const char* what) {
 }  // namespace
 
 void RandomForestOptions::validate() const {
-  if (trees < 1) throw std::invalid_argument("random forest: trees must be at least 1");
-  if (max_depth < 0) throw std::invalid_argument("random forest: max_depth must be 0 (unlimited) or positive");
-  if (min_samples_split < 2) throw std::invalid_argument("random forest: min_samples_split must be at least 2");
-  if (min_samples_leaf < 1) throw std::invalid_argument("random forest: min_samples_leaf must be at least 1");
+  const auto check = [](int value, int min, const char* name) {
+    if (value < min || value > kLargestSetting)
+      throw std::invalid_argument(std::string("random forest: ") + name + " must be between " + std::to_string(min) +
+                                  " and 2^30, not " + std::to_string(value));
+  };
+  check(trees, 1, "trees");
+  check(max_depth, 0, "max_depth (0 = unlimited)");
+  check(min_samples_split, 2, "min_samples_split");
+  check(min_samples_leaf, 1, "min_samples_leaf");
 }
 
 RandomForestRegressor::RandomForestRegressor(RandomForestOptions options) : options_(options) { options_.validate(); }
@@ -278,10 +288,13 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
                                 std::to_string(outputs.rows()) + " output rows");
   if (inputs.cols() < 1 || outputs.cols() < 1)
     throw std::invalid_argument("random forest: needs at least one input and one output column");
-  if (n >= std::numeric_limits<std::uint32_t>::max() || inputs.cols() >= kLeaf)
-    throw std::invalid_argument("random forest: too many samples or features");
-  check_finite(inputs, "inputs");
-  check_finite(outputs, "outputs");
+  if (n >= std::numeric_limits<std::uint32_t>::max() || inputs.cols() > kLargestSetting ||
+      outputs.cols() > kLargestSetting)
+    throw std::invalid_argument("random forest: too many samples, inputs or outputs");
+  check_training_values(inputs, false, kLargestForestInput, "the forest compares inputs in single precision",
+                        "random forest");
+  check_training_values(outputs, true, kLargestTrainingValue, "beyond it the split criterion's sums could overflow",
+                        "random forest");
 
   TrainingData data;
   data.samples = n;
@@ -457,7 +470,8 @@ RandomForestRegressor RandomForestRegressor::read(ByteReader& in) {
   RandomForestOptions options;
   const auto small_int = [&](const char* field, std::uint32_t min) {
     const std::uint32_t v = in.u32(field);
-    if (v < min || v > (1u << 30)) in.fail(field, "value " + std::to_string(v) + " out of range");
+    if (v < min || v > static_cast<std::uint32_t>(kLargestSetting))
+      in.fail(field, "value " + std::to_string(v) + " out of range");
     return static_cast<int>(v);
   };
   options.trees = small_int("forest.trees", 1);

@@ -38,10 +38,13 @@ class RandomForestRegressor {
   explicit RandomForestRegressor(RandomForestOptions options = {});
 
   // inputs: rows = samples, outputs: one row of targets per sample. Throws
-  // std::invalid_argument on empty, mismatched or non-finite data.
+  // std::invalid_argument on empty or mismatched data, TrainingValueError (one) for a
+  // value beyond single precision in the inputs or beyond kLargestTrainingValue in the
+  // outputs (training_values.hpp).
   void fit(const RowMatrix& inputs, const RowMatrix& outputs);
   bool fitted() const { return !tree_roots_.empty(); }
 
+  // Any finite input: one beyond single precision lies beyond every threshold.
   RowMatrix predict(const RowMatrix& inputs) const;
   // One sample: `input` has inputs() values, `output` receives outputs() values.
   void predict_one(const double* input, double* output) const;

@@ -51,7 +51,7 @@ class GaussianProcessMde {
       const Eigen::Map<const Eigen::VectorXd> targets(data.targets, data.rows);
       gp.fit(lp::state_action_rows(data.rows, data.s, data.params, data.num_params), targets);
       gp_ = std::move(gp);
-    });
+    }, info.name, false);
   }
 
   void predict_deviation(uint32_t n, const decant_state* s, const double* params, double* out_mean,

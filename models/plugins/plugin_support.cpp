@@ -93,13 +93,33 @@ void check_batch(std::uint32_t n, const decant_state* s, const double* params, s
     throw sdk::InvalidArgument(model + ": predict was given a null array");
 }
 
+std::string training_value_place(const TrainingValueError& e, bool outputs_are_states) {
+  static constexpr const char* kStateFields[5] = {"x", "z", "theta", "w_cc", "w_tc"};
+  const auto c = static_cast<std::size_t>(e.column());
+  const auto state_field = [&](const char* state) {
+    return c < 5 ? std::string(state) + "." + kStateFields[c] : "params[" + std::to_string(c - 5) + "]";
+  };
+  const std::string field = !e.in_outputs() ? state_field("s") : outputs_are_states ? state_field("s_next") : "target";
+  return "transition " + std::to_string(e.row()) + ", " + field;
+}
+
+namespace {
+constexpr std::size_t kLongestSkillName = 4096;  // bytes, in a model file
+}  // namespace
+
+ServedSkill::ServedSkill(std::string skill_name, std::uint32_t params) : skill(std::move(skill_name)), num_params(params) {
+  if (skill.size() > kLongestSkillName)
+    throw sdk::InvalidArgument("a skill name of " + std::to_string(skill.size()) + " bytes is longer than the " +
+                               std::to_string(kLongestSkillName) + " a model file holds");
+}
+
 void ServedSkill::write(ByteWriter& out) const {
   out.string(skill);
   out.u32(num_params);
 }
 
 void ServedSkill::check_matches(ByteReader& in) const {
-  const std::string stored_skill = in.string("skill", 4096);
+  const std::string stored_skill = in.string("skill", kLongestSkillName);
   const std::uint32_t stored_params = in.u32("num_params");
   if (stored_skill != skill || stored_params != num_params)
     in.fail("skill", "fitted for skill '" + stored_skill + "' with " + std::to_string(stored_params) +

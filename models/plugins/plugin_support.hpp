@@ -11,6 +11,7 @@
 #include "models/matern_kernel.hpp"
 #include "models/model_file.hpp"
 #include "models/standardizer.hpp"
+#include "models/training_values.hpp"
 
 namespace decant::learned_plugin {
 
@@ -39,11 +40,18 @@ void check_dataset(const decant_dataset& data, std::uint32_t num_params, bool ne
 void check_batch(std::uint32_t n, const decant_state* s, const double* params, std::uint32_t num_params,
                  const void* out, const std::string& model);
 
-// Runs f; bad data, options and model files become sdk::InvalidArgument (DECANT_INVALID_ARGUMENT).
+// "transition 4, s.theta" (counted from 0) for a training value of (s, params) -> outputs,
+// the outputs being s_next (an effect model) or the target (a deviation estimator).
+std::string training_value_place(const TrainingValueError& e, bool outputs_are_states);
+
+// Runs f; bad data, options and model files become sdk::InvalidArgument (DECANT_INVALID_ARGUMENT),
+// a training value the model cannot use named by its transition and field.
 template <class F>
-void reporting_bad_input(F&& f) {
+void reporting_bad_input(F&& f, const std::string& model = "", bool outputs_are_states = false) {
   try {
     f();
+  } catch (const TrainingValueError& e) {
+    throw sdk::InvalidArgument(model + ": " + training_value_place(e, outputs_are_states) + ": " + e.reason());
   } catch (const std::invalid_argument& e) {
     throw sdk::InvalidArgument(e.what());
   } catch (const ModelFileError& e) {
@@ -53,6 +61,8 @@ void reporting_bad_input(F&& f) {
 
 // The skill and parameter count an instance serves, stored in its model file and checked on load.
 struct ServedSkill {
+  // Throws sdk::InvalidArgument for a skill name longer than a model file holds.
+  ServedSkill(std::string skill, std::uint32_t num_params);
   std::string skill;
   std::uint32_t num_params = 0;
 

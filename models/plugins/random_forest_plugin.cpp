@@ -29,13 +29,16 @@ class RandomForestEffectModel {
     forest.min_samples_leaf = o.integer("min_samples_leaf", forest.min_samples_leaf, 1);
     forest.bootstrap = o.boolean("bootstrap", forest.bootstrap);
     forest.shuffle_features = o.boolean("shuffle_features", forest.shuffle_features);
-    forest_ = decant::RandomForestRegressor(forest);
+    lp::reporting_bad_input([&] { forest_ = decant::RandomForestRegressor(forest); });
   }
 
   void fit(const decant_dataset& data, uint64_t seed) {
     lp::check_dataset(data, served_.num_params, false, info.name);
     lp::reporting_bad_input([&] {
       const RowMatrix inputs = lp::state_action_rows(data.rows, data.s, data.params, data.num_params);
+      // Before standardising: the scaler's variances must not overflow either.
+      decant::check_training_values(inputs, false, decant::kLargestTrainingValue,
+                                    "beyond it the standardisation's sums of squares could overflow", info.name);
       decant::RandomForestOptions options = forest_.options();
       options.seed = seed;
       decant::RandomForestRegressor forest(options);
@@ -43,7 +46,7 @@ class RandomForestEffectModel {
       forest.fit(scaler.transform(inputs), lp::state_rows(data.rows, data.s_next));
       forest_ = std::move(forest);
       input_scaler_ = scaler;
-    });
+    }, info.name, true);
   }
 
   void predict(uint32_t n, const decant_state* s, const double* params, decant_state* out) const {

@@ -4,6 +4,7 @@ decant_add_test(decant_models_test
   model_file_test.cpp
   random_forest_test.cpp
   gaussian_process_test.cpp
+  training_values_test.cpp
 )
 target_link_libraries(decant_models_test PRIVATE decant_models decant_engine nlohmann_json::nlohmann_json)
 

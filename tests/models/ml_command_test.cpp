@@ -133,5 +133,62 @@ TEST_F(MlCommand, BadInputExitsTwoNamingTheProblem) {
   EXPECT_EQ(decant_ml("frobnicate", &out), 2);
 }
 
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The reproducers of values near 1e300: `ml fit` wrote a forest with a NaN threshold that
+// `ml predict` then refused, printed "training R²: -nan" for a GP and wrote a GP file its
+// loader refused; a GP queried at 1e300 wrote -nan and exited 0. Now fitting refuses such
+// values (exit 2, file, column and row named, nothing written) and any finite query gets
+// a finite prediction: a forest's extreme leaves, a GP's prior.
+TEST_F(MlCommand, ValuesNear1e300AreRefusedForFittingAndPredictedFinitely) {
+  {
+    std::ofstream huge(dir.file("huge.csv"));
+    huge << "a,b,c,y1,y2\n";
+    for (int r = 0; r < 40; ++r)
+      huge << (r % 2 ? -1 : 1) * (1e300 + r * 1e298) << "," << 0.01 * r << "," << -0.02 * r << "," << 1e300 * (r % 5) << ","
+           << r << "\n";
+  }
+  std::string out;
+  for (const std::string kind : {"random-forest", "gaussian-process"}) {
+    for (const auto& [columns, named] : {std::pair{"--inputs a,b --outputs y2", "column 'a', data row 1: "},
+                                         {"--inputs b,c --outputs y2,y1", "column 'y1', data row 2: "}}) {
+      EXPECT_EQ(decant_ml("fit --kind " + kind + " --data " + q("huge.csv") + " " + columns + " --out " + q("h.model"),
+                          &out),
+                2)
+          << out;
+      EXPECT_NE(out.find("huge.csv: " + std::string(named)), std::string::npos) << out;
+      EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+      EXPECT_FALSE(std::filesystem::exists(dir.file("h.model")));
+    }
+  }
+
+  std::ofstream(dir.file("far.csv")) << "a,b,c\n1e300,-1e300,0\n-1.7e308,0,1.7e308\n";
+  ASSERT_EQ(decant_ml("fit --kind gaussian-process --data " + q("train.csv") + " --inputs a,b,c --outputs y1 --out " +
+                          q("gp.model"),
+                      &out),
+            0)
+      << out;
+  EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+  ASSERT_EQ(decant_ml("predict --model " + q("gp.model") + " --data " + q("far.csv") + " --out " + q("gp.csv"), &out), 0)
+      << out;
+  EXPECT_EQ(text_of(dir.file("gp.csv")).find("nan"), std::string::npos) << text_of(dir.file("gp.csv"));
+  const RowMatrix gp = values_of(dir.file("gp.csv"));
+  ASSERT_EQ(gp.rows(), 2);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_NEAR(gp(r, 0), train.outputs.col(0).mean(), 1e-9);  // the prior's mean: the training data's
+    EXPECT_GT(gp(r, 1), 0.0);
+    EXPECT_EQ(gp(r, 1), gp(0, 1));
+  }
+  ASSERT_EQ(decant_ml("fit --kind random-forest --data " + q("train.csv") + " --inputs a,b,c --outputs y1 --trees 5 --out " +
+                      q("rf.model")),
+            0);
+  ASSERT_EQ(decant_ml("predict --model " + q("rf.model") + " --data " + q("far.csv") + " --out " + q("rf.csv"), &out), 0)
+      << out;
+  EXPECT_TRUE(values_of(dir.file("rf.csv")).allFinite()) << text_of(dir.file("rf.csv"));
+}
+
 }  // namespace
 }  // namespace decant

@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <tuple>
 
@@ -168,6 +169,29 @@ TEST_F(RandomForestPlugin, RejectsDatasetsThatDoNotFitTheInstance) {
   EXPECT_NE(std::string(error.message).find("parameters"), std::string::npos) << error.message;
 }
 
+// Values a fit cannot use are named by transition and field; a skill name longer than a
+// model file holds is refused when the instance is created, not when its file is loaded.
+TEST_F(RandomForestPlugin, RefusesValuesItCannotFitNamingTransitionAndField) {
+  const Instance model = create(type, "pour", 1, "{}");
+  decant_error error{};
+  for (const auto& [spoil, named] :
+       std::vector<std::pair<std::function<void(Transitions&)>, std::string>>{
+           {[](Transitions& t) { t.s[3].x = 1e300; }, "transition 3, s.x:"},
+           {[](Transitions& t) { t.params[5] = -1e200; }, "transition 5, params[0]:"},
+           {[](Transitions& t) { t.s_next[0].w_tc = 1e300; }, "transition 0, s_next.w_tc:"}}) {
+    Transitions train = pour_like_transitions(20, 9);
+    spoil(train);
+    const decant_dataset data = train.dataset(false);
+    EXPECT_EQ(type.fit(model.get(), &data, 0, &error), DECANT_INVALID_ARGUMENT) << named;
+    EXPECT_NE(std::string(error.message).find("random_forest: " + named), std::string::npos) << error.message;
+  }
+  void* instance = nullptr;
+  const std::string long_skill(5000, 's');
+  EXPECT_EQ(type.create(type.user_data, long_skill.c_str(), 1, "{}", &instance, &error), DECANT_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(error.message).find("5000 bytes"), std::string::npos) << error.message;
+  EXPECT_EQ(instance, nullptr);
+}
+
 class GaussianProcessPlugin : public ::testing::Test {
  protected:
   void SetUp() override { type = load_model_type("decant_gaussian_process", host); }
@@ -254,6 +278,17 @@ TEST_F(GaussianProcessPlugin, StdIncludesTheWhiteNoiseUnlessTheLatentOneIsAskedF
   }
   EXPECT_GT(noisy, latent);
   EXPECT_GT(latent, 0.0);
+}
+
+TEST_F(GaussianProcessPlugin, RefusesADeviationItCannotFitNamingTheTransition) {
+  Transitions train = pour_like_transitions(20, 10);
+  train.deviations[4] = 1e300;
+  const Instance mde = create(type, "pour", 1, R"({"restarts": 0})");
+  const decant_dataset data = train.dataset(true);
+  decant_error error{};
+  EXPECT_EQ(type.fit(mde.get(), &data, 0, &error), DECANT_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(error.message).find("gaussian_process_mde: transition 4, target: 1e+300"), std::string::npos)
+      << error.message;
 }
 
 // The fitted GP inside an MDE model file (after the served skill and the std kind).

@@ -260,6 +260,15 @@ constexpr int kLargestSetting = 1 << 30;
 // fitted: without shuffled features).
 constexpr std::uint8_t kBootstrapFlag = 1, kShuffleFlag = 2;
 
+// A query value in single precision, as the forest compares inputs. Beyond its range:
+// +-infinity, which lies beyond every threshold (each lies within the training inputs'
+// range), without the undefined out-of-range conversion.
+float single_precision(double x) {
+  if (x > FLT_MAX) return std::numeric_limits<float>::infinity();
+  if (x < -FLT_MAX) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(x);
+}
+
 void check_finite(const RowMatrix& m, const char* what) {
   if (!m.allFinite()) throw std::invalid_argument(std::string("random forest: ") + what + " contain NaN or infinity");
 }
@@ -372,7 +381,7 @@ void RandomForestRegressor::predict_one(const double* input, double* output) con
   std::vector<float> x(static_cast<std::size_t>(inputs_));
   for (int f = 0; f < inputs_; ++f) {
     if (!std::isfinite(input[f])) throw std::invalid_argument("random forest: input contains NaN or infinity");
-    x[static_cast<std::size_t>(f)] = static_cast<float>(input[f]);
+    x[static_cast<std::size_t>(f)] = single_precision(input[f]);
   }
   std::fill(output, output + outputs_, 0.0);
   constexpr std::size_t kTreesAtOnce = 16;
@@ -406,7 +415,7 @@ RowMatrix RandomForestRegressor::predict(const RowMatrix& inputs) const {
     std::vector<const float*> sample(rows);
     for (std::size_t i = 0; i < rows; ++i) {
       for (std::size_t f = 0; f < features; ++f)
-        x[i * features + f] = static_cast<float>(inputs(r.begin() + static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)));
+        x[i * features + f] = single_precision(inputs(r.begin() + static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)));
       sample[i] = &x[i * features];
     }
     std::vector<std::uint32_t> cursor(rows);

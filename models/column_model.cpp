@@ -89,7 +89,8 @@ std::string ColumnModel::describe() const {
     const RandomForestStats s = forest->stats();
     out << "random forest: " << s.trees << " trees, " << s.nodes << " nodes, deepest leaf " << s.deepest_leaf
         << "; max_depth " << o.max_depth << ", min_samples_split " << o.min_samples_split << ", min_samples_leaf "
-        << o.min_samples_leaf << ", bootstrap " << (o.bootstrap ? "on" : "off") << ", seed " << o.seed << "\n";
+        << o.min_samples_leaf << ", bootstrap " << (o.bootstrap ? "on" : "off") << ", features tried in "
+        << (o.shuffle_features ? "a random" : "index") << " order, seed " << o.seed << "\n";
   } else {
     const auto& gp = std::get<GaussianProcessRegressor>(regressor_);
     const GaussianProcessOptions& o = gp.options();

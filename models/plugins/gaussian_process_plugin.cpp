@@ -11,7 +11,7 @@ namespace lp = decant::learned_plugin;
 
 // sigma is scikit-learn's predict(return_std=True), the paper's: the standard deviation of
 // an observed deviation, white noise included. "std_includes_noise": false gives the latent
-// (noise-free) one instead, which alone shrinks to 0 near the training data.
+// (noise-free) one instead, which alone becomes small near the training data.
 class GaussianProcessMde {
  public:
   static constexpr decant::sdk::ModelInfo info{

@@ -167,7 +167,8 @@ int run_skill_command(int argc, char** argv) {
         .flag("quiet", "no progress bar", &quiet)
         .epilog(std::string(kPluginSearchEpilog) +
                 "Missing parameters take the first of 100 seeded samples whose precondition holds.\n"
-                "Increments beyond 1 m/s and 3 rad/s are scaled down to those limits.\n"
+                "Increments beyond the scene's speed limits (solver.max_speed, solver.max_angular_speed)\n"
+                "are scaled down to them.\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
     if (!args.parse(argc, argv)) return kExitOk;
     if (skill_name.empty()) throw UsageError("--skill is required");

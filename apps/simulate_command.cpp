@@ -46,7 +46,8 @@ int simulate_command(int argc, char** argv) {
         .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
         .flag("quiet", "no progress bar", &quiet)
         .epilog("Step k of --actions moves the state from step k-1 to step k (steps count from 1).\n"
-                "Increments are limited to 1 m/s and 3 rad/s; steps without a row hold the pose.\n"
+                "Increments are limited to the scene's solver.max_speed and solver.max_angular_speed;\n"
+                "steps without a row hold the pose.\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, actions, options).");
     if (!args.parse(argc, argv)) return kExitOk;
     if (steps < 0) throw UsageError("--steps must not be negative");

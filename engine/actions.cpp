@@ -25,14 +25,14 @@ ActionSchedule load_actions_csv(const std::string& path, const Model& model) {
     const double translation = std::hypot(row[1], row[2]);
     if (translation > model.max_step_translation() * (1 + 1e-6)) {
       std::ostringstream msg;
-      msg << where << ", columns 'dx','dz': a move of " << translation << " m in one step exceeds 1 m/s ("
-          << model.max_step_translation() << " m per step)";
+      msg << where << ", columns 'dx','dz': a move of " << translation << " m in one step exceeds "
+          << model.solver().max_speed << " m/s (" << model.max_step_translation() << " m per step)";
       throw CsvError(msg.str());
     }
     if (std::abs(row[3]) > model.max_step_rotation() * (1 + 1e-6)) {
       std::ostringstream msg;
-      msg << where << ", column 'dtheta': " << row[3] << " rad in one step exceeds 3 rad/s ("
-          << model.max_step_rotation() << " rad per step)";
+      msg << where << ", column 'dtheta': " << row[3] << " rad in one step exceeds "
+          << model.solver().max_angular_speed << " rad/s (" << model.max_step_rotation() << " rad per step)";
       throw CsvError(msg.str());
     }
     if (!schedule.by_step.emplace(static_cast<std::int64_t>(step), inc).second)

@@ -36,9 +36,9 @@ class Model {
   float tensile_scale() const { return tensile_scale_; }
   float tensile_reference_kernel() const { return tensile_w_dq_; }
 
-  // Largest pose change of the controllable container in one step (speed limits).
-  float max_step_translation() const { return 1.0f * scene_.solver.time_step; }
-  float max_step_rotation() const { return 3.0f * scene_.solver.time_step; }
+  // Largest pose change of the controllable container in one step (the scene's speed limits).
+  float max_step_translation() const { return scene_.solver.max_speed * scene_.solver.time_step; }
+  float max_step_rotation() const { return scene_.solver.max_angular_speed * scene_.solver.time_step; }
 
  private:
   SceneDef scene_;

@@ -176,6 +176,8 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.read("wall_friction", s.wall_friction);
     r.read("gravity", s.gravity);
     r.read("rest_density", s.rest_density);
+    r.read("max_speed", s.max_speed);
+    r.read("max_angular_speed", s.max_angular_speed);
     r.read("jitter", s.jitter);
     r.read("threads", s.threads);
     r.read("seed", s.seed);
@@ -244,6 +246,8 @@ void validate_scene(const SceneDef& scene) {
     throw SceneError(f, "solver.collision_distance", "must be below half the particle spacing");
   if (s.wall_friction < 0 || s.wall_friction > 1) throw SceneError(f, "solver.wall_friction", "must be in [0, 1]");
   require_positive(f, "solver.rest_density", s.rest_density);
+  require_positive(f, "solver.max_speed", s.max_speed);
+  require_positive(f, "solver.max_angular_speed", s.max_angular_speed);
   if (s.jitter < 0 || s.jitter >= 0.5f * s.particle_spacing)
     throw SceneError(f, "solver.jitter", "must be in [0, half the particle spacing)");
   if (s.threads < 1) throw SceneError(f, "solver.threads", "must be at least 1");
@@ -328,6 +332,8 @@ std::string scene_to_json(const SceneDef& scene) {
                     {"wall_friction", s.wall_friction},
                     {"gravity", vec(s.gravity)},
                     {"rest_density", s.rest_density},
+                    {"max_speed", s.max_speed},
+                    {"max_angular_speed", s.max_angular_speed},
                     {"jitter", s.jitter},
                     {"threads", s.threads},
                     {"seed", s.seed}};

@@ -29,6 +29,8 @@ struct SolverSettings {
   float wall_friction = 0.01f;       // fraction of tangential slip removed at contact
   Vec3 gravity{0.0f, 0.0f, -9.8f};
   float rest_density = 1000.0f;      // kg/m^3, sets particle mass = rho0 * spacing^3
+  float max_speed = 1.0f;            // m/s, the controllable container's translation limit
+  float max_angular_speed = 3.0f;    // rad/s, its rotation limit
   float jitter = 0.0f;               // m, random offset of seeded particles
   int threads = 2;
   std::uint64_t seed = 0;

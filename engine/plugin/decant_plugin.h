@@ -44,8 +44,8 @@ typedef struct decant_state {
 typedef struct decant_scene_info {
   uint32_t struct_size;
   double time_step;               /* seconds per control step */
-  double max_step_translation;    /* metres per step the pose may move (1 m/s) */
-  double max_step_rotation;       /* radians per step (3 rad/s) */
+  double max_step_translation;    /* metres per step the pose may move (the scene's speed limit) */
+  double max_step_rotation;       /* radians per step (the scene's angular speed limit) */
   double start_pose[3];           /* controllable container's x, z, theta at scene start */
   double pourer_inner_size[3];    /* x, y, z inner extent of the controllable container */
   double pourer_wall_thickness;

@@ -1,5 +1,5 @@
 // Benchmarks and tests: scene builders shared by both (DESIGN.md): the dam break used for
-// fluid throughput at any particle count, and the shipped PourWater scene.
+// fluid throughput at any particle count, and the shipped tall PourWater scene.
 #pragma once
 
 #include <cmath>
@@ -47,7 +47,10 @@ inline SceneDef dam_break(int particles, SolverSettings solver = throughput_solv
   return scene;
 }
 
-// The shipped PourWater scene (path relative to the repository root).
-inline SceneDef pour_water(const std::string& root = ".") { return load_scene_file(root + "/scenes/pour_water.json"); }
+// The shipped tall PourWater scene, on which the engine's tests and benchmarks were
+// measured (path relative to the repository root; scenes/README.md).
+inline SceneDef pour_water_tall(const std::string& root = ".") {
+  return load_scene_file(root + "/scenes/pour_water_tall.json");
+}
 
 }  // namespace decant::scenes

@@ -67,7 +67,7 @@ void BM_DamBreak(benchmark::State& bm) {
 void BM_PourWater(benchmark::State& bm) {
   const int threads = static_cast<int>(bm.range(0));
   static std::map<int, Prepared> cache;
-  if (!cache.count(threads)) cache.emplace(threads, prepare(scenes::pour_water(), threads, 50));
+  if (!cache.count(threads)) cache.emplace(threads, prepare(scenes::pour_water_tall(), threads, 50));
   run(bm, cache.at(threads), 20);
 }
 

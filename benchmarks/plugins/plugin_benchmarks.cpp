@@ -1,6 +1,6 @@
 // Plugin host overhead: loading the built-in libraries, one skill callback, batched
 // effect-model predictions, and a closed-loop move_pourer run against the same engine
-// steps without the host (run from the repository root: it reads scenes/pour_water.json).
+// steps without the host (run from the repository root: it reads scenes/pour_water_tall.json).
 #include <benchmark/benchmark.h>
 
 #include "benchmarks/scene_builders.hpp"
@@ -33,7 +33,7 @@ BENCHMARK(BM_LoadBuiltinPlugins)->Unit(benchmark::kMicrosecond);
 
 void BM_MovePourerPrecondition(benchmark::State& bm) {
   const Skill& skill = registry().skill("move_pourer");
-  const Model model(scenes::pour_water());
+  const Model model(scenes::pour_water_tall());
   const decant_scene_info info = make_scene_info(model);
   const HighLevelState s{0, 0.03, 0, 1, 0};
   const std::vector<double> params{0.1, 0.4};
@@ -44,7 +44,7 @@ BENCHMARK(BM_MovePourerPrecondition);
 
 void BM_MovePourerSample100(benchmark::State& bm) {
   const Skill& skill = registry().skill("move_pourer");
-  const Model model(scenes::pour_water());
+  const Model model(scenes::pour_water_tall());
   const decant_scene_info info = make_scene_info(model);
   std::uint64_t seed = 0;
   for (auto _ : bm) benchmark::DoNotOptimize(skill.sample(info, {0, 0.03, 0, 1, 0}, ++seed, 100));
@@ -68,7 +68,7 @@ BENCHMARK(BM_KinematicPredictBatch)->Arg(1)->Arg(100)->Arg(10000);
 // measurement every step.
 void BM_RunSkillMovePourer(benchmark::State& bm) {
   const Skill& skill = registry().skill("move_pourer");
-  Simulation sim(scenes::pour_water());
+  Simulation sim(scenes::pour_water_tall());
   const State start = sim.state();
   std::int64_t steps = 0;
   for (auto _ : bm) {
@@ -81,7 +81,7 @@ BENCHMARK(BM_RunSkillMovePourer)->Unit(benchmark::kMillisecond);
 
 // The same number of engine steps with the same increments, without the host.
 void BM_PlainStepsOfTheSameMove(benchmark::State& bm) {
-  Simulation sim(scenes::pour_water());
+  Simulation sim(scenes::pour_water_tall());
   const State start = sim.state();
   std::vector<PoseIncrement> increments;
   run_skill(sim, registry().skill("move_pourer"), std::vector<double>{0.1, 0.2},

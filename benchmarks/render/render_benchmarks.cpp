@@ -70,7 +70,7 @@ void BM_SimulationStepDamBreak(benchmark::State& bm) {
 }
 
 void BM_RenderPourWater(benchmark::State& bm) {
-  static Simulation sim(scenes::pour_water());
+  static Simulation sim(scenes::pour_water_tall());
   render_frame(bm, sim.model(), sim.state(), bm.range(0) != 0);
 }
 

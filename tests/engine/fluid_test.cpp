@@ -31,7 +31,7 @@ void expect_conserved(const Simulation& sim, std::size_t count) {
 }
 
 TEST(Hydrostatic, AFilledGlassSettlesAtRestDensity) {
-  Simulation sim(scenes::pour_water(), 2);
+  Simulation sim(scenes::pour_water_tall(), 2);
   const std::size_t n = sim.state().size();
   settle(sim, 200);  // 2 s
   const State& s = sim.state();
@@ -67,7 +67,7 @@ int particles_in_walls(const Simulation& sim) {
 }
 
 TEST(Containment, ShakingAndRotatingAtTheSpeedLimitsLeavesNoParticleInOrThroughAWall) {
-  Simulation sim(scenes::pour_water(), 2);
+  Simulation sim(scenes::pour_water_tall(), 2);
   const std::size_t n = sim.state().size();
   const int ci = sim.model().controllable_index();
   const ContainerGeometry& pourer = sim.model().containers()[ci];
@@ -112,7 +112,7 @@ TEST(Containment, ShakingAndRotatingAtTheSpeedLimitsLeavesNoParticleInOrThroughA
 }
 
 TEST(Pouring, TiltingBesideTheTargetPoursMostWaterInAndTheTargetHoldsIt) {
-  Simulation sim(scenes::pour_water(), 2);
+  Simulation sim(scenes::pour_water_tall(), 2);
   const std::size_t n = sim.state().size();
   const int target = sim.model().target_index();
   settle(sim, 30);
@@ -133,7 +133,7 @@ TEST(Pouring, TiltingBesideTheTargetPoursMostWaterInAndTheTargetHoldsIt) {
 
 TEST(Determinism, SameSceneTwiceAndOneVersusTwoThreadsAreBitwiseEqual) {
   auto run = [](int threads) {
-    Simulation sim(scenes::pour_water(), threads);
+    Simulation sim(scenes::pour_water_tall(), threads);
     for (int k = 0; k < 60; ++k) sim.step({0.004f, 0.006f, k > 30 ? 0.02f : 0.0f});
     return state_hash(sim.state());
   };
@@ -152,7 +152,7 @@ TEST(Determinism, DamBreakHashDoesNotDependOnThreads) {
 }
 
 TEST(Moves, ARejectedMoveHoldsThePose) {
-  Simulation sim(scenes::pour_water(), 2);
+  Simulation sim(scenes::pour_water_tall(), 2);
   const int ci = sim.model().controllable_index();
   const Pose before = sim.state().container_poses[ci];
   EXPECT_FALSE(sim.step({0.0f, -0.01f, 0.0f}));  // into the floor

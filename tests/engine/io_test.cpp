@@ -19,7 +19,7 @@ std::string write_file(const std::filesystem::path& path, const std::string& tex
 }
 
 TEST(Actions, ValidScheduleIsReadAndBadOnesNameRowAndColumn) {
-  const Model model(load_scene_file("scenes/pour_water.json"));
+  const Model model(load_scene_file("scenes/pour_water_tall.json"));
   const auto dir = testing::temporary_directory("actions");
   const auto ok = load_actions_csv(write_file(dir / "ok.csv", "step,dx,dz,dtheta\n1,0.01,0,0\n5,0,0.005,-0.03\n"), model);
   EXPECT_EQ(ok.last_step(), 5);
@@ -51,7 +51,7 @@ TEST(Actions, ValidScheduleIsReadAndBadOnesNameRowAndColumn) {
 }
 
 TEST(Frames, PlyRoundTripKeepsParticlesAndContainerPoses) {
-  Simulation sim(load_scene_file("scenes/pour_water.json"), 1);
+  Simulation sim(load_scene_file("scenes/pour_water_tall.json"), 1);
   sim.step({0.0f, 0.01f, 0.02f});
   const auto dir = testing::temporary_directory("ply");
   const std::string path = (dir / "f.ply").string();
@@ -75,7 +75,7 @@ TEST(Frames, PlyRoundTripKeepsParticlesAndContainerPoses) {
 TEST(SimulateCommand, ExportWritesFramesAndMeasurementsAndHonoursActions) {
   const auto dir = testing::temporary_directory("simulate");
   const std::string actions = write_file(dir / "lift.csv", "step,dx,dz,dtheta\n1,0,0.01,0\n2,0,0.01,0\n3,0,0.01,0\n");
-  const auto r = testing::run_command(testing::decant_binary() + " simulate scenes/pour_water.json --steps 6 --quiet" +
+  const auto r = testing::run_command(testing::decant_binary() + " simulate scenes/pour_water_tall.json --steps 6 --quiet" +
                                       " --actions " + actions + " --export " + (dir / "out").string() +
                                       " --export-every 3");
   ASSERT_EQ(r.exit_code, 0) << r.output;

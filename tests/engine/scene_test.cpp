@@ -60,7 +60,7 @@ TEST(SceneValidation, TheCommandLineExitsWithCodeTwoAndSaysWhy) {
 }
 
 TEST(SceneValidation, TheShippedSceneIsValidAndUsesDocumentedDefaults) {
-  const SceneDef scene = load_scene_file("scenes/pour_water.json");
+  const SceneDef scene = load_scene_file("scenes/pour_water_tall.json");
   EXPECT_EQ(scene.containers.size(), 2u);
   EXPECT_EQ(scene.controllable_index(), 0);
   EXPECT_EQ(scene.target_index(), 1);
@@ -72,7 +72,7 @@ TEST(SceneValidation, TheShippedSceneIsValidAndUsesDocumentedDefaults) {
 }
 
 TEST(SceneValidation, SerialisedSceneParsesBackToTheSameScene) {
-  SceneDef scene = load_scene_file("scenes/pour_water.json");
+  SceneDef scene = load_scene_file("scenes/pour_water_tall.json");
   scene.camera = "three-quarter";
   const SceneDef again = parse_scene_json(scene_to_json(scene), "round-trip");
   EXPECT_EQ(scene_to_json(again), scene_to_json(scene));

@@ -34,7 +34,7 @@ std::string read_all(const std::filesystem::path& p) {
 
 TEST(RenderCommand, RolloutWritesFramesFilmstripAndGif) {
   const auto dir = temporary_directory("render-rollout");
-  const auto r = run_command(decant_binary() + " render scenes/pour_water.json --steps 20 --every 10 --size 64x48 " +
+  const auto r = run_command(decant_binary() + " render scenes/pour_water_tall.json --steps 20 --every 10 --size 64x48 " +
                              "--filmstrip 3 --gif --quiet --out " + quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name : {"frame_000000.png", "frame_000010.png", "frame_000020.png"}) {
@@ -58,13 +58,13 @@ TEST(RenderCommand, RolloutWritesFramesFilmstripAndGif) {
 
 TEST(RenderCommand, ExportedFramesRenderLikeTheSimulation) {
   const auto dir = temporary_directory("render-frames");
-  const auto exported = run_command(decant_binary() + " simulate scenes/pour_water.json --steps 20 --export-every 10 " +
+  const auto exported = run_command(decant_binary() + " simulate scenes/pour_water_tall.json --steps 20 --export-every 10 " +
                                     "--quiet --export " + quoted(dir / "ply"));
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   const auto from_frames = run_command(decant_binary() + " render --frames " + quoted(dir / "ply") +
-                                       " scenes/pour_water.json --size 96x64 --quiet --out " + quoted(dir / "a"));
+                                       " scenes/pour_water_tall.json --size 96x64 --quiet --out " + quoted(dir / "a"));
   ASSERT_EQ(from_frames.exit_code, 0) << from_frames.output;
-  const auto simulated = run_command(decant_binary() + " render scenes/pour_water.json --steps 20 --every 10 " +
+  const auto simulated = run_command(decant_binary() + " render scenes/pour_water_tall.json --steps 20 --every 10 " +
                                      "--size 96x64 --quiet --out " + quoted(dir / "b"));
   ASSERT_EQ(simulated.exit_code, 0) << simulated.output;
   for (const char* name : {"frame_000000.png", "frame_000010.png", "frame_000020.png"}) {
@@ -78,7 +78,7 @@ TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
   const auto dir = temporary_directory("render-bad");
   std::filesystem::create_directories(dir / "junk");
   std::ofstream(dir / "junk" / "frame_000000.ply") << "not a ply file\n";
-  const std::string base = decant_binary() + " render scenes/pour_water.json --steps 2 --quiet";
+  const std::string base = decant_binary() + " render scenes/pour_water_tall.json --steps 2 --quiet";
   const std::string out = " --out " + quoted(dir);
   const std::pair<std::string, std::string> cases[] = {
       {base + " --size 64x" + out, "--size '64x'"},
@@ -105,7 +105,7 @@ TEST(RenderCommand, NoOpenGlContextExitsOne) {
   const auto dir = temporary_directory("render-no-context");
   // Mesa refuses a 3.3 core context when told to offer at most OpenGL 3.0.
   const auto r = run_command("MESA_GL_VERSION_OVERRIDE=3.0 " + decant_binary() +
-                             " render scenes/pour_water.json --steps 2 --quiet --out " + quoted(dir));
+                             " render scenes/pour_water_tall.json --steps 2 --quiet --out " + quoted(dir));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("OSMesa cannot create an OpenGL 3.3 core context"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_000000.png"));

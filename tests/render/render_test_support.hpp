@@ -13,7 +13,7 @@ namespace decant::render::test {
 
 // The shipped scene (its Model is what the tests render with).
 inline Simulation& pour_water() {
-  static Simulation sim(load_scene_file("scenes/pour_water.json"));
+  static Simulation sim(load_scene_file("scenes/pour_water_tall.json"));
   return sim;
 }
 

@@ -201,7 +201,7 @@ TEST(Renderer, CullingHiddenParticlesLeavesTheImageUnchanged) {
 }
 
 TEST(Renderer, RenderingNeverChangesTheSimulation) {
-  Simulation rendered(load_scene_file("scenes/pour_water.json")), plain(load_scene_file("scenes/pour_water.json"));
+  Simulation rendered(load_scene_file("scenes/pour_water_tall.json")), plain(load_scene_file("scenes/pour_water_tall.json"));
   const Camera camera = side_camera(view_extent(make_render_view(rendered.model(), rendered.state())), 1);
   for (int k = 1; k <= 40; ++k) {
     rendered.step({0.004f, 0.006f, 0.01f});

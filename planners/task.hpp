@@ -45,9 +45,10 @@ class BoxAtLocation final : public Task {
   TaskLimits limits_;
 };
 
-// Where the pourer's base should be to pour (the heuristic's target), in x and z.
+// Where the pourer's base should be to pour (the heuristic's target), in x and z: the
+// centre of the pour skill's region in scenes/pour_water.json (plugins/pour/README.md).
 struct PourPoint {
-  double x = 0.125, z = 0.47;
+  double x = 0.29, z = 0.405;
 };
 
 class WaterInBox final : public Task {
@@ -69,8 +70,10 @@ class WaterInBox final : public Task {
 };
 
 // Goal regions the tasks sample from (the paper: a 0.5 m x 0.6 m box; V ~ U(20%, 40%)).
+// The box spans x from the pourer's start to the target's centre and z 0.6 m up from the
+// start height (scenes/README.md says why).
 struct GoalRegions {
-  double x_min = -0.30, x_max = 0.20, z_min = 0.03, z_max = 0.63;
+  double x_min = 0.0, x_max = 0.5, z_min = 0.03, z_max = 0.63;
   double share_min = 0.20, share_max = 0.40;
 };
 

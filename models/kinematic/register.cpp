@@ -48,7 +48,7 @@ class KinematicMovePourer {
 // ends upright where it was and nothing spills.
 class PourPrior {
  public:
-  static constexpr double kThetaLow = 0.6, kThetaHigh = 2.0;  // the pour skill's bounds of theta_d
+  static constexpr double kThetaLow = 0.45, kThetaHigh = 2.0;  // the pour skill's bounds of theta_d
   static constexpr decant::sdk::ModelInfo info{
       "pour_prior", "1.0.0", "moves a share of the pourer's water linear in theta_d into the target, spills none",
       DECANT_MODEL_EFFECT, "pour", 0.01};

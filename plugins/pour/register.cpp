@@ -8,43 +8,61 @@
 namespace {
 
 constexpr decant_param_spec kParams[] = {
-    {"theta_d", 0.6, 2.0, "pour angle, rad (positive tips the pourer towards the target)"},
+    {"theta_d", 0.45, 2.0, "pour angle, rad (positive tips the pourer towards the target)"},
 };
 
-// Phase durations in seconds; the ramps stay under 3 rad/s for every theta_d.
-constexpr double kRampSeconds = 0.8, kHoldSeconds = 0.8, kRampBackSeconds = 0.8, kSettleSeconds = 0.4;
+// Each phase lasts 20 control periods of 0.08 s (one SoftGym action: 8 steps of 0.01 s),
+// as the authors' 20/20/20/20 steps.
+constexpr double kPhaseSeconds = 20 * 0.08;
 constexpr double kMinWater = 0.05;  // fraction of all water the pourer must hold
 constexpr double kMaxTilt = 0.1;    // rad: start upright
-// The pour region of the pourer's inner-floor centre, relative to the target: the gap
-// from the target's near outer wall back to the pourer's centre, and the height above the rim.
-// In scenes/pour_water.json: x in [0.10, 0.15], z in [0.42, 0.52]. Its lowest point keeps
-// the tilted pourer clear of the target for every theta_d (the engine would refuse the move).
-constexpr double kGapMin = 0.23, kGapMax = 0.28;
-constexpr double kHeightMin = 0.26, kHeightMax = 0.36;
+// The pour region of the pourer's inner-floor centre, beside and above the target: the
+// pourer's far outer wall reaches 0 to 0.06 m past the target's near outer wall, and its
+// floor centre is 0 to 0.15 m above the lowest height from which the pourer, tilted to the
+// largest theta_d, clears the target's rim by 0.015 m (lower, the engine refuses the tilt).
+constexpr double kOverhangMin = 0.0, kOverhangMax = 0.06;
+constexpr double kRimClearance = 0.015, kHeightRange = 0.15;
 constexpr double kSlack = 1e-6;  // m: poses are floats in the engine, so edges are not exact
+
+struct Region {
+  double x_min, x_max, z_min, z_max;
+};
+
+Region pour_region(const decant_scene_info& scene) {
+  const double half = scene.pourer_inner_size[0] / 2 + scene.pourer_wall_thickness;
+  const double near_wall = scene.target_position[0] - scene.target_inner_size[0] / 2 - scene.target_wall_thickness;
+  const double rim = scene.target_position[2] + scene.target_inner_size[2];
+  // How far the pour-side outer corners (top and bottom) reach below the floor centre at
+  // any angle up to the largest theta_d.
+  double depth = 0;
+  for (int k = 0; k <= 40; ++k) {
+    const double theta = kParams[0].upper * k / 40;
+    depth = std::max({depth, half * std::sin(theta) - scene.pourer_inner_size[2] * std::cos(theta),
+                      half * std::sin(theta) + scene.pourer_wall_thickness * std::cos(theta)});
+  }
+  const double z_min = rim + depth + kRimClearance;
+  return {near_wall - half + kOverhangMin, near_wall - half + kOverhangMax, z_min, z_min + kHeightRange};
+}
 
 class Pour {
  public:
   static constexpr decant::sdk::SkillInfo info{
-      "pour", "1.0.0", "from the pour region beside and above the target, tilts to theta_d and back to 0",
+      "pour", "2.0.0", "from the pour region beside and above the target, tilts to theta_d and back to 0",
       kParams, 1000};
 
   static bool precondition(const decant_scene_info& scene, const decant_state& s, decant::sdk::Params) {
-    const double near_wall =
-        scene.target_position[0] - scene.target_inner_size[0] / 2 - scene.target_wall_thickness;
-    const double rim = scene.target_position[2] + scene.target_inner_size[2];
-    const double gap = near_wall - s.x, height = s.z - rim;
-    return s.w_cc >= kMinWater && std::abs(s.theta) <= kMaxTilt && gap >= kGapMin - kSlack &&
-           gap <= kGapMax + kSlack && height >= kHeightMin - kSlack && height <= kHeightMax + kSlack;
+    const Region r = pour_region(scene);
+    return s.w_cc >= kMinWater && std::abs(s.theta) <= kMaxTilt && s.x >= r.x_min - kSlack &&
+           s.x <= r.x_max + kSlack && s.z >= r.z_min - kSlack && s.z <= r.z_max + kSlack;
   }
 
   Pour(const decant_scene_info& scene, const decant_state& s0, decant::sdk::Params p)
       : x0_(s0.x), z0_(s0.z), theta0_(s0.theta), theta_d_(p[0]) {
     const auto steps = [&](double seconds) { return std::max(1, static_cast<int>(std::lround(seconds / scene.time_step))); };
-    ramp_end_ = steps(kRampSeconds);
-    hold_end_ = ramp_end_ + steps(kHoldSeconds);
-    back_end_ = hold_end_ + steps(kRampBackSeconds);
-    settle_end_ = back_end_ + steps(kSettleSeconds);
+    ramp_end_ = steps(kPhaseSeconds);
+    hold_end_ = ramp_end_ + steps(kPhaseSeconds);
+    back_end_ = hold_end_ + steps(kPhaseSeconds);
+    settle_end_ = back_end_ + steps(kPhaseSeconds);
   }
 
   decant::sdk::Command step(const decant_state& s, uint32_t k) {

@@ -53,7 +53,7 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   models.use_initial_models();
   Simulation sim(load_scene_file(config.scene), 2);
   const decant_scene_info scene = plugin::make_scene_info(sim.model());
-  const BoxAtLocation task(-0.1, 0.35);
+  const BoxAtLocation task(0.1, 0.35);
   PlannerSettings settings = config.planner;
   settings.use_preconditions = false;
   const PlanResult p = plan(task, sim.high_level_state(), models.entries(false), scene, settings);
@@ -61,7 +61,7 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   EXPECT_EQ(p.steps.front().skill, "move_pourer");
   const Execution run = execute_plan(sim, registry(), p.steps, task, scene, config.execution);
   EXPECT_TRUE(run.success);
-  EXPECT_LT(std::hypot(run.final_state.x + 0.1, run.final_state.z - 0.35), 0.05);
+  EXPECT_LT(std::hypot(run.final_state.x - 0.1, run.final_state.z - 0.35), 0.05);
   ASSERT_EQ(run.transitions.size(), p.steps.size());
   EXPECT_TRUE(run.transitions.back().terminated);
   // Judged on the measured state: it is what the engine reports, not the prediction.

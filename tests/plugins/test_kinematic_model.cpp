@@ -1,6 +1,5 @@
-// The analytic models of models/kinematic: their predictions, and the paper's qualitative
-// finding that the kinematic MovePourer model is accurate for short slow moves and not
-// for long fast ones (measured by running move_pourer in the engine).
+// The analytic models of models/kinematic: their predictions, and where the kinematic
+// MovePourer model is right and wrong (measured by running move_pourer in the engine).
 #include <gtest/gtest.h>
 
 #include "engine/plugin/effect_model.hpp"
@@ -30,7 +29,7 @@ TEST(PourPrior, ShareMovedGrowsLinearlyFromNoneToAllAcrossThetaD) {
   const PluginRegistry registry = test::builtin_registry();
   const ModelInstance model = registry.model_type("pour_prior").create("pour", 1);
   const std::vector<HighLevelState> s(3, HighLevelState{0.12, 0.47, 0.0, 0.8, 0.1});
-  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{0.6, 1.3, 2.0});
+  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{0.45, 1.225, 2.0});
   EXPECT_NEAR(next[0].w_tc, 0.1, 1e-12);
   EXPECT_NEAR(next[1].w_cc, 0.4, 1e-12);  // half of the pourer's water at the middle of the range
   EXPECT_NEAR(next[1].w_tc, 0.5, 1e-12);
@@ -43,24 +42,25 @@ TEST(PourPrior, ShareMovedGrowsLinearlyFromNoneToAllAcrossThetaD) {
 }
 
 // The kinematic model's deviation d(s', M(s, a)) on one move_pourer run in the engine.
-double kinematic_error(double start_x, double goal_x) {
+double kinematic_error(double start_x, double start_z, double goal_x, double goal_z) {
   const PluginRegistry registry = test::builtin_registry();
-  Simulation sim(test::pour_water_with_pourer_at(start_x, 0.03));
-  const std::vector<double> goal{goal_x, 0.03};
+  Simulation sim(test::pour_water_with_pourer_at(start_x, start_z));
+  for (int k = 0; k < 100; ++k) sim.step();  // settle, as the experiment does
+  const std::vector<double> goal{goal_x, goal_z};
   const SkillOutcome run = run_skill(sim, registry.skill("move_pourer"), goal);
-  EXPECT_TRUE(run.terminated);
+  EXPECT_TRUE(run.terminated);  // within 0.005 m, or at the time-out
   const ModelInstance model = registry.model_type("kinematic_move_pourer").create("move_pourer", 2);
   return deviation(run.s_next, model.predict(run.s, goal));
 }
 
-TEST(KinematicMovePourer, ErrorIsSmallForShortMovesAndGrowsForLongFastOnes) {
-  // Speed grows with the distance (7 waypoints, proportional control): 0.05 m is slow,
-  // 0.5 m reaches the 1 m/s limit and the water sloshes over the wall when it stops.
-  const double short_error = kinematic_error(0.2, 0.15);
-  const double long_error = kinematic_error(0.2, -0.3);
-  EXPECT_LT(short_error, 0.006);  // the pose tolerance of move_pourer, no water lost
-  EXPECT_GT(long_error, 0.01);
-  EXPECT_GT(long_error, 3 * short_error);
+TEST(KinematicMovePourer, ErrorIsThePoseToleranceForAFreeMoveAndLargeForABlockedOne) {
+  // A short move ends within move_pourer's 0.005 m with all the water; a move into the
+  // target is refused by the engine where the walls meet, 0.25 m short of its goal, and
+  // the crash sloshes water out.
+  const double free_error = kinematic_error(0.2, 0.03, 0.15, 0.03);
+  const double blocked_error = kinematic_error(0.0, 0.03, 0.5, 0.03);
+  EXPECT_LT(free_error, 0.006);
+  EXPECT_GT(blocked_error, 0.2) << "far beyond the paper's d_max (0.08) for MovePourer";
 }
 
 }  // namespace

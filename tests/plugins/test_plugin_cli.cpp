@@ -34,8 +34,8 @@ TEST(PluginsCommand, ListsBothSkillsAndTheKinematicModels) {
 
   const test::CommandResult text = run_command("env -u DECANT_PLUGIN_PATH " + decant() + " plugins");
   EXPECT_EQ(text.exit_code, 0);
-  EXPECT_NE(text.out.find("skill move_pourer 1.0.0"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("x_d in [-0.3, 0.2]"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("skill move_pourer 2.0.0"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("x_d in [0, 0.5]"), std::string::npos) << text.out;
 }
 
 TEST(PluginsCommand, BadPluginIsReportedOnStderrAndTheListingStillWorks) {
@@ -83,7 +83,7 @@ TEST(RunSkillCommand, BadInputExitsTwoWithAMessage) {
 
   const test::CommandResult out_of_bounds = run_command(run + "--skill move_pourer --param x_d=5 --param z_d=0.1");
   EXPECT_EQ(out_of_bounds.exit_code, 2);
-  EXPECT_NE(out_of_bounds.err.find("parameter x_d = 5 is outside [-0.3, 0.2]"), std::string::npos) << out_of_bounds.err;
+  EXPECT_NE(out_of_bounds.err.find("parameter x_d = 5 is outside [0, 0.5]"), std::string::npos) << out_of_bounds.err;
 
   const test::CommandResult bad_name = run_command(run + "--skill pour --param angle=1.5");
   EXPECT_EQ(bad_name.exit_code, 2);

@@ -1,5 +1,5 @@
-// Skill plugin pour: from inside its pour region it moves a clear share of the water into
-// the target and returns upright; outside the region (or nearly empty) it refuses.
+// Skill plugin pour: from inside its pour region it moves the share of the water its angle
+// implies into the target and returns upright; outside the region (or nearly empty) it refuses.
 #include <gtest/gtest.h>
 
 #include "engine/plugin/scene_info.hpp"
@@ -9,14 +9,16 @@
 namespace decant::plugin {
 namespace {
 
-// The centre of the pour region in scenes/pour_water.json (plugins/pour/README.md).
-constexpr double kRegionX = 0.125, kRegionZ = 0.47;
+// The pour region in scenes/pour_water.json (plugins/pour/README.md): x in [0.259, 0.319],
+// z in [0.330, 0.480].
+constexpr double kRegionX = 0.29, kRegionZ = 0.405;
 
 TEST(Pour, FromInsideTheRegionMovesWaterIntoTheTargetAndReturnsUpright) {
   const PluginRegistry registry = test::builtin_registry();
   const Skill& pour = registry.skill("pour");
   Simulation sim(test::pour_water_with_pourer_at(kRegionX, kRegionZ));
-  const std::vector<double> theta_d{1.6};
+  for (int k = 0; k < 100; ++k) sim.step();  // settle, as the experiment does
+  const std::vector<double> theta_d{0.8};
   ASSERT_TRUE(pour.precondition(make_scene_info(sim.model()), sim.high_level_state(), theta_d));
   double deepest = 0;
   const SkillOutcome run =
@@ -24,14 +26,29 @@ TEST(Pour, FromInsideTheRegionMovesWaterIntoTheTargetAndReturnsUpright) {
         deepest = std::max(deepest, static_cast<double>(s.measure().controllable_pose.theta));
       });
   EXPECT_TRUE(run.terminated);
+  EXPECT_EQ(run.steps, 4u * 20 * 8) << "20 control periods of 8 steps per phase";
   EXPECT_EQ(run.rejected_moves, 0u);
-  EXPECT_NEAR(deepest, 1.6, 1e-4);
+  EXPECT_NEAR(deepest, 0.8, 1e-4);
   EXPECT_NEAR(run.s_next.theta, 0.0, 1e-4);
   EXPECT_NEAR(run.s_next.x, kRegionX, 1e-4);
   EXPECT_NEAR(run.s_next.z, kRegionZ, 1e-4);
-  EXPECT_GT(run.s_next.w_tc, 0.3);  // a clear share in the target
-  EXPECT_LT(run.s_next.w_cc, run.s.w_cc - 0.3);
-  EXPECT_GT(run.s_next.w_tc, 2 * run.spilled);  // most of what left the pourer landed in the target
+  // Tilted slowly to 0.8 rad the glass keeps what lies below its lip: about half (in 2D, a
+  // 0.19 m wide, 0.12 m deep glass filled to 0.0765 m keeps 48%).
+  EXPECT_NEAR(run.s_next.w_cc, 0.5, 0.05);
+  EXPECT_GT(run.s_next.w_tc, 0.45);
+  EXPECT_LT(run.spilled, 0.01);
+}
+
+TEST(Pour, TheTiltedPourerClearsTheTargetFromTheRegionsLowestCorner) {
+  const PluginRegistry registry = test::builtin_registry();
+  const Skill& pour = registry.skill("pour");
+  SceneDef scene = test::pour_water_with_pourer_at(0.319, 0.330);  // nearest the target, lowest
+  scene.fluid_blocks.clear();
+  Simulation sim(scene);
+  const std::vector<double> theta_d{pour.params()[0].upper};
+  ASSERT_TRUE(pour.precondition(make_scene_info(sim.model()), {0.319, 0.330, 0, 1, 0}, theta_d));
+  const SkillOutcome run = run_skill(sim, pour, theta_d);
+  EXPECT_EQ(run.rejected_moves, 0u);
 }
 
 TEST(Pour, PreconditionRefusesOutsideTheRegionTiltedOrNearlyEmpty) {
@@ -41,12 +58,13 @@ TEST(Pour, PreconditionRefusesOutsideTheRegionTiltedOrNearlyEmpty) {
   const decant_scene_info info = make_scene_info(model);
   const std::vector<double> theta_d{1.6};
   EXPECT_TRUE(pour.precondition(info, {kRegionX, kRegionZ, 0, 1, 0}, theta_d));
-  EXPECT_FALSE(pour.precondition(info, {0, 0.03, 0, 1, 0}, theta_d));           // the start pose
-  EXPECT_FALSE(pour.precondition(info, {kRegionX, 0.2, 0, 1, 0}, theta_d));     // too low: would hit the rim
-  EXPECT_FALSE(pour.precondition(info, {-0.2, kRegionZ, 0, 1, 0}, theta_d));    // too far from the target
-  EXPECT_FALSE(pour.precondition(info, {0.55, kRegionZ, 0, 1, 0}, theta_d));    // above the target itself
-  EXPECT_FALSE(pour.precondition(info, {kRegionX, kRegionZ, 0.5, 1, 0}, theta_d));  // tilted
-  EXPECT_FALSE(pour.precondition(info, {kRegionX, kRegionZ, 0, 0.04, 0}, theta_d)); // under 5% of the water
+  EXPECT_FALSE(pour.precondition(info, {0, 0.03, 0, 1, 0}, theta_d));            // the start pose
+  EXPECT_FALSE(pour.precondition(info, {kRegionX, 0.31, 0, 1, 0}, theta_d));     // too low: would hit the rim
+  EXPECT_FALSE(pour.precondition(info, {kRegionX, 0.50, 0, 1, 0}, theta_d));     // too high
+  EXPECT_FALSE(pour.precondition(info, {0.24, kRegionZ, 0, 1, 0}, theta_d));     // too far from the target
+  EXPECT_FALSE(pour.precondition(info, {0.5, kRegionZ, 0, 1, 0}, theta_d));      // above the target itself
+  EXPECT_FALSE(pour.precondition(info, {kRegionX, kRegionZ, 0.5, 1, 0}, theta_d));   // tilted
+  EXPECT_FALSE(pour.precondition(info, {kRegionX, kRegionZ, 0, 0.04, 0}, theta_d));  // under 5% of the water
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 # paper's experiment. Uses the engine and the plugin registry, never a model's internals.
 find_package(PNG REQUIRED)
 add_library(decant_planners STATIC
+  diagnostics.cpp
   execution.cpp
   experiment.cpp
   figure.cpp

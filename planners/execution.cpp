@@ -16,7 +16,7 @@ Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, 
     }
     const plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, step.params, observer);
     result.transitions.push_back({step.skill, outcome.params, outcome.s, outcome.s_next, outcome.steps,
-                                  outcome.terminated});
+                                  outcome.terminated, outcome.rejected_moves});
   }
   for (int k = 0; k < settings.settle_steps; ++k) {
     sim.step();

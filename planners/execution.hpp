@@ -18,6 +18,7 @@ struct Transition {
   HighLevelState s, s_next;
   std::uint32_t steps = 0;
   bool terminated = true;  // false: stopped at the skill's step limit
+  std::uint32_t rejected_moves = 0;  // steps whose move the engine refused (pose held)
 };
 
 struct Execution {

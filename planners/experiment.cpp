@@ -17,6 +17,7 @@
 #include "engine/csv.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
+#include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
@@ -354,6 +355,9 @@ class Runner {
       results.summary = summarise(results.records);
       write_results(results);
       write_figure4(results.summary, round, (dir_ / "figure4.png").string());
+      write_diagnostics({round, &results.records, &results.validation, &scene_, start_,
+                         [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer")},
+                        dir_);
     }
     results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     log("done in " + std::to_string(results.seconds) + " s");
@@ -384,6 +388,12 @@ class Runner {
   void log(const std::string& line) {
     if (log_) log_ << line << "\n" << std::flush;
     if (observer_.message) observer_.message(line);
+  }
+
+  double skill_d_max(const std::string& skill) const {
+    for (const SkillConfig& s : config_.skills)
+      if (s.name == skill) return s.d_max;
+    return 0;
   }
 
   static std::string describe(const HighLevelState& s) {
@@ -505,7 +515,8 @@ class Runner {
       v.round = round;
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
           std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
-          ", within 1 sigma " + std::to_string(v.within_one_sigma));
+          ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
+          std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
       results.validation.push_back(v);
       write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
                             skill, train, &models_);
@@ -581,6 +592,8 @@ class Runner {
                             {"validation", v.validation},
                             {"mean_absolute_error", v.mean_absolute_error},
                             {"within_one_sigma", v.within_one_sigma},
+                            {"coverage_beta1", v.coverage_beta1},
+                            {"coverage_beta2", v.coverage_beta2},
                             {"mean_deviation", v.mean_deviation}});
     const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start_.as_array()}};
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");

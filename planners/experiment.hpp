@@ -72,6 +72,11 @@ struct SummaryRow {
   double mean_plan_seconds = 0;
 };
 
+// One held-out transition: its deviation d and what the MDE predicted for it.
+struct HeldOutDeviation {
+  double d = 0, mean = 0, std = 0;
+};
+
 struct MdeValidation {
   int round = 1;
   std::string skill, model;
@@ -79,6 +84,10 @@ struct MdeValidation {
   double mean_absolute_error = 0;  // |mu - d| on the held-out transitions
   double within_one_sigma = 0;     // share of held-out d inside mu +- sigma
   double mean_deviation = 0;       // mean d on the held-out transitions
+  // Share of held-out d below mu + beta sigma (the precondition's bound), beta = 1 and 2;
+  // a calibrated Gaussian gives 84% and 98%.
+  double coverage_beta1 = 0, coverage_beta2 = 0;
+  std::vector<HeldOutDeviation> held_out;
 };
 
 struct ExperimentResults {

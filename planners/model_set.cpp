@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "engine/atomic_file.hpp"
+#include "planners/diagnostics.hpp"
 
 namespace decant::planning {
 
@@ -70,8 +71,12 @@ void ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transit
   }
 }
 
+HighLevelState ModelSet::predict(const std::string& skill, const Transition& t) const {
+  return slot(skill).effect->predict(t.s, t.params);
+}
+
 double ModelSet::deviation_of(const std::string& skill, const Transition& t) const {
-  return plugin::deviation(t.s_next, slot(skill).effect->predict(t.s, t.params));
+  return plugin::deviation(t.s_next, predict(skill, t));
 }
 
 MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Transition>& train,
@@ -100,11 +105,14 @@ MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Tran
     v.mean_absolute_error += std::abs(p.mean - d);
     v.mean_deviation += d;
     inside += std::abs(p.mean - d) <= p.std;
+    v.held_out.push_back({d, p.mean, p.std});
   }
   if (!validation.empty()) {
     v.mean_absolute_error /= validation.size();
     v.mean_deviation /= validation.size();
     v.within_one_sigma = static_cast<double>(inside) / validation.size();
+    v.coverage_beta1 = coverage(v.held_out, 1.0);
+    v.coverage_beta2 = coverage(v.held_out, 2.0);
   }
   return v;
 }

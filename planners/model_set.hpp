@@ -33,6 +33,8 @@ class ModelSet {
 
   // The planner's view: every configured skill with its current model (and MDE, if any).
   std::vector<SkillEntry> entries(bool with_deviation_estimators) const;
+  // M(s, params) of the skill's current model for one transition.
+  HighLevelState predict(const std::string& skill, const Transition& t) const;
   // d(s', M(s, params)) of the skill's current model on one transition.
   double deviation_of(const std::string& skill, const Transition& t) const;
 

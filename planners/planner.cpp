@@ -136,8 +136,12 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     if (nodes[index].depth >= settings.max_depth) continue;
     for (std::size_t k = 0; k < skills.size(); ++k) {
       const std::uint64_t seed = mix(mix(settings.seed, static_cast<std::uint64_t>(index)), k);
+      const int refused_before = result.refused_by_preconditions;
       std::vector<PlanStep> edges =
           successors(skills[k], models[k], s, scene, settings, seed, result.refused_by_preconditions);
+      const int refused = result.refused_by_preconditions - refused_before;
+      result.refused_by_skill[skills[k].skill.name()] += refused;
+      result.checked_by_skill[skills[k].skill.name()] += refused + static_cast<int>(edges.size());
       for (PlanStep& edge : edges) {
         ++result.generated;
         Node child{edge.predicted, index, nodes[index].depth + 1, nodes[index].g + 1.0, 0.0, std::move(edge)};

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ struct PlanResult {
   std::vector<PlanStep> steps;
   int expansions = 0, generated = 0;
   int refused_by_preconditions = 0;  // edges dropped because no model's precondition held
+  // Per skill: edges that passed the skill's precondition (and, with preconditions on,
+  // were checked against the model preconditions), and those of them refused.
+  std::map<std::string, int> checked_by_skill, refused_by_skill;
   double seconds = 0;
   bool timed_out = false;
   std::string reason;  // why no plan: "expansion limit", "time-out", "search exhausted"

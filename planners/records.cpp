@@ -39,7 +39,8 @@ json to_json(const GoalRecord& r) {
                            {"s", to_json(t.s)},
                            {"s_next", to_json(t.s_next)},
                            {"steps", t.steps},
-                           {"terminated", t.terminated}});
+                           {"terminated", t.terminated},
+                           {"rejected_moves", t.rejected_moves}});
   return {{"round", r.round},
           {"phase", r.phase},
           {"planner", r.planner},
@@ -52,6 +53,8 @@ json to_json(const GoalRecord& r) {
             {"expansions", r.plan.expansions},
             {"generated", r.plan.generated},
             {"refused_by_preconditions", r.plan.refused_by_preconditions},
+            {"checked_by_skill", r.plan.checked_by_skill},
+            {"refused_by_skill", r.plan.refused_by_skill},
             {"seconds", r.plan.seconds},
             {"timed_out", r.plan.timed_out},
             {"reason", r.plan.reason}}},
@@ -81,6 +84,8 @@ GoalRecord record_from_json(const json& j) {
   r.plan.expansions = p.at("expansions").get<int>();
   r.plan.generated = p.at("generated").get<int>();
   r.plan.refused_by_preconditions = p.at("refused_by_preconditions").get<int>();
+  r.plan.checked_by_skill = p.value("checked_by_skill", std::map<std::string, int>{});
+  r.plan.refused_by_skill = p.value("refused_by_skill", std::map<std::string, int>{});
   r.plan.seconds = p.at("seconds").get<double>();
   r.plan.timed_out = p.at("timed_out").get<bool>();
   r.plan.reason = p.at("reason").get<std::string>();
@@ -89,7 +94,8 @@ GoalRecord record_from_json(const json& j) {
   for (const json& t : e.at("transitions"))
     r.execution.transitions.push_back({t.at("skill").get<std::string>(), t.at("params").get<std::vector<double>>(),
                                        state_from_json(t.at("s")), state_from_json(t.at("s_next")),
-                                       t.at("steps").get<std::uint32_t>(), t.at("terminated").get<bool>()});
+                                       t.at("steps").get<std::uint32_t>(), t.at("terminated").get<bool>(),
+                                       t.value("rejected_moves", 0u)});
   r.execution.final_state = state_from_json(e.at("final_state"));
   r.execution.success = e.at("success").get<bool>();
   r.execution.aborted = e.at("aborted").get<bool>();

@@ -1,4 +1,4 @@
-decant_add_test(planner_tests search_test.cpp experiment_test.cpp)
+decant_add_test(planner_tests search_test.cpp experiment_test.cpp diagnostics_test.cpp)
 target_link_libraries(planner_tests PRIVATE decant_planners)
 # The experiment tests load the built plugins.
 add_dependencies(planner_tests decant_move_pourer decant_pour decant_kinematic decant_random_forest

@@ -138,6 +138,8 @@ TEST(Search, AnEdgeAtOrAboveDMaxIsRefused) {
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.generated, 0);
   EXPECT_EQ(r.refused_by_preconditions, 4);
+  EXPECT_EQ(r.refused_by_skill.at("hop"), 4);  // of the 4 edges checked, per skill
+  EXPECT_EQ(r.checked_by_skill.at("hop"), 4);
   EXPECT_EQ(r.reason, "search exhausted");
 }
 

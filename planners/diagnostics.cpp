@@ -1,0 +1,256 @@
+#include "planners/diagnostics.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/atomic_file.hpp"
+#include "engine/csv.hpp"
+
+namespace decant::planning {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// --- MDE calibration ---------------------------------------------------------------------
+
+double coverage(const std::vector<HeldOutDeviation>& rows, double beta) {
+  if (rows.empty()) return 0;
+  const auto below = std::count_if(rows.begin(), rows.end(),
+                                   [&](const HeldOutDeviation& r) { return r.d < r.mean + beta * r.std; });
+  return static_cast<double>(below) / rows.size();
+}
+
+double standard_normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+std::vector<CoveragePoint> calibration_curve(const std::vector<HeldOutDeviation>& rows, double beta_max,
+                                             double step) {
+  std::vector<CoveragePoint> curve;
+  const int points = static_cast<int>(std::lround(beta_max / step));
+  for (int k = 0; k <= points; ++k) {
+    const double beta = k * step;
+    curve.push_back({beta, standard_normal_cdf(beta), coverage(rows, beta)});
+  }
+  return curve;
+}
+
+// --- Distributions -----------------------------------------------------------------------
+
+namespace {
+
+double quantile(const std::vector<double>& sorted, double q) {
+  const double position = q * (sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (position - below) * (sorted[above] - sorted[below]);
+}
+
+}  // namespace
+
+Distribution describe(std::vector<double> values) {
+  Distribution d;
+  d.n = static_cast<int>(values.size());
+  if (values.empty()) return d;
+  std::sort(values.begin(), values.end());
+  double sum = 0;
+  for (double v : values) sum += v;
+  d.mean = sum / d.n;
+  double squares = 0;
+  for (double v : values) squares += (v - d.mean) * (v - d.mean);
+  const double half_width = d.n > 1 ? 1.96 * std::sqrt(squares / (d.n - 1) / d.n) : 0.0;
+  d.ci_low = d.mean - half_width;
+  d.ci_high = d.mean + half_width;
+  d.median = quantile(values, 0.5);
+  d.q25 = quantile(values, 0.25);
+  d.q75 = quantile(values, 0.75);
+  d.p90 = quantile(values, 0.9);
+  d.max = values.back();
+  return d;
+}
+
+// --- Where the kinematic MovePourer model is wrong ---------------------------------------
+
+std::vector<MoveDeviation> move_deviations(const std::vector<GoalRecord>& records, int round,
+                                           const std::function<HighLevelState(const Transition&)>& predict) {
+  std::vector<MoveDeviation> moves;
+  for (const GoalRecord& r : records) {
+    if (r.phase != "collect_mde" || (round > 0 && r.round != round)) continue;
+    for (std::size_t k = 0; k < r.execution.transitions.size(); ++k) {
+      const Transition& t = r.execution.transitions[k];
+      if (t.skill != "move_pourer" || t.params.size() != 2) continue;
+      const HighLevelState p = predict(t);
+      MoveDeviation m;
+      m.x = t.s.x;
+      m.z = t.s.z;
+      m.x_d = t.params[0];
+      m.z_d = t.params[1];
+      m.length = std::hypot(m.x_d - m.x, m.z_d - m.z);
+      m.pose_error = std::sqrt((t.s_next.x - p.x) * (t.s_next.x - p.x) + (t.s_next.z - p.z) * (t.s_next.z - p.z) +
+                               (t.s_next.theta - p.theta) * (t.s_next.theta - p.theta));
+      m.water_error = std::abs(t.s_next.w_cc - p.w_cc) + std::abs(t.s_next.w_tc - p.w_tc);
+      m.deviation = m.pose_error + m.water_error;
+      m.blocked = t.rejected_moves > 0;
+      m.ended_plan = k + 1 == r.execution.transitions.size() && !r.execution.aborted;
+      if (m.ended_plan) m.lost_after = std::max(0.0, t.s_next.w_cc - r.execution.final_state.w_cc);
+      moves.push_back(m);
+    }
+  }
+  return moves;
+}
+
+std::vector<DeviationGroup> group_move_deviations(const std::vector<MoveDeviation>& moves, double d_max) {
+  auto group = [&](const std::string& name, auto&& keep) {
+    DeviationGroup g;
+    g.group = name;
+    std::vector<double> d;
+    int above = 0;
+    for (const MoveDeviation& m : moves) {
+      if (!keep(m)) continue;
+      d.push_back(m.deviation);
+      g.mean_pose_error += m.pose_error;
+      g.max_pose_error = std::max(g.max_pose_error, m.pose_error);
+      g.mean_water_error += m.water_error;
+      above += m.deviation >= d_max;
+      if (m.ended_plan) {
+        ++g.ended_plan;
+        g.mean_lost_after += m.lost_after;
+        g.max_lost_after = std::max(g.max_lost_after, m.lost_after);
+      }
+    }
+    if (g.ended_plan) g.mean_lost_after /= g.ended_plan;
+    g.n = static_cast<int>(d.size());
+    g.deviation = describe(d);
+    if (g.n) {
+      g.mean_pose_error /= g.n;
+      g.mean_water_error /= g.n;
+      g.above_d_max = static_cast<double>(above) / g.n;
+    }
+    return g;
+  };
+  std::vector<DeviationGroup> groups{group("all", [](const MoveDeviation&) { return true; }),
+                                     group("blocked", [](const MoveDeviation& m) { return m.blocked; })};
+  for (int bin = 0; bin < 4; ++bin) {
+    const double lo = 0.2 * bin, hi = bin == 3 ? 1e9 : 0.2 * (bin + 1);
+    char name[64];
+    if (bin == 3) std::snprintf(name, sizeof name, "not blocked, length >= %.1f m", lo);
+    else std::snprintf(name, sizeof name, "not blocked, length %.1f-%.1f m", lo, hi);
+    groups.push_back(group(name, [&](const MoveDeviation& m) { return !m.blocked && m.length >= lo && m.length < hi; }));
+  }
+  return groups;
+}
+
+// --- Plan shapes -------------------------------------------------------------------------
+
+double target_rim(const decant_scene_info& scene) { return scene.target_position[2] + scene.target_inner_size[2]; }
+
+PlanShapes plan_shapes(const std::vector<GoalRecord>& records, int round, const std::string& planner,
+                       const HighLevelState& start, double rim) {
+  PlanShapes shapes;
+  for (const GoalRecord& r : records) {
+    if (r.phase != "test" || r.round != round || r.planner != planner || !r.plan.found) continue;
+    ++shapes.plans;
+    HighLevelState before = start;
+    for (const PlanStep& step : r.plan.steps) {
+      if (step.skill == "move_pourer" && step.params.size() == 2)
+        shapes.move_distance.push_back(std::hypot(step.params[0] - before.x, step.params[1] - before.z));
+      else if (step.skill == "pour")
+        shapes.pour_height.push_back(before.z - rim);
+      before = step.predicted;
+    }
+  }
+  return shapes;
+}
+
+// --- Files -------------------------------------------------------------------------------
+
+namespace {
+
+json to_json(const Distribution& d) {
+  return {{"n", d.n},           {"mean", d.mean}, {"mean_ci95", {d.ci_low, d.ci_high}},
+          {"median", d.median}, {"q25", d.q25},   {"q75", d.q75},
+          {"p90", d.p90},       {"max", d.max}};
+}
+
+void write_move_deviation(const DiagnosticsInputs& in, const fs::path& dir) {
+  const std::vector<MoveDeviation> moves = move_deviations(*in.records, in.round, in.predict_move);
+  CsvTable table;
+  table.columns = {"x",           "z",     "x_d",     "z_d",        "length",    "deviation",
+                   "pose_error",  "water_error", "blocked", "ended_plan", "lost_after"};
+  for (const MoveDeviation& m : moves)
+    table.rows.push_back({m.x, m.z, m.x_d, m.z_d, m.length, m.deviation, m.pose_error, m.water_error,
+                          m.blocked ? 1.0 : 0.0, m.ended_plan ? 1.0 : 0.0, m.lost_after});
+  write_csv((dir / "move_pourer_deviation.csv").string(), table);
+  json groups = json::array();
+  for (const DeviationGroup& g : group_move_deviations(moves, in.move_d_max))
+    groups.push_back({{"group", g.group},
+                      {"n", g.n},
+                      {"deviation", to_json(g.deviation)},
+                      {"mean_pose_error", g.mean_pose_error},
+                      {"max_pose_error", g.max_pose_error},
+                      {"mean_water_error", g.mean_water_error},
+                      {"share_at_or_above_d_max", g.above_d_max},
+                      {"ended_plan", g.ended_plan},
+                      {"mean_lost_after", g.mean_lost_after},
+                      {"max_lost_after", g.max_lost_after}});
+  const json root = {{"round", in.round}, {"d_max", in.move_d_max}, {"groups", groups}};
+  write_file_atomically((dir / "move_pourer_deviation.json").string(), root.dump(2) + "\n");
+}
+
+void write_calibration(const DiagnosticsInputs& in, const fs::path& dir) {
+  json mdes = json::array();
+  for (const MdeValidation& v : *in.validation) {
+    if (v.round != in.round) continue;
+    json curve = json::array();
+    for (const CoveragePoint& p : calibration_curve(v.held_out))
+      curve.push_back({{"beta", p.beta}, {"expected", p.expected}, {"observed", p.observed}});
+    mdes.push_back({{"skill", v.skill},
+                    {"model", v.model},
+                    {"validation", v.validation},
+                    {"coverage_beta1", v.coverage_beta1},
+                    {"coverage_beta2", v.coverage_beta2},
+                    {"curve", curve}});
+  }
+  write_file_atomically((dir / "mde_calibration.json").string(),
+                        json{{"round", in.round}, {"mdes", mdes}}.dump(2) + "\n");
+}
+
+void write_plan_shapes(const DiagnosticsInputs& in, const fs::path& dir) {
+  const double rim = target_rim(*in.scene);
+  json planners = json::object();
+  for (const char* planner : {"ours", "control"}) {
+    const PlanShapes s = plan_shapes(*in.records, in.round, planner, in.start, rim);
+    planners[planner] = {{"plans", s.plans},
+                         {"move_distance", to_json(describe(s.move_distance))},
+                         {"pour_height", to_json(describe(s.pour_height))}};
+  }
+  // The share of edges the model preconditions refused, per task and skill ("ours" only).
+  json refused = json::object();
+  for (const GoalRecord& r : *in.records) {
+    if (r.phase != "test" || r.round != in.round || r.planner != "ours") continue;
+    for (const auto& [skill, checked] : r.plan.checked_by_skill) {
+      json& entry = refused[task_kind_name(r.task)][skill];
+      if (entry.is_null()) entry = {{"checked", 0}, {"refused", 0}};
+      entry["checked"] = entry["checked"].get<int>() + checked;
+      const auto it = r.plan.refused_by_skill.find(skill);
+      entry["refused"] = entry["refused"].get<int>() + (it == r.plan.refused_by_skill.end() ? 0 : it->second);
+    }
+  }
+  for (auto& [task, skills] : refused.items())
+    for (auto& [skill, entry] : skills.items()) {
+      const int checked = entry["checked"].get<int>();
+      entry["share_refused"] = checked ? static_cast<double>(entry["refused"].get<int>()) / checked : 0.0;
+    }
+  const json root = {{"round", in.round}, {"target_rim_z", rim}, {"planners", planners}, {"refused_edges", refused}};
+  write_file_atomically((dir / "plan_shapes.json").string(), root.dump(2) + "\n");
+}
+
+}  // namespace
+
+void write_diagnostics(const DiagnosticsInputs& in, const fs::path& dir) {
+  write_move_deviation(in, dir);
+  write_calibration(in, dir);
+  write_plan_shapes(in, dir);
+}
+
+}  // namespace decant::planning

@@ -7,6 +7,7 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
+#include "planners/plot.hpp"
 
 namespace decant::planning {
 
@@ -172,6 +173,90 @@ json to_json(const Distribution& d) {
           {"p90", d.p90},       {"max", d.max}};
 }
 
+// The outline of a container's outer box in x and z (upright, at its scene position).
+plot::Series glass_outline(const double position[3], const double inner_size[3], double wall, const char* label) {
+  const double x0 = position[0] - inner_size[0] / 2 - wall, x1 = position[0] + inner_size[0] / 2 + wall;
+  const double z0 = position[2] - wall, z1 = position[2] + inner_size[2];
+  plot::Series s{label, plot::kBlack, {x0, x0, x1, x1}, {z1, z0, z0, z1}};
+  s.marker = plot::Marker::None;
+  return s;
+}
+
+plot::Figure move_deviation_figure(const std::vector<MoveDeviation>& moves, const decant_scene_info& scene,
+                                   const GoalRegions& box, double d_max, int round) {
+  plot::Figure figure(1200, 560, "Kinematic MovePourer model: deviation d(s', M(s, a)) over D_MDE, round " +
+                                     std::to_string(round));
+  int blocked = 0;
+  for (const MoveDeviation& m : moves) blocked += m.blocked;
+  char subtitle[160];
+  std::snprintf(subtitle, sizeof subtitle, "%zu moves, %d refused by the engine on the way; d_max = %.2f",
+                moves.size(), blocked, d_max);
+  figure.set_subtitle(subtitle);
+  plot::Panel& goals = figure.add_panel("d at each move's goal (x_d, z_d)");
+  goals.x.label = "x_d (m)";
+  goals.y.label = "z_d (m)";
+  goals.x.min = -0.15;
+  goals.x.max = 0.7;
+  goals.y.min = 0;
+  goals.y.max = 0.7;
+  plot::Scatter by_goal;
+  by_goal.value_label = "d";
+  by_goal.value_min = 0;
+  by_goal.value_max = 2 * d_max;  // darker: inside the precondition's range; yellow: twice d_max and more
+  by_goal.radius = 5;
+  plot::Series refused{"refused by the engine", plot::kBlack};  // a dot in the coloured point
+  refused.marker = plot::Marker::Square;
+  refused.line_width = 0;
+  refused.marker_radius = 2;
+  for (const MoveDeviation& m : moves) {
+    by_goal.x.push_back(m.x_d);
+    by_goal.y.push_back(m.z_d);
+    by_goal.value.push_back(m.deviation);
+    if (m.blocked) {
+      refused.x.push_back(m.x_d);
+      refused.y.push_back(m.z_d);
+    }
+  }
+  goals.scatters.push_back(by_goal);
+  goals.series.push_back(refused);
+  const double start[3] = {scene.start_pose[0], 0, scene.start_pose[1]};  // the pourer at its start pose
+  plot::Series pourer = glass_outline(start, scene.pourer_inner_size, scene.pourer_wall_thickness, "");
+  pourer.dash = 4;
+  goals.series.push_back(pourer);
+  goals.series.push_back(glass_outline(scene.target_position, scene.target_inner_size, scene.target_wall_thickness, ""));
+  plot::Series goal_box{"BoxAtLocation goal box", plot::kGrey, {box.x_min, box.x_min, box.x_max, box.x_max, box.x_min},
+                        {box.z_min, box.z_max, box.z_max, box.z_min, box.z_min}};
+  goal_box.marker = plot::Marker::None;
+  goal_box.dash = 3;
+  goals.series.push_back(goal_box);
+  goals.legend = plot::LegendPlace::TopLeft;
+
+  plot::Panel& by_length = figure.add_panel("d against the length of the move");
+  by_length.x.label = "commanded move length (m)";
+  by_length.y.label = "d";
+  by_length.x.min = 0;
+  by_length.y.min = 0;
+  plot::Series free{"reached or timed out", plot::colour(0)}, stopped{"refused by the engine", plot::colour(3)};
+  for (plot::Series* s : {&free, &stopped}) {
+    s->line_width = 0;
+    s->marker_radius = 3;
+  }
+  stopped.marker = plot::Marker::Square;
+  double longest = 0;
+  for (const MoveDeviation& m : moves) {
+    plot::Series& s = m.blocked ? stopped : free;
+    s.x.push_back(m.length);
+    s.y.push_back(m.deviation);
+    longest = std::max(longest, m.length);
+  }
+  plot::Series limit{"d_max", plot::kBlack, {0, std::max(longest, 0.1)}, {d_max, d_max}};
+  limit.marker = plot::Marker::None;
+  limit.dash = 6;
+  by_length.series = {free, stopped, limit};
+  by_length.legend = plot::LegendPlace::TopLeft;
+  return figure;
+}
+
 void write_move_deviation(const DiagnosticsInputs& in, const fs::path& dir) {
   const std::vector<MoveDeviation> moves = move_deviations(*in.records, in.round, in.predict_move);
   CsvTable table;
@@ -195,6 +280,8 @@ void write_move_deviation(const DiagnosticsInputs& in, const fs::path& dir) {
                       {"max_lost_after", g.max_lost_after}});
   const json root = {{"round", in.round}, {"d_max", in.move_d_max}, {"groups", groups}};
   write_file_atomically((dir / "move_pourer_deviation.json").string(), root.dump(2) + "\n");
+  move_deviation_figure(moves, *in.scene, in.regions, in.move_d_max, in.round)
+      .write_png((dir / "move_pourer_deviation.png").string());
 }
 
 void write_calibration(const DiagnosticsInputs& in, const fs::path& dir) {
@@ -213,17 +300,73 @@ void write_calibration(const DiagnosticsInputs& in, const fs::path& dir) {
   }
   write_file_atomically((dir / "mde_calibration.json").string(),
                         json{{"round", in.round}, {"mdes", mdes}}.dump(2) + "\n");
+
+  plot::Figure figure(800, 600, "MDE calibration on held-out transitions, round " + std::to_string(in.round));
+  figure.set_subtitle("share of held-out d below mu + beta sigma (calibrated Gaussian: Phi(beta))");
+  plot::Panel& p = figure.add_panel();
+  p.x.label = "beta";
+  p.y.label = "coverage (%)";
+  p.x.min = 0;
+  p.x.max = 3;
+  p.y.min = 0;
+  p.y.max = 100;
+  p.y.tick_step = 20;
+  plot::Series gaussian{"Phi(beta)", plot::kBlack};
+  gaussian.marker = plot::Marker::None;
+  gaussian.dash = 6;
+  int k = 0;
+  for (const MdeValidation& v : *in.validation) {
+    if (v.round != in.round) continue;
+    plot::Series observed{v.skill + " (" + std::to_string(v.validation) + " held out)", plot::colour(k++)};
+    observed.marker_radius = 3;
+    for (const CoveragePoint& c : calibration_curve(v.held_out)) {
+      observed.x.push_back(c.beta);
+      observed.y.push_back(100 * c.observed);
+    }
+    p.series.push_back(observed);
+  }
+  for (const CoveragePoint& c : calibration_curve({})) {
+    gaussian.x.push_back(c.beta);
+    gaussian.y.push_back(100 * c.expected);
+  }
+  p.series.push_back(gaussian);
+  p.legend = plot::LegendPlace::BottomRight;
+  figure.write_png((dir / "mde_calibration.png").string());
 }
 
 void write_plan_shapes(const DiagnosticsInputs& in, const fs::path& dir) {
   const double rim = target_rim(*in.scene);
   json planners = json::object();
+  plot::Figure figure(1200, 520, "Test plans with (ours) and without (control) model preconditions, round " +
+                                     std::to_string(in.round));
+  figure.set_shared_legend(true);
+  figure.add_panel("Length of each planned move");
+  figure.add_panel("Pour height above the target's rim");
+  plot::Panel &moves = figure.panel(0), &pours = figure.panel(1);  // (add_panel may move earlier panels)
+  moves.x.label = "move distance (m)";
+  moves.y.label = "moves";
+  moves.x.min = 0;
+  moves.x.max = 0.8;
+  moves.y.min = 0;
+  pours.x.label = "pour height (m)";
+  pours.y.label = "pours";
+  pours.y.min = 0;
+  std::string subtitle;
+  int k = 0;
   for (const char* planner : {"ours", "control"}) {
     const PlanShapes s = plan_shapes(*in.records, in.round, planner, in.start, rim);
-    planners[planner] = {{"plans", s.plans},
-                         {"move_distance", to_json(describe(s.move_distance))},
-                         {"pour_height", to_json(describe(s.pour_height))}};
+    const Distribution move = describe(s.move_distance), pour = describe(s.pour_height);
+    planners[planner] = {{"plans", s.plans}, {"move_distance", to_json(move)}, {"pour_height", to_json(pour)}};
+    moves.histograms.push_back({planner, plot::colour(k), s.move_distance, 16, 0.0, 0.8});
+    pours.histograms.push_back({planner, plot::colour(k), s.pour_height, 12});
+    char line[200];
+    std::snprintf(line, sizeof line, "%s%s: %d plans, %d moves, %d pours", k ? "; " : "", planner, s.plans, move.n,
+                  pour.n);
+    subtitle += line;
+    ++k;
   }
+  figure.set_subtitle(subtitle);
+  figure.write_png((dir / "plan_shapes.png").string());
   // The share of edges the model preconditions refused, per task and skill ("ours" only).
   json refused = json::object();
   for (const GoalRecord& r : *in.records) {

@@ -97,10 +97,11 @@ struct DiagnosticsInputs {
   HighLevelState start;                                   // where every goal starts
   std::function<HighLevelState(const Transition&)> predict_move;  // the current MovePourer model
   double move_d_max = 0.08;
+  GoalRegions regions;  // the BoxAtLocation goal box, drawn with the deviations
 };
 
-// Writes move_pourer_deviation.{json,csv}, mde_calibration.json and plan_shapes.json in
-// `dir` for the inputs' round.
+// Writes move_pourer_deviation.{json,csv,png}, mde_calibration.{json,png} and
+// plan_shapes.{json,png} in `dir` for the inputs' round.
 void write_diagnostics(const DiagnosticsInputs& in, const std::filesystem::path& dir);
 
 }  // namespace decant::planning

@@ -356,7 +356,8 @@ class Runner {
       write_results(results);
       write_figure4(results.summary, round, (dir_ / "figure4.png").string());
       write_diagnostics({round, &results.records, &results.validation, &scene_, start_,
-                         [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer")},
+                         [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer"),
+                         config_.regions},
                         dir_);
     }
     results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -196,7 +196,7 @@ TEST(Diagnostics, WritesTheRoundsTablesAsJsonAndCsv) {
   scene.target_position[2] = 0.02;
   scene.target_inner_size[2] = 0.14;
   const fs::path dir = testing::temporary_directory("diagnostics");
-  write_diagnostics({1, &records, &validation, &scene, {0, 0.03, 0, 1, 0}, kinematic, 0.08}, dir);
+  write_diagnostics({1, &records, &validation, &scene, {0, 0.03, 0, 1, 0}, kinematic, 0.08, GoalRegions{}}, dir);
 
   const CsvTable moves = read_csv((dir / "move_pourer_deviation.csv").string());
   EXPECT_EQ(moves.rows.size(), 4u);
@@ -213,6 +213,8 @@ TEST(Diagnostics, WritesTheRoundsTablesAsJsonAndCsv) {
   EXPECT_DOUBLE_EQ(shapes["target_rim_z"].get<double>(), 0.16);
   EXPECT_EQ(shapes["planners"]["ours"]["plans"], 1);
   EXPECT_DOUBLE_EQ(shapes["refused_edges"]["box-at-location"]["move_pourer"]["share_refused"].get<double>(), 0.4);
+  for (const char* figure : {"move_pourer_deviation.png", "mde_calibration.png", "plan_shapes.png"})
+    EXPECT_GT(fs::file_size(dir / figure), 1000u) << figure;
   fs::remove_all(dir);
 }
 

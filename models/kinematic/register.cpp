@@ -44,13 +44,14 @@ class KinematicMovePourer {
 };
 
 // Pour (theta_d): the share of the pourer's water moved to the target grows linearly from 0
-// at the lowest pour angle to all of it at the highest (half at the middle); the pourer
-// ends upright where it was and nothing spills.
+// at the lowest pour angle (where still water reaches the lip) to all of it with the glass
+// on its side (pi / 2); the pourer ends upright where it was and nothing spills.
 class PourPrior {
  public:
-  static constexpr double kThetaLow = 0.45, kThetaHigh = 2.0;  // the pour skill's bounds of theta_d
+  static constexpr double kThetaLow = 0.45;              // the pour skill's lowest theta_d
+  static constexpr double kThetaHigh = 1.5707963267948966;  // pi / 2
   static constexpr decant::sdk::ModelInfo info{
-      "pour_prior", "1.0.0", "moves a share of the pourer's water linear in theta_d into the target, spills none",
+      "pour_prior", "2.0.0", "moves a share of the pourer's water linear in theta_d into the target, spills none",
       DECANT_MODEL_EFFECT, "pour", 0.01};
 
   PourPrior(const std::string& skill, uint32_t num_params, const std::string& options) {

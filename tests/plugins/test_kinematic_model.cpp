@@ -2,6 +2,8 @@
 // MovePourer model is right and wrong (measured by running move_pourer in the engine).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/plugin/effect_model.hpp"
 #include "engine/plugin/skill_runner.hpp"
 #include "tests/plugins/plugin_test_support.hpp"
@@ -25,15 +27,16 @@ TEST(KinematicMovePourer, PoseBecomesTheGoalAndWaterStays) {
   }
 }
 
-TEST(PourPrior, ShareMovedGrowsLinearlyFromNoneToAllAcrossThetaD) {
+TEST(PourPrior, ShareMovedGrowsLinearlyFromNoneAtTheLowestAngleToAllOnItsSide) {
   const PluginRegistry registry = test::builtin_registry();
   const ModelInstance model = registry.model_type("pour_prior").create("pour", 1);
   const std::vector<HighLevelState> s(3, HighLevelState{0.12, 0.47, 0.0, 0.8, 0.1});
-  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{0.45, 1.225, 2.0});
+  const double middle = (0.45 + M_PI / 2) / 2;
+  const std::vector<HighLevelState> next = model.predict(s, std::vector<double>{0.45, middle, 2.0});
   EXPECT_NEAR(next[0].w_tc, 0.1, 1e-12);
   EXPECT_NEAR(next[1].w_cc, 0.4, 1e-12);  // half of the pourer's water at the middle of the range
   EXPECT_NEAR(next[1].w_tc, 0.5, 1e-12);
-  EXPECT_NEAR(next[2].w_cc, 0.0, 1e-12);
+  EXPECT_NEAR(next[2].w_cc, 0.0, 1e-12);  // beyond pi / 2: all of it
   for (const HighLevelState& n : next) {
     EXPECT_NEAR(n.w_cc + n.w_tc, 0.9, 1e-12);  // nothing spills
     EXPECT_DOUBLE_EQ(n.x, 0.12);

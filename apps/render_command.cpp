@@ -114,7 +114,7 @@ int render_command(int argc, char** argv) {
                 "Cameras: 'side' looks along +y (x runs left to right, z up) from slightly above;\n"
                 "'three-quarter' from the front right and above. Both frame the containers, the water\n"
                 "and the path --actions takes the controllable container along.\n"
-                "Example: decant render scenes/pour_water.json --actions scenes/pour_demo_actions.csv \\\n"
+                "Example: decant render scenes/pour_water_tall.json --actions scenes/pour_demo_actions.csv \\\n"
                 "           --out pour --filmstrip 6 --gif\n"
                 "Exit codes: 0 ok, 1 internal failure (e.g. OSMesa cannot create an OpenGL 3.3 context),\n"
                 "2 bad input (scene, actions, frames, options).");

@@ -153,8 +153,8 @@ void region(const SceneDef& base, const plugin::PluginRegistry& reg) {
 
 void resolution(const SceneDef& base, const plugin::PluginRegistry& reg) {
   std::printf("%s", kHeader);
-  for (int thirds : {0, 1, 2, 3}) {  // 1, 2, 4 and 8 times the particles
-    const SceneDef scene = at_resolution(base, std::pow(0.5, thirds / 3.0));
+  for (int thirds : {0, 1, 2, 3}) {  // the scene, then 2, 4 and 8 times the particles
+    const SceneDef scene = thirds ? at_resolution(base, std::pow(0.5, thirds / 3.0)) : base;
     moves(scene, reg, count(scene));
     pours(scene, reg, count(scene), kPourX, kPourZ, {0.6, 0.8, 1.2, 1.6, 2.0});
   }
@@ -166,7 +166,7 @@ void cost(const SceneDef& base) {
   std::printf("particles,threads,ms_per_step\n");
   for (int thirds : {0, 1, 2, 3})
     for (int threads : {1, 2}) {
-      Simulation sim(at_resolution(base, std::pow(0.5, thirds / 3.0)), threads);
+      Simulation sim(thirds ? at_resolution(base, std::pow(0.5, thirds / 3.0)) : base, threads);
       settle(sim, kSettleSteps);
       double best = 1e9;
       for (int rep = 0; rep < 5; ++rep) {

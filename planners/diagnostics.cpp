@@ -136,7 +136,8 @@ std::vector<DeviationGroup> group_move_deviations(const std::vector<MoveDeviatio
     char name[64];
     if (bin == 3) std::snprintf(name, sizeof name, "not blocked, length >= %.1f m", lo);
     else std::snprintf(name, sizeof name, "not blocked, length %.1f-%.1f m", lo, hi);
-    groups.push_back(group(name, [&](const MoveDeviation& m) { return !m.blocked && m.length >= lo && m.length < hi; }));
+    groups.push_back(
+        group(name, [&](const MoveDeviation& m) { return !m.blocked && m.length >= lo && m.length < hi; }));
   }
   return groups;
 }
@@ -223,7 +224,8 @@ plot::Figure move_deviation_figure(const std::vector<MoveDeviation>& moves, cons
   plot::Series pourer = glass_outline(start, scene.pourer_inner_size, scene.pourer_wall_thickness, "");
   pourer.dash = 4;
   goals.series.push_back(pourer);
-  goals.series.push_back(glass_outline(scene.target_position, scene.target_inner_size, scene.target_wall_thickness, ""));
+  goals.series.push_back(
+      glass_outline(scene.target_position, scene.target_inner_size, scene.target_wall_thickness, ""));
   plot::Series goal_box{"BoxAtLocation goal box", plot::kGrey, {box.x_min, box.x_min, box.x_max, box.x_max, box.x_min},
                         {box.z_min, box.z_max, box.z_max, box.z_min, box.z_min}};
   goal_box.marker = plot::Marker::None;

@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     else if (what == "resolution") resolution(base, registry());
     else if (what == "cost") cost(base);
     else {
-      std::fprintf(stderr, "usage: pour_water_study rest|moves|pours|region|resolution|cost (from the repository root)\n");
+      std::fprintf(stderr, "usage: pour_water_study rest|moves|pours|region|resolution|cost (from the repo root)\n");
       return 2;
     }
   } catch (const std::exception& e) {

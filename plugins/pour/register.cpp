@@ -48,7 +48,7 @@ class Pour {
  public:
   static constexpr decant::sdk::SkillInfo info{
       "pour", "2.0.0", "from the pour region beside and above the target, tilts to theta_d and back to 0",
-      kParams, 1000};
+      kParams, 4000};
 
   static bool precondition(const decant_scene_info& scene, const decant_state& s, decant::sdk::Params) {
     const Region r = pour_region(scene);

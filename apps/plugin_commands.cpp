@@ -1,5 +1,6 @@
 // `decant plugins` lists the skills and effect models the plugin host finds; `decant
-// run-skill` runs one skill closed-loop from a scene's initial state and prints (s, params, s').
+// run-skill` runs one skill closed-loop from a scene's initial state (or a snapshot) and prints
+// (s, params, s').
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "engine/plugin/scene_info.hpp"
 #include "engine/plugin/skill_runner.hpp"
 #include "engine/simulation.hpp"
+#include "engine/snapshot.hpp"
 
 namespace decant::cli {
 
@@ -146,13 +148,13 @@ int plugins_command(int argc, char** argv) {
 
 int run_skill_command(int argc, char** argv) {
   return run_guarded("run-skill", [&] {
-    std::string scene_path, skill_name, export_dir;
+    std::string scene_path, skill_name, export_dir, from_state, save_state;
     std::vector<std::string> extra, param_pairs;
     long long seed = 0;
     int threads = 0, export_every = 10;
     bool ignore_precondition = false, quiet = false;
-    ArgParser args("run-skill", "Runs one skill closed-loop from SCENE's initial state to its termination (or step\n"
-                                "limit) and prints s, the parameters and s' as one JSON object.");
+    ArgParser args("run-skill", "Runs one skill closed-loop from SCENE's initial state (or --from-state) to its\n"
+                                "termination (or step limit) and prints s, the parameters and s' as one JSON object.");
     args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
         .option("skill", "NAME", "the skill to run (see 'decant plugins')", &skill_name)
         .repeated("param", "NAME=VALUE", "a parameter of the skill; those not given are sampled",
@@ -162,6 +164,9 @@ int run_skill_command(int argc, char** argv) {
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv, as 'decant simulate' does",
                 &export_dir)
         .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .option("from-state", "FILE", "start from a snapshot of SCENE ('decant simulate --save-state FILE')",
+                &from_state)
+        .option("save-state", "FILE", "write the state after the skill to FILE: an exact snapshot", &save_state)
         .repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("ignore-precondition", "run even when the skill's precondition does not hold", &ignore_precondition)
         .flag("quiet", "no progress bar", &quiet)
@@ -179,6 +184,7 @@ int run_skill_command(int argc, char** argv) {
     const Skill& skill = registry.skill(skill_name);
     const std::vector<std::optional<double>> given = parse_params(skill, param_pairs);
     Simulation sim(load_scene_file(scene_path), threads);
+    if (!from_state.empty()) sim.set_state(load_snapshot(from_state, sim.model()));
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState s0 = sim.high_level_state();
     const std::vector<double> params = complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
@@ -200,6 +206,7 @@ int run_skill_command(int argc, char** argv) {
     });
     if (exporter && sim.state().step % export_every != 0) exporter->export_frame(sim.state());  // the final state
     if (!quiet) progress.finish();
+    if (!save_state.empty()) save_snapshot(save_state, sim.model(), sim.state());
 
     json named_params = json::object();
     for (std::size_t i = 0; i < params.size(); ++i) named_params[skill.params()[i].name] = params[i];
@@ -221,6 +228,8 @@ int run_skill_command(int argc, char** argv) {
                 {"sampled_params", sampled},
                 {"seed", seed}};
     if (exporter) out["exported_frames"] = exporter->frames_written();
+    if (!from_state.empty()) out["from_state"] = from_state;
+    if (!save_state.empty()) out["saved_state"] = save_state;
     std::cout << out.dump(2) << "\n";
     return kExitOk;
   }, is_bad_input);

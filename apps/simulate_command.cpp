@@ -12,6 +12,7 @@
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
 #include "engine/simulation.hpp"
+#include "engine/snapshot.hpp"
 
 namespace decant::cli {
 
@@ -33,7 +34,7 @@ void print_accounting(const Simulation& sim) {
 
 int simulate_command(int argc, char** argv) {
   return run_guarded("simulate", [&] {
-    std::string scene_path, actions_path, export_dir;
+    std::string scene_path, actions_path, export_dir, from_state, save_state;
     int steps = 200, threads = 0, export_every = 10;
     bool quiet = false;
     ArgParser args("simulate", "Steps SCENE and prints where the water is: the fraction inside each container and\n"
@@ -44,8 +45,13 @@ int simulate_command(int argc, char** argv) {
         .option("actions", "FILE", "CSV step,dx,dz,dtheta: pose increments of the controllable container", &actions_path)
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv", &export_dir)
         .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .option("from-state", "FILE", "start from a snapshot written by --save-state (same scene) instead of "
+                                      "the scene's initial state", &from_state)
+        .option("save-state", "FILE", "write the state after the last step to FILE: an exact snapshot", &save_state)
         .flag("quiet", "no progress bar", &quiet)
         .epilog("Step k of --actions moves the state from step k-1 to step k (steps count from 1).\n"
+                "A run continued with --from-state keeps the snapshot's step count (for --actions and\n"
+                "frame names) and gives bitwise the same states as one uninterrupted run.\n"
                 "Increments are limited to 1 m/s and 3 rad/s; steps without a row hold the pose.\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, actions, options).");
     if (!args.parse(argc, argv)) return kExitOk;
@@ -54,10 +60,12 @@ int simulate_command(int argc, char** argv) {
     if (export_every < 1) throw UsageError("--export-every must be at least 1");
 
     Simulation sim(load_scene_file(scene_path), threads);
+    if (!from_state.empty()) sim.set_state(load_snapshot(from_state, sim.model()));
+    const std::int64_t first_step = sim.state().step;
     std::optional<ActionSchedule> actions;
     if (!actions_path.empty()) {
       actions = load_actions_csv(actions_path, sim.model());
-      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step()));
+      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step() - first_step));
     }
     std::optional<FrameExporter> exporter;
     if (!export_dir.empty()) {
@@ -69,13 +77,14 @@ int simulate_command(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     long long rejected = 0;
     for (int k = 1; k <= steps; ++k) {
-      const PoseIncrement inc = actions ? actions->at(k) : PoseIncrement{};
+      const PoseIncrement inc = actions ? actions->at(first_step + k) : PoseIncrement{};
       if (!sim.step(inc)) ++rejected;
       if (exporter) exporter->maybe_export(sim.state());
       if (!quiet) progress.update(k);
     }
     if (!quiet) progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!save_state.empty()) save_snapshot(save_state, sim.model(), sim.state());
 
     print_accounting(sim);
     if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
@@ -88,6 +97,8 @@ int simulate_command(int argc, char** argv) {
                   p.total() > 0 ? 100.0 * p.seconds[s] / p.total() : 0.0);
     std::printf("\n");
     if (exporter) std::printf("exported %d frames to %s\n", exporter->frames_written(), export_dir.c_str());
+    if (!save_state.empty()) std::printf("saved the state after step %lld to %s\n",
+                                         static_cast<long long>(sim.state().step), save_state.c_str());
     return kExitOk;
   }, is_bad_input);
 }

@@ -8,6 +8,7 @@ add_library(decant_engine
   model.cpp
   scene.cpp
   simulation.cpp
+  snapshot.cpp
   solver.cpp
 )
 target_link_libraries(decant_engine

@@ -1,0 +1,173 @@
+#include "engine/snapshot.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "engine/atomic_file.hpp"
+
+namespace decant {
+
+static_assert(std::endian::native == std::endian::little, "snapshots are written little-endian");
+
+namespace {
+
+constexpr std::size_t kHeaderSize = 56, kChecksumSize = 8;
+constexpr std::size_t kParticleBytes = 6 * sizeof(float) + sizeof(std::uint32_t);
+constexpr std::size_t kPoseBytes = 4 * sizeof(float);
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class T>
+void put(std::string& out, const T& value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+template <class T>
+void put_array(std::string& out, const std::vector<T>& values) {
+  out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+}
+
+// Reads fields in order from bytes whose total length has already been checked.
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  template <class T>
+  T get() {
+    T value;
+    std::memcpy(&value, bytes_.data() + offset_, sizeof value);
+    offset_ += sizeof value;
+    return value;
+  }
+  template <class T>
+  void get_array(std::vector<T>& out, std::size_t count) {
+    out.resize(count);
+    std::memcpy(out.data(), bytes_.data() + offset_, count * sizeof(T));
+    offset_ += count * sizeof(T);
+  }
+
+ private:
+  std::string_view bytes_;
+  std::size_t offset_ = 0;
+};
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << v;
+  return s.str();
+}
+
+}  // namespace
+
+SnapshotError::SnapshotError(const std::string& source, const std::string& field, const std::string& message)
+    : std::invalid_argument(source + ": " + (field.empty() ? "" : field + ": ") + message) {}
+
+std::uint64_t scene_fingerprint(const SceneDef& scene) {
+  SceneDef dynamics = scene;
+  dynamics.solver.threads = 1;
+  dynamics.camera.clear();
+  return fnv1a64(scene_to_json(dynamics));
+}
+
+std::string encode_snapshot(const Model& model, const State& state) {
+  const std::size_t n = state.size();
+  std::string out;
+  out.reserve(kHeaderSize + n * kParticleBytes + state.container_poses.size() * kPoseBytes + kChecksumSize);
+  out.append(kSnapshotMagic, sizeof kSnapshotMagic);
+  put(out, kSnapshotVersion);
+  put(out, std::uint32_t{0});
+  put(out, scene_fingerprint(model.scene()));
+  put(out, static_cast<std::uint64_t>(n));
+  put(out, static_cast<std::uint64_t>(state.container_poses.size()));
+  put(out, static_cast<std::int64_t>(state.step));
+  put(out, state.time);
+  for (const auto* v : {&state.x, &state.y, &state.z, &state.vx, &state.vy, &state.vz}) put_array(out, *v);
+  put_array(out, state.id);
+  for (const Pose& p : state.container_poses)
+    for (const float v : {p.x, p.y, p.z, p.theta}) put(out, v);
+  put(out, fnv1a64(out));
+  return out;
+}
+
+State decode_snapshot(const Model& model, std::string_view bytes, const std::string& source) {
+  auto fail = [&](const std::string& field, const std::string& why) { throw SnapshotError(source, field, why); };
+  if (bytes.size() < kHeaderSize + kChecksumSize || std::memcmp(bytes.data(), kSnapshotMagic, 8) != 0)
+    fail("", "not a Decant snapshot (no DECANTSS header)");
+  Reader r(bytes.substr(sizeof kSnapshotMagic));
+  const auto version = r.get<std::uint32_t>();
+  if (version != kSnapshotVersion)
+    fail("version", "format version " + std::to_string(version) + ", this build reads version " +
+                        std::to_string(kSnapshotVersion));
+  r.get<std::uint32_t>();  // reserved
+  const auto fingerprint = r.get<std::uint64_t>();
+  const auto n = r.get<std::uint64_t>();
+  const auto containers = r.get<std::uint64_t>();
+  // Sizes are checked against the length before anything is allocated.
+  const std::size_t body = bytes.size() - kHeaderSize - kChecksumSize;
+  if (n > body / kParticleBytes || containers > (body - n * kParticleBytes) / kPoseBytes ||
+      n * kParticleBytes + containers * kPoseBytes != body)
+    fail("length", std::to_string(bytes.size()) + " bytes do not hold the " + std::to_string(n) + " particles and " +
+                       std::to_string(containers) + " containers the header announces (truncated or corrupted)");
+  std::uint64_t checksum;
+  std::memcpy(&checksum, bytes.data() + bytes.size() - kChecksumSize, sizeof checksum);
+  if (checksum != fnv1a64(bytes.substr(0, bytes.size() - kChecksumSize)))
+    fail("checksum", "the content does not match its checksum (corrupted)");
+  if (fingerprint != scene_fingerprint(model.scene()))
+    fail("scene fingerprint", "saved for another scene (fingerprint " + hex(fingerprint) + ", " + model.scene().source +
+                                  " has " + hex(scene_fingerprint(model.scene())) + ")");
+  if (containers != model.containers().size())
+    fail("containers", std::to_string(containers) + " container poses, the scene has " +
+                           std::to_string(model.containers().size()));
+
+  State state;
+  state.step = r.get<std::int64_t>();
+  state.time = r.get<double>();
+  if (state.step < 0 || !std::isfinite(state.time)) fail("step", "negative step or non-finite time");
+  const char* names[] = {"x", "y", "z", "vx", "vy", "vz"};
+  std::vector<float>* arrays[] = {&state.x, &state.y, &state.z, &state.vx, &state.vy, &state.vz};
+  for (int a = 0; a < 6; ++a) {
+    r.get_array(*arrays[a], n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite((*arrays[a])[i])) fail(std::string(names[a]) + "[" + std::to_string(i) + "]", "not finite");
+  }
+  r.get_array(state.id, n);
+  std::vector<bool> seen(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t id = state.id[i];
+    if (id >= n || seen[id]) fail("id[" + std::to_string(i) + "]", "particle ids must be 0 .. N-1, each once");
+    seen[id] = true;
+  }
+  state.container_poses.resize(containers);
+  for (std::size_t c = 0; c < containers; ++c) {
+    Pose& p = state.container_poses[c];
+    for (float* v : {&p.x, &p.y, &p.z, &p.theta}) {
+      *v = r.get<float>();
+      if (!std::isfinite(*v)) fail("pose[" + std::to_string(c) + "]", "not finite");
+    }
+  }
+  return state;
+}
+
+void save_snapshot(const std::string& path, const Model& model, const State& state) {
+  write_file_atomically(path, encode_snapshot(model, state));
+}
+
+State load_snapshot(const std::string& path, const Model& model) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SnapshotError(path, "", "cannot open the file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return decode_snapshot(model, bytes.view(), path);
+}
+
+}  // namespace decant

@@ -231,6 +231,19 @@ bool PluginRegistry::load_library(const std::string& file) {
     return false;
   }
 
+  return register_entry_point(path, register_fn);
+}
+
+bool PluginRegistry::register_in_process(const std::string& origin, const EntryPoint& entry_point) {
+  if (std::find(attempted_.begin(), attempted_.end(), origin) != attempted_.end()) {
+    fail(origin, "already registered under this name");
+    return false;
+  }
+  attempted_.push_back(origin);
+  return register_entry_point(origin, entry_point);
+}
+
+bool PluginRegistry::register_entry_point(const std::string& path, const EntryPoint& register_fn) {
   PendingLibrary pending{*this, path, {}, {}, {}};
   const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending, &register_skill,
                                    &register_model};

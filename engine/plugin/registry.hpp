@@ -2,6 +2,7 @@
 // registered struct) and answers which skills and effect models exist.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ class PluginRegistry {
   // Returns false when something failed (see errors()). Loading one file twice is a no-op.
   bool load(const std::string& path);
   bool load_library(const std::string& file);
+  // Registers the skills and models of code already in this process (e.g. classes of the
+  // Python module) through the checks a library's entry point passes; `origin` is their
+  // library() in listings and messages, and may be used once. Returns false when
+  // anything was refused (see errors()); then nothing of it is registered.
+  using EntryPoint = std::function<decant_status(const decant_registrar*, decant_error*)>;
+  bool register_in_process(const std::string& origin, const EntryPoint& entry_point);
 
   const std::vector<std::string>& libraries() const { return libraries_; }
   const std::vector<LoadError>& errors() const { return errors_; }
@@ -54,6 +61,7 @@ class PluginRegistry {
 
  private:
   void fail(const std::string& library, const std::string& reason);
+  bool register_entry_point(const std::string& library, const EntryPoint& entry_point);
 
   std::vector<std::string> libraries_, attempted_;
   std::vector<LoadError> errors_;

@@ -97,26 +97,6 @@ std::vector<std::optional<double>> parse_params(const Skill& skill, const std::v
   return values;
 }
 
-// The given values, the others from the skill's sampler: the first of 100 seeded samples
-// for which the precondition holds (or the first sample if none does).
-std::vector<double> complete_params(const Skill& skill, const std::vector<std::optional<double>>& given,
-                                    const decant_scene_info& scene, const HighLevelState& s, std::uint64_t seed) {
-  std::vector<double> params(given.size());
-  for (std::size_t i = 0; i < given.size(); ++i) params[i] = given[i].value_or(0);
-  if (std::all_of(given.begin(), given.end(), [](const auto& v) { return v.has_value(); })) return params;
-  const std::uint32_t tries = 100;
-  const std::vector<double> samples = skill.sample(scene, s, seed, tries);
-  std::optional<std::vector<double>> first;
-  for (std::uint32_t t = 0; t < tries; ++t) {
-    std::vector<double> candidate = params;
-    for (std::size_t i = 0; i < given.size(); ++i)
-      if (!given[i]) candidate[i] = samples[t * given.size() + i];
-    if (!first) first = candidate;
-    if (skill.precondition(scene, s, candidate)) return candidate;
-  }
-  return *first;
-}
-
 }  // namespace
 
 int plugins_command(int argc, char** argv) {
@@ -187,7 +167,8 @@ int run_skill_command(int argc, char** argv) {
     if (!from_state.empty()) sim.set_state(load_snapshot(from_state, sim.model()));
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState s0 = sim.high_level_state();
-    const std::vector<double> params = complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
+    const std::vector<double> params =
+        plugin::complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
     skill.check_params(params);
     const bool holds = skill.precondition(scene, s0, params);
     if (!holds && !ignore_precondition)

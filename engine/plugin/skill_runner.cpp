@@ -15,6 +15,24 @@ PoseIncrement clamp_to_speed_limits(const ControlCommand& command, const Model& 
           static_cast<float>(std::clamp(command.dtheta, -max_rotation, max_rotation))};
 }
 
+std::vector<double> complete_params(const Skill& skill, const std::vector<std::optional<double>>& given,
+                                    const decant_scene_info& scene, const HighLevelState& s, std::uint64_t seed) {
+  std::vector<double> params(given.size());
+  for (std::size_t i = 0; i < given.size(); ++i) params[i] = given[i].value_or(0);
+  if (std::all_of(given.begin(), given.end(), [](const auto& v) { return v.has_value(); })) return params;
+  const std::uint32_t tries = 100;
+  const std::vector<double> samples = skill.sample(scene, s, seed, tries);
+  std::optional<std::vector<double>> first;
+  for (std::uint32_t t = 0; t < tries; ++t) {
+    std::vector<double> candidate = params;
+    for (std::size_t i = 0; i < given.size(); ++i)
+      if (!given[i]) candidate[i] = samples[t * given.size() + i];
+    if (!first) first = candidate;
+    if (skill.precondition(scene, s, candidate)) return candidate;
+  }
+  return *first;
+}
+
 SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const double> params,
                        const SkillStepObserver& observer) {
   const decant_scene_info scene = make_scene_info(sim.model());

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -33,6 +34,11 @@ using SkillStepObserver = std::function<void(const Simulation&, const SkillStep&
 // Scales a requested increment down to the speed limits of `model`: the translation by
 // its length (the direction is kept), the rotation on its own.
 PoseIncrement clamp_to_speed_limits(const ControlCommand& command, const Model& model);
+
+// The given parameter values, the others from the skill's sampler: the first of 100 seeded
+// samples for s whose precondition holds (or the first sample if none does).
+std::vector<double> complete_params(const Skill& skill, const std::vector<std::optional<double>>& given,
+                                    const decant_scene_info& scene, const HighLevelState& s, std::uint64_t seed);
 
 // Each control step measures s, asks the controller for (dx, dz, dtheta), clamps it to
 // the speed limits and steps the engine once. Throws std::invalid_argument for bad

@@ -14,6 +14,7 @@ option(DECANT_WERROR "Treat compiler warnings as errors" OFF)
 option(DECANT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DECANT_BUILD_TESTS "Build the test suite" ON)
 option(DECANT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(DECANT_BUILD_PYTHON "Build the decant Python module (pybind11)" ON)
 
 include(GNUInstallDirs)
 
@@ -59,6 +60,9 @@ add_subdirectory(plugins)
 add_subdirectory(planners)
 add_subdirectory(render)
 add_subdirectory(apps)
+if(DECANT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DECANT_BUILD_TESTS)
   enable_testing()

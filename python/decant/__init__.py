@@ -1,0 +1,45 @@
+"""Decant from Python: the particle-fluid engine, skills and learned models, and the planner
+with model preconditions (LaGrassa & Kroemer, "Planning with Learned Model Preconditions for
+Water Manipulation").
+
+    import decant
+    sim = decant.Simulation(decant.scene_path("pour_water"), threads=2)
+    sim.step(100)                          # let the water settle
+    sim.positions                          # (N, 3) float32, read-only, no copy
+    decant.write_png("frame.png", decant.render(sim))
+
+Submodules: decant.envs (the Gymnasium-style PourWater environment) and decant.models
+(scikit-learn-like random forest and Gaussian process). See python/README.md.
+"""
+import os as _os
+
+from ._decant import (  # noqa: F401  (the public API)
+    InputError,
+    Plan,
+    PlanStep,
+    Scene,
+    SceneInfo,
+    Simulation,
+    State,
+    Task,
+    __version__,
+    default_config,
+    experiment,
+    framing,
+    load_plugins,
+    plan,
+    plugins,
+    read_png,
+    render,
+    run_skill,
+    write_png,
+)
+from ._plugins import ModelInfo, Param, SkillInfo, register_model, register_skill  # noqa: F401
+
+
+def scene_path(name="pour_water"):
+    """The path of a scene shipped with the package (``pour_water``: the paper's PourWater setup)."""
+    path = _os.path.join(_os.path.dirname(__file__), "scenes", name + ".json")
+    if not _os.path.exists(path):
+        raise InputError(f"no scene named '{name}' is shipped with decant (see {_os.path.dirname(path)})")
+    return path

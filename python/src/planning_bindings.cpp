@@ -1,0 +1,322 @@
+// The planner and the experiment from Python: decant.Task (goal test and heuristic),
+// decant.plan (as `decant plan`, returning the plan as Python objects, executable in a
+// Simulation) and decant.experiment (a thin wrapper of run_experiment with progress).
+#include <optional>
+
+#include "bindings.hpp"
+#include "engine/plugin/scene_info.hpp"
+#include "planners/execution.hpp"
+#include "planners/experiment.hpp"
+#include "planners/model_set.hpp"
+
+namespace decant::python {
+
+namespace {
+
+using planning::ExperimentConfig;
+
+py::object* plan_step_type = nullptr;  // never destroyed, like the other named tuples
+
+ExperimentConfig config_from_python(const py::handle& config) {
+  if (config.is_none()) return planning::default_experiment_config();
+  if (py::isinstance<py::dict>(config))
+    return planning::parse_experiment_config(py::str(py::module_::import("json").attr("dumps")(config)), "<dict>");
+  if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__"))
+    return planning::load_experiment_config(py::str(py::module_::import("os").attr("fspath")(config)));
+  throw std::invalid_argument("config: expected None, a dict or the path of an experiment configuration");
+}
+
+py::dict config_to_dict(const ExperimentConfig& config) {
+  return py::module_::import("json").attr("loads")(planning::experiment_config_to_json(config));
+}
+
+// The configuration's extra plugins join the module's registry (each library once).
+void load_configured_plugins(const ExperimentConfig& config) {
+  plugin::PluginRegistry& r = registry();
+  for (const std::string& path : config.plugins) {
+    const std::size_t errors_before = r.errors().size();
+    if (!r.load(path)) throw std::invalid_argument(r.errors().size() > errors_before ? r.errors().back().message()
+                                                                                      : path + ": not loaded");
+  }
+}
+
+std::shared_ptr<planning::Task> make_task(const std::string& name, const std::vector<double>& goal,
+                                          const ExperimentConfig& config) {
+  const planning::TaskKind kind = planning::parse_task_kind(name);
+  return planning::make_task(kind, goal, config.pour_point,
+                             kind == planning::TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
+}
+
+std::vector<double> goal_from_python(const py::handle& goal) {
+  if (py::isinstance<py::float_>(goal) || py::isinstance<py::int_>(goal)) return {py::cast<double>(goal)};
+  return py::cast<std::vector<double>>(goal);
+}
+
+py::dict params_dict(const std::string& skill, const std::vector<double>& values) {
+  py::dict d;
+  const plugin::Skill* s = registry().find_skill(skill);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    std::string name = "p";
+    if (s && i < s->num_params()) name = s->params()[i].name;
+    else name += std::to_string(i);
+    d[py::str(name)] = values[i];
+  }
+  return d;
+}
+
+// A planned result, with what executing it needs: the task and the execution settings.
+struct PyPlan {
+  planning::PlanResult result;
+  std::shared_ptr<planning::Task> task;
+  planning::ExecutionSettings execution;
+  py::object start;  // the decant.Simulation planned from
+};
+
+py::dict execution_dict(const planning::Execution& run) {
+  py::list transitions;
+  for (const planning::Transition& t : run.transitions) {
+    py::dict d;
+    d["skill"] = t.skill;
+    d["params"] = params_dict(t.skill, t.params);
+    d["s"] = to_python(t.s);
+    d["s_next"] = to_python(t.s_next);
+    d["steps"] = t.steps;
+    d["terminated"] = t.terminated;
+    transitions.append(d);
+  }
+  py::dict out;
+  out["success"] = run.success;
+  out["aborted"] = run.aborted;
+  out["note"] = run.note;
+  out["final_state"] = to_python(run.final_state);
+  out["transitions"] = transitions;
+  return out;
+}
+
+py::dict summary_row_dict(const planning::SummaryRow& r) {
+  py::dict d;
+  d["round"] = r.round;
+  d["task"] = r.task;
+  d["planner"] = r.planner;
+  d["goals"] = r.goals;
+  d["plans_found"] = r.plans_found;
+  d["successes"] = r.successes;
+  d["plan_found_rate"] = r.plan_found_rate;
+  d["success_given_plan"] = r.success_given_plan;
+  d["mean_spill"] = r.mean_spill;
+  d["median_plan_seconds"] = r.median_plan_seconds;
+  d["mean_plan_seconds"] = r.mean_plan_seconds;
+  return d;
+}
+
+py::dict validation_dict(const planning::MdeValidation& v) {
+  py::dict d;
+  d["round"] = v.round;
+  d["skill"] = v.skill;
+  d["model"] = v.model;
+  d["train"] = v.train;
+  d["validation"] = v.validation;
+  d["mean_absolute_error"] = v.mean_absolute_error;
+  d["within_one_sigma"] = v.within_one_sigma;
+  d["mean_deviation"] = v.mean_deviation;
+  return d;
+}
+
+}  // namespace
+
+void bind_planning(py::module_& m) {
+  plan_step_type = new py::object(py::module_::import("collections").attr("namedtuple")(
+      "PlanStep", "skill model params predicted deviation_mean deviation_std", py::arg("module") = "decant"));
+  plan_step_type->doc() = "One edge of a plan: the skill, the model that predicted it, the parameters by name, "
+                          "the predicted decant.State, and the MDE's mu and sigma (NaN when none was consulted).";
+  m.attr("PlanStep") = *plan_step_type;
+
+  m.def("default_config", [] { return config_to_dict(planning::default_experiment_config()); },
+        "The experiment's defaults (the paper's settings) as the dict an experiment configuration overrides "
+        "(planners/README.md).");
+
+  py::class_<planning::Task, std::shared_ptr<planning::Task>>(
+      m, "Task", "A planning task: BoxAtLocation (goal (x_d, z_d)) or WaterInBox (goal V), with the limits of "
+                 "the experiment's configuration.")
+      .def(py::init([](const std::string& task, const py::object& goal, const py::object& config) {
+             return make_task(task, goal_from_python(goal), config_from_python(config));
+           }),
+           py::arg("task"), py::arg("goal"), py::arg("config") = py::none(),
+           "task: 'box-at-location' or 'water-in-box'; goal: (x_d, z_d) in m, or the share V; config: an "
+           "experiment configuration (dict or path) for the tolerances, spill limit and pour point.")
+      .def_static(
+          "sample",
+          [](const std::string& task, std::uint64_t seed, const py::object& config_value) {
+            const ExperimentConfig config = config_from_python(config_value);
+            const planning::TaskKind kind = planning::parse_task_kind(task);
+            std::mt19937_64 rng(seed);
+            return std::shared_ptr<planning::Task>(planning::sample_task(
+                kind, config.regions, config.pour_point,
+                kind == planning::TaskKind::BoxAtLocation ? config.box_limits : config.water_limits, rng));
+          },
+          py::arg("task"), py::arg("seed"), py::arg("config") = py::none(),
+          "A goal drawn as the experiment draws them: uniform in the configuration's goal regions.")
+      .def_property_readonly("name", &planning::Task::name)
+      .def_property_readonly("goal", [](const planning::Task& t) {
+        std::vector<double> goal;
+        for (int k = 0; k < t.goal_size(); ++k) goal.push_back(t.goal_value(k));
+        return py::tuple(py::cast(goal));
+      })
+      .def("is_goal", [](const planning::Task& t, const py::object& s) { return t.is_goal(state_from_python(s, "s")); },
+           py::arg("s"), "The task's goal test on a high-level state.")
+      .def("heuristic",
+           [](const planning::Task& t, const py::object& s) { return t.heuristic(state_from_python(s, "s")); },
+           py::arg("s"), "The planner's estimate of the distance to the goal (not weighted).")
+      .def("__repr__", [](const planning::Task& t) { return "<decant.Task " + t.describe() + ">"; });
+
+  py::class_<PyPlan>(m, "Plan", "A plan found (or not) by decant.plan.")
+      .def_property_readonly("found", [](const PyPlan& p) { return p.result.found; })
+      .def_property_readonly("steps", [](const PyPlan& p) {
+        py::list steps;
+        for (const planning::PlanStep& s : p.result.steps)
+          steps.append((*plan_step_type)(s.skill, s.model, params_dict(s.skill, s.params), to_python(s.predicted),
+                                         s.deviation_mean, s.deviation_std));
+        return steps;
+      })
+      .def_property_readonly("expansions", [](const PyPlan& p) { return p.result.expansions; })
+      .def_property_readonly("generated", [](const PyPlan& p) { return p.result.generated; })
+      .def_property_readonly("refused_by_preconditions", [](const PyPlan& p) { return p.result.refused_by_preconditions; })
+      .def_property_readonly("seconds", [](const PyPlan& p) { return p.result.seconds; })
+      .def_property_readonly("timed_out", [](const PyPlan& p) { return p.result.timed_out; })
+      .def_property_readonly("reason", [](const PyPlan& p) { return p.result.reason; },
+                             "Why no plan was found ('expansion limit', 'time-out', 'search exhausted').")
+      .def_property_readonly("task", [](const PyPlan& p) { return p.task; })
+      .def_property_readonly("start", [](const PyPlan& p) { return p.start; },
+                             "The decant.Simulation the plan starts from.")
+      .def(
+          "execute",
+          [](PyPlan& p, const py::object& sim_object) {
+            if (!p.result.found) throw std::invalid_argument("no plan was found: nothing to execute");
+            PySimulation& sim = py::cast<PySimulation&>(sim_object.is_none() ? p.start : sim_object);
+            PySimulation::Busy busy(sim, "execute a plan");
+            planning::Execution run;
+            {
+              EngineCall call;
+              const decant_scene_info scene = plugin::make_scene_info(sim.engine().model());
+              run = planning::execute_plan(sim.engine(), registry(), p.result.steps, *p.task, scene, p.execution,
+                                           [&](const Simulation&, const plugin::SkillStep&) { sim.refresh(); });
+              sim.refresh();
+            }
+            return execution_dict(run);
+          },
+          py::arg("sim") = py::none(),
+          "Executes the plan skill by skill in `sim` (default: the start simulation, which it advances) and "
+          "judges the measured outcome, as `decant plan` does: {'success', 'final_state', 'transitions', ...}.");
+
+  m.def(
+      "plan",
+      [](const std::string& task_name, const py::object& goal, const py::object& models, bool preconditions,
+         const py::object& config_value, std::uint64_t seed, const py::object& start, std::optional<int> threads) {
+        ExperimentConfig config = config_from_python(config_value);
+        if (threads) config.threads = *threads;
+        load_configured_plugins(config);
+        const std::vector<double> goal_values = goal_from_python(goal);
+        const std::string models_dir =
+            models.is_none() ? "" : std::string(py::str(py::module_::import("os").attr("fspath")(models)));
+        py::object start_object = start;
+        if (start_object.is_none())
+          start_object = py::cast(std::make_unique<PySimulation>(load_scene_file(config.scene), config.threads));
+        PySimulation& sim = py::cast<PySimulation&>(start_object);
+        PySimulation::Busy busy(sim, "plan");
+        auto result = std::make_unique<PyPlan>();
+        {
+          EngineCall call;
+          result->task = make_task(task_name, goal_values, config);
+          result->execution = config.execution;
+          planning::ModelSet model_set(config, registry());
+          model_set.use_initial_models();
+          if (!models_dir.empty()) model_set.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
+          const auto entries = model_set.entries(preconditions);
+          if (preconditions)
+            for (const planning::SkillEntry& e : entries)
+              if (!e.models.front().deviation)
+                throw std::invalid_argument("skill '" + e.skill.name() + "' has no fitted MDE, so its model "
+                                            "precondition is unknown: pass models=DIR (an experiment's output) "
+                                            "or preconditions=False");
+          if (start.is_none()) {
+            for (int k = 0; k < 100; ++k) sim.engine().step();  // the experiment's settled start state
+            sim.refresh();
+          }
+          planning::PlannerSettings settings = config.planner;
+          settings.use_preconditions = preconditions;
+          settings.seed = seed;
+          result->result = planning::plan(*result->task, sim.engine().high_level_state(), entries,
+                                          plugin::make_scene_info(sim.engine().model()), settings);
+        }
+        result->start = start_object;
+        return result;
+      },
+      py::arg("task"), py::arg("goal"), py::arg("models") = py::none(), py::arg("preconditions") = true,
+      py::arg("config") = py::none(), py::arg("seed") = 0, py::arg("start") = py::none(),
+      py::arg("threads") = py::none(),
+      "Plans one goal as `decant plan` does and returns a decant.Plan (plan.execute() runs it).\n"
+      "task: 'box-at-location' (goal (x_d, z_d)) or 'water-in-box' (goal V); models: an experiment's output "
+      "folder, whose fitted models and MDEs are used (without it the prior models, which have no MDE: pass "
+      "preconditions=False); config: an experiment configuration (dict or path) naming the skills, their "
+      "models and the planner's settings; start: a decant.Simulation to plan from (default: the "
+      "configuration's scene after 100 settling steps, as the experiment starts).");
+
+  m.def(
+      "experiment",
+      [](const py::object& out, const py::object& config_value, std::optional<int> rounds,
+         std::optional<std::uint64_t> seed, std::optional<int> threads, const py::object& progress,
+         const py::object& log) {
+        ExperimentConfig config = config_from_python(config_value);
+        if (rounds) {
+          if (*rounds < 1) throw std::invalid_argument("rounds must be at least 1");
+          config.rounds = *rounds;
+        }
+        if (seed) config.seed = *seed;
+        if (threads) config.threads = *threads;
+        load_configured_plugins(config);
+        const std::string out_dir = py::str(py::module_::import("os").attr("fspath")(out));
+        std::string phase;
+        int total = 0;
+        planning::ExperimentObserver observer;
+        observer.begin_phase = [&](const std::string& name, int count) {
+          phase = name;
+          total = count;
+          if (progress.is_none()) return;
+          py::gil_scoped_acquire gil;
+          progress(phase, 0, total, "");
+        };
+        observer.advance = [&](int done, const std::string& detail) {
+          py::gil_scoped_acquire gil;
+          if (!progress.is_none()) progress(phase, done, total, detail);
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C between goals
+        };
+        observer.message = [&](const std::string& line) {
+          if (log.is_none()) return;
+          py::gil_scoped_acquire gil;
+          log(line);
+        };
+        planning::ExperimentResults results;
+        {
+          EngineCall call;
+          results = planning::run_experiment(config, out_dir, registry(), observer);
+        }
+        py::list summary, validation;
+        for (const planning::SummaryRow& r : results.summary) summary.append(summary_row_dict(r));
+        for (const planning::MdeValidation& v : results.validation) validation.append(validation_dict(v));
+        py::dict d;
+        d["summary"] = summary;
+        d["validation"] = validation;
+        d["seconds"] = results.seconds;
+        d["table"] = planning::format_summary(results.summary);
+        d["out"] = out_dir;
+        return d;
+      },
+      py::arg("out"), py::arg("config") = py::none(), py::arg("rounds") = py::none(), py::arg("seed") = py::none(),
+      py::arg("threads") = py::none(), py::arg("progress") = py::none(), py::arg("log") = py::none(),
+      "Runs the paper's protocol as `decant experiment --out OUT` does (resuming in OUT when it holds the same "
+      "experiment) and returns {'summary': Figure-4 rows, 'validation': MDE checks, 'table': the text table, "
+      "...}. progress(phase, done, total, detail) is called as goals finish; log(line) gets the log's lines. "
+      "The Figure-5 filmstrips are drawn by the command line only.");
+}
+
+}  // namespace decant::python

@@ -1,7 +1,6 @@
 // `decant plugins` lists the skills and effect models the plugin host finds; `decant
 // run-skill` runs one skill closed-loop from a scene's initial state (or a snapshot) and prints
 // (s, params, s').
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -1,0 +1,71 @@
+"""Bad input raises decant.InputError (a ValueError) with the message the command line
+prints for the same input."""
+import glob
+import json
+
+import pytest
+
+import decant
+from conftest import SCENE, decant_command
+
+BAD_SCENES = sorted(glob.glob("tests/engine/bad_scenes/*.json"))
+
+
+def cli_message(command, *args):
+    """The command line's message for bad input: its first stderr line, without the prefix."""
+    code, _, stderr = decant_command(command, *args)
+    assert code == 2, stderr
+    prefix = f"decant {command}: "
+    line = stderr.splitlines()[0]
+    assert line.startswith(prefix)
+    return line[len(prefix):]
+
+
+def test_input_error_is_a_value_error():
+    assert issubclass(decant.InputError, ValueError)
+
+
+@pytest.mark.parametrize("path", BAD_SCENES, ids=lambda p: p.split("/")[-1])
+def test_a_bad_scene_raises_the_command_lines_message(path):
+    with pytest.raises(decant.InputError) as raised:
+        decant.Scene.load(path)
+    assert str(raised.value) == cli_message("simulate", path, "--steps", 0, "--quiet")
+    with pytest.raises(decant.InputError):
+        decant.Simulation(path)
+
+
+def test_a_bad_scene_dict_names_the_field():
+    scene = json.load(open(SCENE))
+    scene["containers"][0]["inner_size"][1] = "wide"
+    with pytest.raises(decant.InputError) as raised:
+        decant.Scene.from_dict(scene, source="mine")
+    assert str(raised.value) == "mine: containers[0].inner_size[1]: expected a number, got string"
+    assert len(BAD_SCENES) >= 10
+
+
+def test_a_missing_file_and_an_unknown_skill(sim):
+    with pytest.raises(decant.InputError) as raised:
+        decant.Scene.load("no/such/scene.json")
+    assert str(raised.value) == cli_message("simulate", "no/such/scene.json", "--quiet")
+    with pytest.raises(decant.InputError) as raised:
+        decant.run_skill(sim, "no_such_skill")
+    assert str(raised.value) == cli_message("run-skill", SCENE, "--skill", "no_such_skill", "--quiet")
+
+
+def test_parameters_out_of_bounds_and_a_failed_precondition(sim):
+    with pytest.raises(decant.InputError) as raised:
+        decant.run_skill(sim, "move_pourer", {"x_d": 5.0, "z_d": 0.3})
+    assert str(raised.value) == cli_message("run-skill", SCENE, "--skill", "move_pourer", "--param", "x_d=5",
+                                            "--param", "z_d=0.3", "--quiet")
+    with pytest.raises(decant.InputError, match="has no parameter 'speed'"):
+        decant.run_skill(sim, "move_pourer", {"speed": 1.0})
+    with pytest.raises(decant.InputError, match="precondition of skill 'pour' does not hold"):
+        decant.run_skill(sim, "pour", {"theta_d": 1.5})
+
+
+def test_a_damaged_snapshot_file(tmp_path, settled_bytes):
+    path = tmp_path / "cut.state"
+    path.write_bytes(settled_bytes[:-3])
+    with pytest.raises(decant.InputError) as raised:
+        decant.Simulation(SCENE).load_state(path)
+    assert str(raised.value) == cli_message("simulate", SCENE, "--quiet", "--from-state", path)

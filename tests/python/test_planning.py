@@ -1,0 +1,105 @@
+"""decant.Task, decant.plan (the plan of `decant plan`, as Python objects, executable) and
+decant.experiment (the protocol with a progress callback, here with an MDE written in Python)."""
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+import decant
+from conftest import decant_command
+
+
+def test_python_plans_what_decant_plan_plans_and_both_succeed():
+    code, out, err = decant_command("plan", "--task", "box-at-location", "--goal", "0.1,0.4", "--no-preconditions",
+                                    "--seed", 3)
+    assert code == 0, err
+    cli_steps = re.findall(r"^  \d+\. (\w+)\(([^)]*)\) with (\w+)$", out, re.M)
+    plan = decant.plan("box-at-location", (0.1, 0.4), preconditions=False, seed=3)
+    assert plan.found and not plan.timed_out and plan.expansions >= 1
+    assert [(s.skill, ", ".join(f"{v:.4f}" for v in s.params.values()), s.model) for s in plan.steps] == cli_steps
+    assert isinstance(plan.steps[0], decant.PlanStep) and isinstance(plan.steps[0].predicted, decant.State)
+    assert math.isnan(plan.steps[0].deviation_mean), "no MDE was consulted"
+    outcome = plan.execute()
+    assert outcome["success"] and "outcome: SUCCESS" in out
+    final = outcome["final_state"]
+    assert f"final: x {final.x:.3f} m, z {final.z:.3f} m" in out
+
+
+def test_preconditions_need_fitted_mdes_and_goals_are_checked():
+    with pytest.raises(decant.InputError, match="has no fitted MDE.*preconditions=False"):
+        decant.plan("water-in-box", 0.3)
+    with pytest.raises(decant.InputError, match="unknown task 'fill'"):
+        decant.plan("fill", 0.3, preconditions=False)
+    with pytest.raises(decant.InputError, match="box-at-location needs a goal x,z"):
+        decant.Task("box-at-location", 0.3)
+
+
+def test_tasks_give_the_planners_goal_test_and_heuristic():
+    task = decant.Task("water-in-box", 0.3)
+    assert task.name == "water-in-box" and task.goal == (0.3,)
+    assert task.is_goal(decant.State(0.1, 0.4, 0.0, 0.69, 0.305))
+    assert not task.is_goal(decant.State(0.1, 0.4, 0.0, 0.6, 0.305)), "9.5% spilled"
+    box = decant.Task("box-at-location", (0.1, 0.4))
+    assert box.heuristic((0.1, 0.1, 0.0, 1.0, 0.0)) == pytest.approx(0.3)
+    drawn = [decant.Task.sample("water-in-box", seed).goal[0] for seed in range(20)]
+    assert drawn == [decant.Task.sample("water-in-box", seed).goal[0] for seed in range(20)]
+    assert all(0.2 <= v <= 0.4 for v in drawn) and len(set(drawn)) == 20
+
+
+@decant.register_model
+class MeanDeviation:
+    """An MDE that predicts the mean training deviation, with its spread as sigma."""
+
+    info = decant.ModelInfo("mean_deviation_mde", "1.0", "mu = mean deviation, sigma = its std", kind="deviation")
+    fitted, predicted, loaded = [], [], []
+
+    def __init__(self, skill, num_params, options):
+        self.mu = self.sigma = None
+
+    def fit(self, data, seed):
+        assert data["s"].shape == data["s_next"].shape == (len(data["targets"]), 5)
+        self.mu, self.sigma = float(np.mean(data["targets"])), float(np.std(data["targets"]))
+        MeanDeviation.fitted.append((len(data["targets"]), self.mu))
+
+    def predict_deviation(self, s, params):
+        MeanDeviation.predicted.append(len(s))
+        return np.full(len(s), self.mu), np.full(len(s), self.sigma)
+
+    def save(self, path):
+        with open(path, "w") as f:
+            json.dump({"mu": self.mu, "sigma": self.sigma}, f)
+
+    def load(self, path):
+        with open(path) as f:
+            values = json.load(f)
+        self.mu, self.sigma = values["mu"], values["sigma"]
+        MeanDeviation.loaded.append(self.mu)
+
+
+SMALL = {
+    "scene": "tests/planners/small_pour.json", "collect_f": 2, "collect_mde": 4, "test_goals": 2,
+    "mde_model": "mean_deviation_mde",
+    "skills": {"pour": {"model_options": {"trees": 10, "max_depth": 8}}},
+    "planner": {"samples_per_skill": 20, "max_expansions": 20}, "execution": {"settle_steps": 10},
+}
+
+
+def test_an_experiment_with_a_python_mde_reports_progress_and_its_files_plan_again(tmp_path):
+    progress, lines = [], []
+    results = decant.experiment(tmp_path / "run", config=SMALL, threads=2,
+                                progress=lambda *p: progress.append(p), log=lines.append)
+    assert [p for p in progress if "collect_f" in p[0]][0][1:3] == (0, 2), "a phase starts at 0 of its goals"
+    assert sum(1 for p in progress if p[1] == p[2] and p[2] > 0) >= 6, "each phase reported its last goal"
+    assert any("start state" in line for line in lines)
+    rows = results["summary"]
+    assert {(r["task"], r["planner"]) for r in rows} == {(t, p) for t in ("box-at-location", "water-in-box")
+                                                         for p in ("ours", "control")}
+    assert all(r["goals"] == 2 for r in rows) and "success|plan" in results["table"]
+    # The Python MDE was fitted on the move_pourer transitions, then consulted by "ours".
+    (train, mu), = MeanDeviation.fitted
+    assert train >= 2 and 0 < mu < 0.08 and MeanDeviation.predicted
+    # Its file, read back when a plan is made from the experiment's models.
+    plan = decant.plan("box-at-location", (0.0, 0.3), models=tmp_path / "run", config=SMALL, preconditions=False)
+    assert plan.found and MeanDeviation.loaded == [mu]

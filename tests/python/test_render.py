@@ -1,0 +1,46 @@
+"""decant.render draws the pixels `decant render` writes; the PNG writer round-trips."""
+import numpy as np
+import pytest
+
+import decant
+from conftest import SCENE, decant_command
+
+
+def test_render_returns_height_by_width_rgb(sim):
+    image = decant.render(sim, size=(160, 120))
+    assert image.shape == (120, 160, 3) and image.dtype == np.uint8
+    assert image.flags.c_contiguous
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10, "water, glass and floor, not a blank frame"
+
+
+def test_the_pixels_equal_decant_renders_frames(tmp_path):
+    decant_command("render", SCENE, "--out", tmp_path, "--steps", 20, "--every", 20, "--size", "160x120",
+                   "--quiet", check=True)
+    sim = decant.Simulation(SCENE)
+    first_framing = decant.framing(sim)
+    assert np.array_equal(decant.render(sim, size=(160, 120)), decant.read_png(tmp_path / "frame_000000.png"))
+    sim.step(20)
+    later = decant.render(sim, size=(160, 120), framing=first_framing)  # the CLI keeps the first framing
+    assert np.array_equal(later, decant.read_png(tmp_path / "frame_000020.png"))
+    assert not np.array_equal(later, decant.read_png(tmp_path / "frame_000000.png"))
+
+
+def test_other_cameras_and_bad_arguments(sim):
+    side = decant.render(sim, size=(64, 64))
+    assert not np.array_equal(side, decant.render(sim, camera="three-quarter", size=(64, 64)))
+    with pytest.raises(decant.InputError, match="camera 'top'"):
+        decant.render(sim, camera="top")
+    with pytest.raises(decant.InputError, match="16 to 16384"):
+        decant.render(sim, size=(8, 8))
+
+
+def test_png_round_trip(tmp_path):
+    image = np.random.default_rng(1).integers(0, 256, size=(7, 11, 3), dtype=np.uint8)
+    decant.write_png(tmp_path / "x.png", image)
+    assert np.array_equal(decant.read_png(tmp_path / "x.png"), image)
+    decant.write_png(tmp_path / "t.png", image[:, ::2])  # a strided view is written as it looks
+    assert np.array_equal(decant.read_png(tmp_path / "t.png"), image[:, ::2])
+    with pytest.raises(decant.InputError, match="H x W x 3 array of uint8"):
+        decant.write_png(tmp_path / "f.png", image.astype(np.float32))
+    with pytest.raises(decant.InputError):
+        decant.read_png(tmp_path / "missing.png")

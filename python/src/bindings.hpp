@@ -54,10 +54,13 @@ class EngineCall {
 bool python_callbacks_allowed();
 
 // A Python exception raised by a Python skill or model while the engine ran: the callback
-// turns it into an error status and keeps it here, and the error the engine then throws
-// is translated back into this exception (its type and traceback intact). Call with the GIL.
-void keep_python_error(py::error_already_set&& error);
-bool restore_python_error();  // true when one was kept (it is now the current exception)
+// turns it into an error status with `message` and keeps it here, and the error the engine
+// then throws (naming that message) is translated back into this exception, its type and
+// traceback intact. Call with the GIL.
+void keep_python_error(py::error_already_set&& error, const std::string& message);
+// Makes the kept exception the current Python error if `what` (the engine's error) came
+// from it; returns whether it did.
+bool restore_python_error(const char* what);
 void forget_python_error();
 
 // --- Shared values ----------------------------------------------------------------------
@@ -65,6 +68,19 @@ void forget_python_error();
 // The registry every binding uses: the plugins shipped beside the module, then each
 // folder of DECANT_PLUGIN_PATH; Python skills and models join it. Lives for the process.
 plugin::PluginRegistry& registry();
+
+// Held (with the GIL) by every call that uses the registry's skills and models while it
+// runs without the GIL; adding plugins meanwhile would move what they refer to, so
+// add_to_registry (below) refuses then. Both are only touched with the GIL held.
+class RegistryUse {
+ public:
+  RegistryUse();
+  ~RegistryUse();
+  RegistryUse(const RegistryUse&) = delete;
+  RegistryUse& operator=(const RegistryUse&) = delete;
+};
+// Raises RuntimeError when a RegistryUse is alive (in another thread). Call with the GIL.
+void check_registry_writable(const char* what);
 
 // decant.State(x, z, theta, w_cc, w_tc) (a named tuple) from and to the engine's.
 py::object to_python(const HighLevelState& s);

@@ -31,7 +31,12 @@ py::dict scene_to_dict(const SceneDef& scene) {
 }
 
 PoseIncrement increment_from_python(const py::handle& action) {
-  const auto values = py::cast<std::vector<double>>(action);
+  std::vector<double> values;
+  try {
+    values = py::cast<std::vector<double>>(action);
+  } catch (const py::cast_error&) {
+    throw std::invalid_argument("action: expected (dx, dz, dtheta), three numbers");
+  }
   if (values.size() != 3) throw std::invalid_argument("action: expected (dx, dz, dtheta), got " +
                                                       std::to_string(values.size()) + " values");
   for (double v : values)

@@ -3,6 +3,7 @@
 // comes back as itself.
 #include <exception>
 #include <stdexcept>
+#include <string_view>
 
 #include "apps/input_errors.hpp"
 #include "bindings.hpp"
@@ -14,6 +15,7 @@ namespace {
 thread_local int engine_call_depth = 0;
 // Owned by the thread that raised it, deleted only with the GIL held.
 thread_local py::error_already_set* kept_error = nullptr;
+thread_local std::string kept_message;
 }  // namespace
 
 EngineCall::Mark::Mark() {
@@ -26,18 +28,20 @@ EngineCall::~EngineCall() = default;
 
 bool python_callbacks_allowed() { return engine_call_depth > 0; }
 
-void keep_python_error(py::error_already_set&& error) {
+void keep_python_error(py::error_already_set&& error, const std::string& message) {
   forget_python_error();
   kept_error = new py::error_already_set(std::move(error));
+  kept_message = message;
 }
 
 void forget_python_error() {
   delete kept_error;
   kept_error = nullptr;
+  kept_message.clear();
 }
 
-bool restore_python_error() {
-  if (!kept_error) return false;
+bool restore_python_error(const char* what) {
+  if (!kept_error || std::string_view(what).find(kept_message) == std::string_view::npos) return false;
   kept_error->restore();
   forget_python_error();
   return true;
@@ -54,7 +58,7 @@ void bind_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const plugin::PluginError& e) {
-      if (restore_python_error()) return;  // a Python skill or model raised it: raise it again
+      if (restore_python_error(e.what())) return;  // a Python skill or model raised it: raise it again
       if (cli::is_bad_input(e)) PyErr_SetString(input_error->ptr(), e.what());
       else PyErr_SetString(PyExc_RuntimeError, e.what());
     } catch (const std::invalid_argument& e) {

@@ -32,6 +32,8 @@ py::dict config_to_dict(const ExperimentConfig& config) {
 
 // The configuration's extra plugins join the module's registry (each library once).
 void load_configured_plugins(const ExperimentConfig& config) {
+  if (config.plugins.empty()) return;
+  check_registry_writable("load a configuration's plugins");
   plugin::PluginRegistry& r = registry();
   for (const std::string& path : config.plugins) {
     const std::size_t errors_before = r.errors().size();
@@ -194,6 +196,7 @@ void bind_planning(py::module_& m) {
             if (!p.result.found) throw std::invalid_argument("no plan was found: nothing to execute");
             PySimulation& sim = py::cast<PySimulation&>(sim_object.is_none() ? p.start : sim_object);
             PySimulation::Busy busy(sim, "execute a plan");
+            RegistryUse in_use;
             planning::Execution run;
             {
               EngineCall call;
@@ -223,6 +226,7 @@ void bind_planning(py::module_& m) {
           start_object = py::cast(std::make_unique<PySimulation>(load_scene_file(config.scene), config.threads));
         PySimulation& sim = py::cast<PySimulation&>(start_object);
         PySimulation::Busy busy(sim, "plan");
+        RegistryUse in_use;
         auto result = std::make_unique<PyPlan>();
         {
           EngineCall call;
@@ -296,6 +300,7 @@ void bind_planning(py::module_& m) {
           log(line);
         };
         planning::ExperimentResults results;
+        RegistryUse in_use;
         {
           EngineCall call;
           results = planning::run_experiment(config, out_dir, registry(), observer);

@@ -82,7 +82,18 @@ std::vector<std::optional<double>> given_params(const plugin::Skill& skill, cons
   return given;
 }
 
+int registry_users = 0;  // RegistryUse objects alive; read and written with the GIL held
+
 }  // namespace
+
+RegistryUse::RegistryUse() { ++registry_users; }
+RegistryUse::~RegistryUse() { --registry_users; }
+
+void check_registry_writable(const char* what) {
+  if (registry_users > 0)
+    throw std::runtime_error(std::string("cannot ") + what + " while decant.run_skill, plan or experiment runs "
+                             "in another thread (they use the registry's skills and models)");
+}
 
 plugin::PluginRegistry& registry() {
   // Never destroyed: skills and models written in Python are registered here, and their
@@ -97,6 +108,7 @@ plugin::PluginRegistry& registry() {
 }
 
 void bind_plugins(py::module_& m) {
+  registry();  // load the plugins now, at import
   m.def(
       "plugins",
       [] {
@@ -123,6 +135,7 @@ void bind_plugins(py::module_& m) {
       "load_plugins",
       [](const py::object& path) {
         const std::string text = py::str(py::module_::import("os").attr("fspath")(path));
+        check_registry_writable("load plugins");
         plugin::PluginRegistry& r = registry();
         const std::size_t errors_before = r.errors().size();
         if (r.load(text)) return;
@@ -142,6 +155,7 @@ void bind_plugins(py::module_& m) {
         const plugin::Skill skill = registry().skill(name);
         const std::vector<std::optional<double>> given = given_params(skill, params);
         PySimulation::Busy busy(sim, "run_skill");
+        RegistryUse in_use;
         std::vector<double> values;
         bool holds = false;
         plugin::SkillOutcome outcome;

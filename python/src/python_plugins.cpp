@@ -11,8 +11,11 @@ namespace decant::python {
 
 namespace {
 
-void write_message(decant_error* error, const std::string& message) {
-  if (error) std::snprintf(error->message, sizeof error->message, "%s", message.c_str());
+// Writes the message (truncated to the buffer) and returns what was written.
+std::string write_message(decant_error* error, const std::string& message) {
+  if (!error) return message;
+  std::snprintf(error->message, sizeof error->message, "%s", message.c_str());
+  return error->message;
 }
 
 // Runs `body` (which uses Python) for the callback `what` of `subject`; never throws.
@@ -29,8 +32,8 @@ decant_status call_python(const std::string& subject, const char* what, decant_e
     return DECANT_OK;
   } catch (py::error_already_set& e) {
     const decant_status status = e.matches(PyExc_ValueError) ? DECANT_INVALID_ARGUMENT : DECANT_ERROR;
-    write_message(error, e.what());
-    keep_python_error(std::move(e));
+    const std::string written = write_message(error, e.what());
+    keep_python_error(std::move(e), written);
     return status;
   } catch (const std::exception& e) {
     write_message(error, std::string(what) + ": " + e.what());
@@ -260,6 +263,7 @@ decant_status model_load(void* instance, const char* path, decant_error* error) 
 
 // Registers through the registry's checks; on refusal raises decant.InputError with its reason.
 void register_or_raise(const std::string& origin, const plugin::PluginRegistry::EntryPoint& entry) {
+  check_registry_writable("register a Python class");
   plugin::PluginRegistry& r = registry();
   if (!r.register_in_process(origin, entry)) throw std::invalid_argument(r.errors().back().message());
 }

@@ -69,7 +69,8 @@ class Boom(Exception):
 
 @decant.register_skill
 class Faulty:
-    info = decant.SkillInfo("faulty", "0", "raises at step 3, or reads its simulation while it runs", [("mode", 0, 1)], 50)
+    info = decant.SkillInfo("faulty", "0", "at step 3: raises, reads its simulation, or registers a skill",
+                            [("mode", 0, 2)], 50)
     sim = None
 
     def __init__(self, scene, s0, params):
@@ -79,7 +80,9 @@ class Faulty:
         if k == 3:
             if self.mode == 0:
                 raise Boom("step 3 went wrong")
-            Faulty.sim.measure()
+            if self.mode == 1:
+                Faulty.sim.measure()
+            decant.register_skill(type("Late", (), {"info": decant.SkillInfo("late", "0", "", [], 1)}))
         return 0.0, 0.001, 0.0, False
 
 
@@ -161,7 +164,10 @@ def test_a_python_exception_comes_back_as_itself(sim):
     Faulty.sim = sim
     with pytest.raises(RuntimeError, match="cannot measure while run_skill is running"):
         decant.run_skill(sim, "faulty", {"mode": 1})
-    assert sim.measure()["step"] == 6, "each run stopped before its 4th step; the simulation is usable again"
+    with pytest.raises(RuntimeError, match="cannot register a Python class while decant.run_skill, plan or"):
+        decant.run_skill(sim, "faulty", {"mode": 2})
+    assert sim.measure()["step"] == 9, "each run stopped before its 4th step; the simulation is usable again"
+    assert "late" not in {s["name"] for s in decant.plugins()["skills"]}
 
 
 def test_the_registry_refuses_what_it_refuses_for_libraries():

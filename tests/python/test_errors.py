@@ -49,7 +49,11 @@ def test_a_missing_file_and_an_unknown_skill(sim):
     assert str(raised.value) == cli_message("simulate", "no/such/scene.json", "--quiet")
     with pytest.raises(decant.InputError) as raised:
         decant.run_skill(sim, "no_such_skill")
-    assert str(raised.value) == cli_message("run-skill", SCENE, "--skill", "no_such_skill", "--quiet")
+    # The same words; the list of loaded skills also names skills registered from Python.
+    ours, cli = str(raised.value).split(" (loaded: "), cli_message("run-skill", SCENE, "--skill", "no_such_skill",
+                                                                     "--quiet").split(" (loaded: ")
+    assert ours[0] == cli[0] == "no skill named 'no_such_skill'"
+    assert ours[1].startswith(cli[1].split(";")[0])
 
 
 def test_parameters_out_of_bounds_and_a_failed_precondition(sim):

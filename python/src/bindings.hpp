@@ -91,6 +91,13 @@ py::object to_python(const decant_scene_info& scene);
 // A Scene given as a decant.Scene, a path or a dict.
 SceneDef scene_from_python(const py::handle& value);
 
+// os.fspath(path) (a str or an os.PathLike) as text.
+std::string path_text(const py::handle& path);
+bool is_path(const py::handle& value);
+// json.dumps(value) and json.loads(text): dicts meet the library's JSON readers.
+std::string json_text(const py::handle& value);
+py::object from_json_text(const std::string& text);
+
 // The Simulation behind decant.Simulation: the engine's, plus the buffers its positions
 // and velocities arrays view (N x 3, float32, rows in particle-id order), refreshed after
 // every change of the state. Their memory never moves while the object lives.

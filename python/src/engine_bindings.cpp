@@ -18,17 +18,12 @@ namespace {
 py::object* state_type = nullptr;
 py::object* scene_info_type = nullptr;
 
-std::string path_text(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
-
 SceneDef scene_from_dict(const py::handle& d, const std::string& source) {
   if (!py::isinstance<py::dict>(d)) throw std::invalid_argument(source + ": expected a dict (the scene's JSON)");
-  const std::string text = py::str(py::module_::import("json").attr("dumps")(d));
-  return parse_scene_json(text, source);
+  return parse_scene_json(json_text(d), source);
 }
 
-py::dict scene_to_dict(const SceneDef& scene) {
-  return py::module_::import("json").attr("loads")(scene_to_json(scene));
-}
+py::dict scene_to_dict(const SceneDef& scene) { return from_json_text(scene_to_json(scene)); }
 
 PoseIncrement increment_from_python(const py::handle& action) {
   std::vector<double> values;
@@ -67,6 +62,11 @@ py::dict measurement_dict(const Model& model, const Measurement& m) {
 
 }  // namespace
 
+std::string path_text(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+bool is_path(const py::handle& value) { return py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__"); }
+std::string json_text(const py::handle& value) { return py::str(py::module_::import("json").attr("dumps")(value)); }
+py::object from_json_text(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
 py::object to_python(const HighLevelState& s) { return (*state_type)(s.x, s.z, s.theta, s.w_cc, s.w_tc); }
 
 HighLevelState state_from_python(const py::handle& value, const char* what) {
@@ -91,7 +91,7 @@ py::object to_python(const decant_scene_info& s) {
 SceneDef scene_from_python(const py::handle& value) {
   if (py::isinstance<SceneDef>(value)) return py::cast<SceneDef>(value);
   if (py::isinstance<py::dict>(value)) return scene_from_dict(value, "<dict>");
-  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) return load_scene_file(path_text(value));
+  if (is_path(value)) return load_scene_file(path_text(value));
   throw std::invalid_argument("scene: expected a decant.Scene, a path to a scene JSON file or a dict");
 }
 

@@ -19,15 +19,13 @@ py::object* plan_step_type = nullptr;  // never destroyed, like the other named 
 
 ExperimentConfig config_from_python(const py::handle& config) {
   if (config.is_none()) return planning::default_experiment_config();
-  if (py::isinstance<py::dict>(config))
-    return planning::parse_experiment_config(py::str(py::module_::import("json").attr("dumps")(config)), "<dict>");
-  if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__"))
-    return planning::load_experiment_config(py::str(py::module_::import("os").attr("fspath")(config)));
+  if (py::isinstance<py::dict>(config)) return planning::parse_experiment_config(json_text(config), "<dict>");
+  if (is_path(config)) return planning::load_experiment_config(path_text(config));
   throw std::invalid_argument("config: expected None, a dict or the path of an experiment configuration");
 }
 
 py::dict config_to_dict(const ExperimentConfig& config) {
-  return py::module_::import("json").attr("loads")(planning::experiment_config_to_json(config));
+  return from_json_text(planning::experiment_config_to_json(config));
 }
 
 // The configuration's extra plugins join the module's registry (each library once).
@@ -220,7 +218,7 @@ void bind_planning(py::module_& m) {
         load_configured_plugins(config);
         const std::vector<double> goal_values = goal_from_python(goal);
         const std::string models_dir =
-            models.is_none() ? "" : std::string(py::str(py::module_::import("os").attr("fspath")(models)));
+            models.is_none() ? "" : path_text(models);
         py::object start_object = start;
         if (start_object.is_none())
           start_object = py::cast(std::make_unique<PySimulation>(load_scene_file(config.scene), config.threads));
@@ -278,7 +276,7 @@ void bind_planning(py::module_& m) {
         if (seed) config.seed = *seed;
         if (threads) config.threads = *threads;
         load_configured_plugins(config);
-        const std::string out_dir = py::str(py::module_::import("os").attr("fspath")(out));
+        const std::string out_dir = path_text(out);
         std::string phase;
         int total = 0;
         planning::ExperimentObserver observer;

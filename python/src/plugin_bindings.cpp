@@ -134,7 +134,7 @@ void bind_plugins(py::module_& m) {
   m.def(
       "load_plugins",
       [](const py::object& path) {
-        const std::string text = py::str(py::module_::import("os").attr("fspath")(path));
+        const std::string text = path_text(path);
         check_registry_writable("load plugins");
         plugin::PluginRegistry& r = registry();
         const std::size_t errors_before = r.errors().size();

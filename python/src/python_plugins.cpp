@@ -194,7 +194,7 @@ decant_status model_create(void* user_data, const char* skill, uint32_t num_para
                            void** out_instance, decant_error* error) {
   auto& type = *static_cast<PythonModelType*>(user_data);
   return call_python(type.subject, "the constructor", error, [&] {
-    py::object options = py::module_::import("json").attr("loads")(options_json ? options_json : "{}");
+    py::object options = from_json_text(options_json ? options_json : "{}");
     py::object object = type.cls(skill ? skill : "", num_params, options);
     *out_instance = new PythonModel{&type, num_params, std::move(object)};
   });

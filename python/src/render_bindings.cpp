@@ -13,8 +13,6 @@ namespace {
 
 using render::Image;
 
-std::string path_text(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
-
 // One OSMesa context per image size, made on first use and kept (making one costs more
 // than a frame). Used by one thread at a time; never destroyed (it outlives the interpreter).
 render::Renderer& renderer_of_size(int width, int height) {

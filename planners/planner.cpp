@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <queue>
+#include <stdexcept>
 
 namespace decant::planning {
 namespace {
@@ -14,6 +15,21 @@ struct Node {
   int depth = 0;
   double g = 0, f = 0;
   PlanStep edge;  // how this node was reached
+  // The engine state of s, once the planner has one: reached by simulating, or
+  // reconstructed. `exact`: every simulation on the way started from the start state.
+  std::shared_ptr<const State> engine = nullptr;
+  bool exact = false;
+  bool unrepresentable = false;  // no engine state could be reconstructed for s
+  // Reached by an edge of the simulator not simulated yet: s is the cheapest model's guess.
+  bool pending = false;
+  int skill = -1;                     // of a pending edge
+  const SkillModel* model = nullptr;  // its simulator model
+};
+
+// An edge and, if the simulator is to predict it when it is popped, the simulator model.
+struct Successor {
+  PlanStep step;
+  const SkillModel* simulator = nullptr;
 };
 
 double state_distance(const HighLevelState& a, const HighLevelState& b) {
@@ -39,10 +55,12 @@ std::vector<PlanStep> backtrack(const std::vector<Node>& nodes, int index) {
 
 // The successors of `s` through one skill: sampled parameters that pass the skill's
 // precondition, each predicted by the cheapest model whose precondition holds (or by the
-// cheapest model at all when preconditions are off).
-std::vector<PlanStep> successors(const SkillEntry& entry, const std::vector<const SkillModel*>& models,
-                                 const HighLevelState& s, const decant_scene_info& scene,
-                                 const PlannerSettings& settings, std::uint64_t seed, int& refused) {
+// cheapest model at all when preconditions are off). The simulator's edges are left for
+// later: their s' is the cheapest plugin model's guess until they are simulated. `exact`:
+// the planner has the exact engine state of s (the simulator's deviation is 0 there).
+std::vector<Successor> successors(const SkillEntry& entry, const std::vector<const SkillModel*>& models,
+                                  const HighLevelState& s, bool exact, const decant_scene_info& scene,
+                                  const PlannerSettings& settings, std::uint64_t seed, int& refused) {
   const plugin::Skill& skill = entry.skill;
   const std::size_t p = skill.num_params();
   const std::vector<double> samples =
@@ -53,34 +71,48 @@ std::vector<PlanStep> successors(const SkillEntry& entry, const std::vector<cons
     if (skill.precondition(scene, s, params)) kept.insert(kept.end(), params.begin(), params.end());
   }
   const std::size_t n = p ? kept.size() / p : 0;
-  std::vector<PlanStep> out;
+  std::vector<Successor> out;
   if (n == 0 || models.empty()) return out;
   const std::vector<HighLevelState> starts(n, s);
   std::vector<bool> assigned(n, false);
+  std::vector<HighLevelState> guesses;  // of the cheapest plugin model
   out.resize(n);
   for (const SkillModel* model : models) {
-    const std::vector<HighLevelState> next = model->effect->predict(starts, kept);
+    std::vector<HighLevelState> next;
+    if (!model->simulator) next = model->effect->predict(starts, kept);
     std::vector<plugin::Deviation> deviations;
-    if (model->deviation) deviations = model->deviation->predict_deviation(starts, kept);
+    if (model->deviation && !(model->simulator && exact))
+      deviations = model->deviation->predict_deviation(starts, kept);
     for (std::size_t k = 0; k < n; ++k) {
       if (assigned[k]) continue;
       const bool has_mde = !deviations.empty();
-      if (settings.use_preconditions && (!has_mde || !inside_precondition(deviations[k], entry.beta, entry.d_max)))
+      const bool known_exact = model->simulator && exact;
+      if (settings.use_preconditions && !known_exact &&
+          (!has_mde || !inside_precondition(deviations[k], entry.beta, entry.d_max)))
         continue;
-      PlanStep& step = out[k];
+      PlanStep& step = out[k].step;
       step.skill = skill.name();
       step.model = model->name();
       step.params.assign(kept.begin() + k * p, kept.begin() + (k + 1) * p);
-      step.predicted = next[k];
-      if (has_mde) {
+      if (model->simulator) {
+        step.predicted = guesses.empty() ? s : guesses[k];
+        step.simulated_from = exact ? SimulatedFrom::Exact : SimulatedFrom::Reconstructed;
+        out[k].simulator = model;
+      } else {
+        step.predicted = next[k];
+      }
+      if (known_exact) {
+        step.deviation_mean = step.deviation_std = 0;
+      } else if (has_mde) {
         step.deviation_mean = deviations[k].mean;
         step.deviation_std = deviations[k].std;
       }
       assigned[k] = true;
     }
+    if (guesses.empty()) guesses = std::move(next);
     if (!settings.use_preconditions) break;  // the control plans with the cheapest model
   }
-  std::vector<PlanStep> kept_steps;
+  std::vector<Successor> kept_steps;
   for (std::size_t k = 0; k < n; ++k) {
     if (assigned[k]) kept_steps.push_back(std::move(out[k]));
     else ++refused;
@@ -88,22 +120,83 @@ std::vector<PlanStep> successors(const SkillEntry& entry, const std::vector<cons
   return kept_steps;
 }
 
+// Simulates the pending edge into node `index` from its parent's engine state
+// (reconstructed first if the parent has none); false when it was dropped instead.
+bool simulate_pending(std::vector<Node>& nodes, int index, const std::vector<SkillEntry>& skills,
+                      const PlannerSettings& settings, SimulationStats& stats) {
+  const bool over_budget =
+      (settings.simulation_budget_steps > 0 && stats.steps >= settings.simulation_budget_steps) ||
+      (settings.simulation_budget_seconds > 0 && stats.seconds >= settings.simulation_budget_seconds);
+  if (over_budget) {
+    ++stats.over_budget;
+    return false;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto spent = [&] { stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  EdgeSimulator& simulator = *nodes[index].model->simulator;
+  Node& parent = nodes[nodes[index].parent];
+  if (!parent.engine && !parent.unrepresentable) {
+    ++stats.reconstructions;
+    if (std::optional<State> state = simulator.reconstruct(parent.s))
+      parent.engine = std::make_shared<const State>(std::move(*state));
+    else
+      parent.unrepresentable = true;
+  }
+  if (!parent.engine) {
+    ++stats.unrepresentable;
+    spent();
+    return false;
+  }
+  Node& node = nodes[index];
+  const EdgeSimulator::Outcome outcome =
+      simulator.simulate(skills[node.skill].skill, *parent.engine, node.edge.params);
+  spent();
+  ++stats.simulated_edges;
+  stats.steps += outcome.steps;
+  node.s = node.edge.predicted = outcome.s_next;
+  node.engine = outcome.state;
+  node.exact = node.edge.simulated_from == SimulatedFrom::Exact;
+  node.pending = false;
+  return true;
+}
+
 }  // namespace
 
+const char* simulated_from_name(SimulatedFrom from) {
+  switch (from) {
+    case SimulatedFrom::Exact: return "exact";
+    case SimulatedFrom::Reconstructed: return "reconstructed";
+    default: return "";
+  }
+}
+
+SimulatedFrom parse_simulated_from(const std::string& name) {
+  if (name == "exact") return SimulatedFrom::Exact;
+  if (name == "reconstructed") return SimulatedFrom::Reconstructed;
+  if (name.empty()) return SimulatedFrom::None;
+  throw std::invalid_argument("unknown simulated_from '" + name + "' (known: exact, reconstructed)");
+}
+
 PlanResult plan(const Task& task, const HighLevelState& start, const std::vector<SkillEntry>& skills,
-                const decant_scene_info& scene, const PlannerSettings& settings) {
+                const decant_scene_info& scene, const PlannerSettings& settings,
+                std::shared_ptr<const State> start_state) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   PlanResult result;
   // Each skill's models, cheapest first (stable: ties keep the configured order).
   std::vector<std::vector<const SkillModel*>> models(skills.size());
   for (std::size_t k = 0; k < skills.size(); ++k) {
-    for (const SkillModel& m : skills[k].models) models[k].push_back(&m);
+    for (const SkillModel& m : skills[k].models) {
+      models[k].push_back(&m);
+      if (m.simulator) result.simulation.available = true;
+    }
     std::stable_sort(models[k].begin(), models[k].end(),
                      [](const SkillModel* a, const SkillModel* b) { return a->cost < b->cost; });
   }
 
   std::vector<Node> nodes{{start, -1, 0, 0.0, settings.weight * task.heuristic(start), {}}};
+  nodes[0].engine = std::move(start_state);
+  nodes[0].exact = nodes[0].engine != nullptr;
   if (task.is_goal(start)) {
     result.found = true;
     result.seconds = elapsed();
@@ -126,6 +219,19 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     }
     const int index = open.top().second;
     open.pop();
+    if (nodes[index].pending) {  // lazy: simulated only now that it is the best node
+      if (!simulate_pending(nodes, index, skills, settings, result.simulation)) continue;
+      Node& node = nodes[index];
+      node.f = node.g + settings.weight * task.heuristic(node.s);
+      if (task.is_goal(node.s)) {
+        result.found = true;
+        result.steps = backtrack(nodes, index);
+        result.seconds = elapsed();
+        return result;
+      }
+      open.push({node.f, index});
+      continue;
+    }
     const HighLevelState s = nodes[index].s;
     bool duplicate = false;
     for (int c : closed)
@@ -137,16 +243,25 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     for (std::size_t k = 0; k < skills.size(); ++k) {
       const std::uint64_t seed = mix(mix(settings.seed, static_cast<std::uint64_t>(index)), k);
       const int refused_before = result.refused_by_preconditions;
-      std::vector<PlanStep> edges =
-          successors(skills[k], models[k], s, scene, settings, seed, result.refused_by_preconditions);
+      std::vector<Successor> edges = successors(skills[k], models[k], s, nodes[index].exact, scene, settings, seed,
+                                                result.refused_by_preconditions);
       const int refused = result.refused_by_preconditions - refused_before;
       result.refused_by_skill[skills[k].skill.name()] += refused;
       result.checked_by_skill[skills[k].skill.name()] += refused + static_cast<int>(edges.size());
-      for (PlanStep& edge : edges) {
+      for (Successor& edge : edges) {
         ++result.generated;
-        Node child{edge.predicted, index, nodes[index].depth + 1, nodes[index].g + 1.0, 0.0, std::move(edge)};
+        const bool lazy = edge.simulator != nullptr;
+        const double cost = lazy ? 1.0 + settings.simulated_edge_cost : 1.0;
+        Node child{edge.step.predicted, index, nodes[index].depth + 1, nodes[index].g + cost, 0.0,
+                   std::move(edge.step)};
         child.f = child.g + settings.weight * task.heuristic(child.s);
-        const bool goal = task.is_goal(child.s);
+        if (lazy) {
+          child.pending = true;
+          child.skill = static_cast<int>(k);
+          child.model = edge.simulator;
+          ++result.simulation.lazy_edges;
+        }
+        const bool goal = !lazy && task.is_goal(child.s);  // a guess is no goal until simulated
         nodes.push_back(std::move(child));
         const int child_index = static_cast<int>(nodes.size()) - 1;
         if (goal) {  // the first goal node found ends the search

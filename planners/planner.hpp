@@ -1,27 +1,50 @@
 // Planning: best-first (weighted A*) search over high-level states with sampled skill
-// parameters, effect models from the registry, and model preconditions mu + beta sigma < d_max.
+// parameters, effect models from the registry, and model preconditions mu + beta sigma < d_max;
+// the simulator as the slow, accurate model of last resort, evaluated lazily.
 #pragma once
 
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "engine/model.hpp"
 #include "engine/plugin/effect_model.hpp"
 #include "engine/plugin/skill.hpp"
 #include "planners/task.hpp"
 
 namespace decant::planning {
 
+// What the planner asks of the simulator model (planners/simulator_model.hpp): one edge
+// simulated from an engine state, and an engine state for a high-level state that no
+// simulation reached. An interface so that tests can count the calls.
+class EdgeSimulator {
+ public:
+  struct Outcome {
+    HighLevelState s_next;
+    std::shared_ptr<const State> state;  // the engine state at the skill's termination
+    std::uint32_t steps = 0;             // engine steps taken
+  };
+  virtual ~EdgeSimulator() = default;
+  virtual Outcome simulate(const plugin::Skill& skill, const State& from, std::span<const double> params) = 0;
+  virtual std::optional<State> reconstruct(const HighLevelState& s) = 0;
+};
+
 // An effect model the planner may use for a skill, with the deviation estimator (MDE)
-// that defines its precondition (none: the precondition is unknown).
+// that defines its precondition (none: the precondition is unknown). Either a plugin's
+// model (`effect`) or the simulator (`simulator`): from an engine state the planner
+// reached by simulating, the simulator's deviation is 0 and no MDE is asked; from any
+// other state its MDE is (none: refused there).
 struct SkillModel {
   std::shared_ptr<const plugin::ModelInstance> effect;
   std::shared_ptr<const plugin::ModelInstance> deviation;
   double cost = 1;  // of one prediction; the cheapest valid model is chosen
-  std::string name() const { return effect->type().name(); }
+  std::shared_ptr<EdgeSimulator> simulator = nullptr;
+  std::string name() const { return simulator ? "simulator" : effect->type().name(); }
 };
 
 struct SkillEntry {
@@ -40,7 +63,24 @@ struct PlannerSettings {
   double duplicate_distance = 0.03;  // L2 in state space to a closed node
   bool use_preconditions = true;
   std::uint64_t seed = 0;
+  // The simulator model: an edge it predicts costs 1 + simulated_edge_cost (every edge
+  // costs 1, an action), so a trusted cheap model is preferred to it. Per search, once
+  // `simulation_budget_steps` engine steps (0: no limit) or `simulation_budget_seconds`
+  // (0: no limit; results then depend on the machine's speed) are spent, popped edges of
+  // the simulator are dropped instead of simulated.
+  double simulated_edge_cost = 1.0;
+  std::int64_t simulation_budget_steps = 5000;
+  double simulation_budget_seconds = 0;
 };
+
+// Where the simulator started an edge from.
+enum class SimulatedFrom {
+  None,          // a plugin's model predicted the edge
+  Exact,         // the engine state the plan reached by simulating from the start
+  Reconstructed  // a state rebuilt from the high-level state (planners/state_reconstruction.hpp)
+};
+const char* simulated_from_name(SimulatedFrom from);  // "", "exact", "reconstructed"
+SimulatedFrom parse_simulated_from(const std::string& name);
 
 struct PlanStep {
   std::string skill, model;
@@ -49,6 +89,19 @@ struct PlanStep {
   // The MDE's prediction for this edge (NaN when no MDE was consulted).
   double deviation_mean = std::numeric_limits<double>::quiet_NaN();
   double deviation_std = std::numeric_limits<double>::quiet_NaN();
+  SimulatedFrom simulated_from = SimulatedFrom::None;
+};
+
+// What the simulator model did in one search.
+struct SimulationStats {
+  bool available = false;   // some skill had the simulator among its models
+  int lazy_edges = 0;       // edges pushed with the simulator as their model
+  int simulated_edges = 0;  // of them, popped and simulated
+  int over_budget = 0;      // popped after the budget was spent: dropped
+  int unrepresentable = 0;  // popped, but their start state could not be reconstructed: dropped
+  int reconstructions = 0;  // engine states rebuilt from high-level states
+  std::int64_t steps = 0;   // engine steps simulated (skills only)
+  double seconds = 0;       // in the simulator, reconstructions included
 };
 
 struct PlanResult {
@@ -62,10 +115,14 @@ struct PlanResult {
   double seconds = 0;
   bool timed_out = false;
   std::string reason;  // why no plan: "expansion limit", "time-out", "search exhausted"
+  SimulationStats simulation;
 };
 
+// `start_state`, if given, is the engine state of `start`: the simulator continues from it
+// exactly. Without it the simulator reconstructs the start state.
 PlanResult plan(const Task& task, const HighLevelState& start, const std::vector<SkillEntry>& skills,
-                const decant_scene_info& scene, const PlannerSettings& settings);
+                const decant_scene_info& scene, const PlannerSettings& settings,
+                std::shared_ptr<const State> start_state = nullptr);
 
 // Whether (s, params) lies in the model's precondition: mu + beta * sigma < d_max.
 inline bool inside_precondition(const plugin::Deviation& d, double beta, double d_max) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "decant_plugin.hpp"
 #include "planners/planner.hpp"
@@ -103,6 +104,73 @@ std::vector<SkillEntry> hop_entries() {
 
 const decant_scene_info kScene{};
 
+// The simulator's MDE for the hop: small everywhere (mu 0.01, sigma 0.01).
+decant_status small_deviation(void*, uint32_t n, const decant_state*, const double*, double* mean, double* std,
+                              decant_error*) {
+  for (uint32_t k = 0; k < n; ++k) mean[k] = std[k] = 0.01;
+  return DECANT_OK;
+}
+
+// A stand-in for the simulator that counts its calls: the engine state is the pourer's x
+// (kept in State::time), a hop lands at x + true_scale * a and takes 10 steps.
+class CountingSimulator final : public EdgeSimulator {
+ public:
+  explicit CountingSimulator(double true_scale, bool reconstructible = true)
+      : true_scale_(true_scale), reconstructible_(reconstructible) {}
+  Outcome simulate(const plugin::Skill&, const State& from, std::span<const double> params) override {
+    ++simulations;
+    auto next = std::make_shared<State>();
+    next->time = from.time + true_scale_ * params[0];
+    return {{next->time, 0, 0, 1, 0}, next, 10};
+  }
+  std::optional<State> reconstruct(const HighLevelState& s) override {
+    ++reconstructions;
+    if (!reconstructible_) return std::nullopt;
+    State state;
+    state.time = s.x;
+    return state;
+  }
+  int simulations = 0, reconstructions = 0;
+
+ private:
+  double true_scale_;
+  bool reconstructible_;
+};
+
+std::shared_ptr<const State> hop_start(double x) {
+  auto state = std::make_shared<State>();
+  state->time = x;
+  return state;
+}
+
+// hop_entries() with the simulator as the skill's second, expensive model, with or
+// without an MDE of its own.
+std::vector<SkillEntry> hop_entries_with(const std::shared_ptr<EdgeSimulator>& simulator, bool with_mde) {
+  static decant_model_type sim_mde = [] {
+    decant_model_type t = model_type("hop_simulator_mde", DECANT_MODEL_DEVIATION);
+    t.predict_deviation = small_deviation;
+    return t;
+  }();
+  std::vector<SkillEntry> entries = hop_entries();
+  SkillModel m;
+  m.cost = 1e4;
+  m.simulator = simulator;
+  if (with_mde) m.deviation = std::make_shared<plugin::ModelInstance>(plugin::ModelType(sim_mde, "test").create("hop", 1));
+  entries[0].models.push_back(m);
+  return entries;
+}
+
+bool same_plans(const PlanResult& a, const PlanResult& b) {
+  if (a.found != b.found || a.steps.size() != b.steps.size() || a.expansions != b.expansions ||
+      a.generated != b.generated || a.refused_by_preconditions != b.refused_by_preconditions || a.reason != b.reason)
+    return false;
+  for (std::size_t k = 0; k < a.steps.size(); ++k)
+    if (a.steps[k].params != b.steps[k].params || a.steps[k].model != b.steps[k].model ||
+        a.steps[k].predicted.as_array() != b.steps[k].predicted.as_array())
+      return false;
+  return true;
+}
+
 TEST(Search, PreconditionsKeepThePlanOnTheAccurateBranch) {
   const BoxAtLocation task(1.0, 0.0);
   PlannerSettings settings;
@@ -155,6 +223,129 @@ TEST(Search, StopsAtTheExpansionLimitAndIsDeterministic) {
   EXPECT_EQ(a.reason, "expansion limit");
   const PlanResult b = plan(unreachable, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings);
   EXPECT_EQ(a.generated, b.generated);
+}
+
+// Four hops sampled per node: 1.0, 0.5, 1.0, 0.5. The MDE refuses the long ones, so with
+// the simulator they are pushed lazily (f = 2 + 10 h of the kinematic guess, 0 for the
+// goal at 1.0) and the short ones normally (f = 1 + 10 * 0.5).
+TEST(LazySearch, SimulatesOnlyThePoppedEdge) {
+  auto simulator = std::make_shared<CountingSimulator>(0.98);  // a long hop truly lands at 0.98
+  PlannerSettings settings;
+  settings.samples_per_skill = 4;
+  const PlanResult r =
+      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+  ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_EQ(r.simulation.lazy_edges, 2);       // both long hops were pushed
+  EXPECT_EQ(r.simulation.simulated_edges, 1);  // only the first one popped was simulated
+  EXPECT_EQ(simulator->simulations, 1);
+  EXPECT_EQ(simulator->reconstructions, 0);  // the root's engine state was given
+  EXPECT_EQ(r.simulation.steps, 10);
+  EXPECT_EQ(r.expansions, 1);
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.steps[0].model, "simulator");
+  EXPECT_EQ(r.steps[0].simulated_from, SimulatedFrom::Exact);
+  EXPECT_DOUBLE_EQ(r.steps[0].params[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.steps[0].predicted.x, 0.98);  // the simulated state, not the kinematic guess
+  EXPECT_EQ(r.steps[0].deviation_mean, 0.0);       // from an exact state the simulator is exact
+}
+
+TEST(LazySearch, ASimulatedGuessThatMissesIsRequeuedAtItsTrueCost) {
+  // A long hop truly lands at 0.7. Both lazy hops are popped first and simulated; each is
+  // requeued at f = 2 + 10 * 0.3 = 5, before the short hops (6). Expanding 0.7 pushes two
+  // lazy hops (from its exact state; guess 1.7, f = 11) and two short ones to 1.2 (f = 5);
+  // 1.2 expands next (a predicted state, and the simulator has no MDE: no lazy hops), the
+  // second 0.7 and 1.2 are duplicates, then a short hop from 0.5 reaches 1.0. Of the 4
+  // lazy edges pushed, the 2 popped were simulated.
+  auto simulator = std::make_shared<CountingSimulator>(0.7);
+  PlannerSettings settings;
+  settings.samples_per_skill = 4;
+  const PlanResult r =
+      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+  ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_EQ(r.simulation.lazy_edges, 4);
+  EXPECT_EQ(r.simulation.simulated_edges, 2);
+  EXPECT_EQ(simulator->simulations, 2);
+  EXPECT_EQ(r.simulation.steps, 20);
+  EXPECT_EQ(r.expansions, 4);  // 0, 0.7, 1.2, 0.5
+  ASSERT_EQ(r.steps.size(), 2u);
+  for (const PlanStep& step : r.steps) {
+    EXPECT_DOUBLE_EQ(step.params[0], 0.5);
+    EXPECT_EQ(step.model, "hop_kinematic");
+    EXPECT_EQ(step.simulated_from, SimulatedFrom::None);
+  }
+}
+
+TEST(LazySearch, TheBudgetDropsEdgesPoppedAfterItIsSpent) {
+  // As above, but the budget of 5 steps is spent by the first simulation (10 steps): the
+  // second lazy hop popped is dropped, not simulated.
+  auto simulator = std::make_shared<CountingSimulator>(0.7);
+  PlannerSettings settings;
+  settings.samples_per_skill = 4;
+  settings.simulation_budget_steps = 5;
+  const PlanResult r =
+      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+  EXPECT_EQ(simulator->simulations, 1);
+  EXPECT_EQ(r.simulation.simulated_edges, 1);
+  EXPECT_EQ(r.simulation.over_budget, 1);
+  EXPECT_EQ(r.simulation.steps, 10);
+  ASSERT_TRUE(r.found);  // two trusted short hops still reach the goal
+  ASSERT_EQ(r.steps.size(), 2u);
+  for (const PlanStep& step : r.steps) EXPECT_DOUBLE_EQ(step.params[0], 0.5);
+}
+
+TEST(LazySearch, FromAReconstructedStateOnlyASimulatorMdeLetsTheSimulatorIn) {
+  PlannerSettings settings;
+  settings.samples_per_skill = 4;
+  const BoxAtLocation task(1.0, 0.0);
+  // No engine state of the start and no MDE for the simulator: it is never used, and the
+  // search is the one without it.
+  auto unused = std::make_shared<CountingSimulator>(0.98);
+  const PlanResult without = plan(task, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings);
+  const PlanResult refused = plan(task, {0, 0, 0, 1, 0}, hop_entries_with(unused, false), kScene, settings);
+  EXPECT_TRUE(same_plans(without, refused));
+  EXPECT_EQ(refused.simulation.lazy_edges, 0);
+  EXPECT_EQ(unused->simulations + unused->reconstructions, 0);
+  // With its MDE (mu + sigma = 0.02 < 0.1) the simulator takes the long hop from a
+  // reconstruction of the start, and reports the MDE's deviation.
+  auto simulator = std::make_shared<CountingSimulator>(0.98);
+  const PlanResult r = plan(task, {0, 0, 0, 1, 0}, hop_entries_with(simulator, true), kScene, settings);
+  ASSERT_TRUE(r.found);
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.steps[0].simulated_from, SimulatedFrom::Reconstructed);
+  EXPECT_DOUBLE_EQ(r.steps[0].deviation_mean, 0.01);
+  EXPECT_EQ(simulator->reconstructions, 1);
+  EXPECT_EQ(r.simulation.reconstructions, 1);
+  // A start that cannot be reconstructed: the popped edge is dropped, once per edge, and
+  // the root is reconstructed only once.
+  auto broken = std::make_shared<CountingSimulator>(0.98, false);
+  const PlanResult d = plan(task, {0, 0, 0, 1, 0}, hop_entries_with(broken, true), kScene, settings);
+  EXPECT_EQ(broken->simulations, 0);
+  EXPECT_EQ(broken->reconstructions, 1);
+  EXPECT_EQ(d.simulation.unrepresentable, 2);
+  ASSERT_TRUE(d.found);
+  EXPECT_EQ(d.steps.size(), 2u);  // the two trusted short hops
+}
+
+TEST(LazySearch, OursAndControlAreUnchangedWhereTheSimulatorIsNotNeeded) {
+  PlannerSettings settings;
+  settings.samples_per_skill = 4;
+  const BoxAtLocation task(1.0, 0.0);
+  // The control never asks the simulator, even with an exact start state.
+  settings.use_preconditions = false;
+  auto simulator = std::make_shared<CountingSimulator>(0.98);
+  EXPECT_TRUE(same_plans(plan(task, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings),
+                         plan(task, {0, 0, 0, 1, 0}, hop_entries_with(simulator, true), kScene, settings, hop_start(0))));
+  EXPECT_EQ(simulator->simulations, 0);
+  // "Ours" where every sampled edge is trusted: all hops are short.
+  settings.use_preconditions = true;
+  std::vector<SkillEntry> trusted = hop_entries(), trusted_with = hop_entries_with(simulator, true);
+  trusted[0].d_max = trusted_with[0].d_max = 0.6;  // the long hop's mu + sigma = 0.51 is inside too
+  const PlanResult a = plan(task, {0, 0, 0, 1, 0}, trusted, kScene, settings);
+  const PlanResult b = plan(task, {0, 0, 0, 1, 0}, trusted_with, kScene, settings, hop_start(0));
+  EXPECT_TRUE(same_plans(a, b));
+  EXPECT_EQ(b.simulation.lazy_edges, 0);
+  EXPECT_TRUE(b.simulation.available);
+  EXPECT_FALSE(a.simulation.available);
 }
 
 TEST(Tasks, GoalTestsAndHeuristicsOnHandMadeStates) {

@@ -19,7 +19,7 @@ ModelSet::ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry&
     registry.skill(s.name);  // throws, listing the known skills, if it is not loaded
     registry.model_type(s.model);
     if (!s.initial_model.empty()) registry.model_type(s.initial_model);
-    slots_.push_back({s, nullptr, nullptr, "", ""});
+    slots_.push_back({s, nullptr, nullptr, "", "", nullptr, ""});
   }
   registry.model_type(config.mde_model);
 }
@@ -83,24 +83,66 @@ MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Tran
                                 const std::vector<Transition>& validation, std::uint64_t seed, const fs::path& dir,
                                 int round) {
   Slot& s = slot(skill);
+  std::vector<double> train_d, validation_d;
+  for (const Transition& t : train) train_d.push_back(deviation_of(skill, t));
+  for (const Transition& t : validation) validation_d.push_back(deviation_of(skill, t));
+  return fit_deviation_estimator(skill, s.effect->type().name(), train, train_d, validation, validation_d, seed, dir,
+                                 round, s.deviation, s.deviation_file);
+}
+
+MdeValidation ModelSet::fit_simulator_mde(const std::string& skill, const std::vector<Transition>& train,
+                                          const std::vector<Transition>& validation, SimulatorModel& simulator,
+                                          std::uint64_t seed, const fs::path& dir, int round,
+                                          const std::function<void(int done, int total)>& progress) {
+  Slot& s = slot(skill);
+  const plugin::Skill& sk = registry_.skill(skill);
+  const int total = static_cast<int>(train.size() + validation.size());
+  int done = 0;
+  // d(s', S(s, params)) where s can be reconstructed; the others are left out.
+  auto deviations = [&](const std::vector<Transition>& in, std::vector<Transition>& kept, std::vector<double>& d) {
+    for (const Transition& t : in) {
+      if (const std::optional<HighLevelState> p = simulator.predict_from(sk, t.s, t.params)) {
+        kept.push_back(t);
+        d.push_back(plugin::deviation(t.s_next, *p));
+      }
+      if (progress) progress(++done, total);
+    }
+  };
+  std::vector<Transition> train_kept, validation_kept;
+  std::vector<double> train_d, validation_d;
+  deviations(train, train_kept, train_d);
+  deviations(validation, validation_kept, validation_d);
+  return fit_deviation_estimator(skill, SimulatorModel::kName, train_kept, train_d, validation_kept, validation_d,
+                                 seed, dir, round, s.simulator_deviation, s.simulator_deviation_file);
+}
+
+MdeValidation ModelSet::fit_deviation_estimator(const std::string& skill, const std::string& model_name,
+                                                const std::vector<Transition>& train,
+                                                const std::vector<double>& train_d,
+                                                const std::vector<Transition>& validation,
+                                                const std::vector<double>& validation_d, std::uint64_t seed,
+                                                const fs::path& dir, int round,
+                                                std::shared_ptr<plugin::ModelInstance>& out,
+                                                std::string& file) const {
   MdeValidation v;
   v.skill = skill;
-  v.model = s.effect->type().name();
+  v.model = model_name;
   v.train = static_cast<int>(train.size());
   v.validation = static_cast<int>(validation.size());
   if (train.size() < 2) return v;  // too little data: no precondition can be learned
   plugin::Transitions rows;
   rows.num_params = static_cast<std::uint32_t>(registry_.skill(skill).num_params());
-  for (const Transition& t : train) rows.add(t.s, t.params, t.s_next, deviation_of(skill, t));
+  for (std::size_t k = 0; k < train.size(); ++k) rows.add(train[k].s, train[k].params, train[k].s_next, train_d[k]);
   auto mde = std::make_shared<plugin::ModelInstance>(create(config_.mde_model, skill, config_.mde_options));
   mde->fit(rows, seed);
   fs::create_directories(dir / ("round_" + std::to_string(round)));
-  s.deviation_file = "round_" + std::to_string(round) + "/" + skill + "." + v.model + "." + config_.mde_model + ".model";
-  mde->save((dir / s.deviation_file).string());
-  s.deviation = mde;
+  file = "round_" + std::to_string(round) + "/" + skill + "." + model_name + "." + config_.mde_model + ".model";
+  mde->save((dir / file).string());
+  out = mde;
   int inside = 0;
-  for (const Transition& t : validation) {
-    const double d = deviation_of(skill, t);
+  for (std::size_t k = 0; k < validation.size(); ++k) {
+    const Transition& t = validation[k];
+    const double d = validation_d[k];
     const plugin::Deviation p = mde->predict_deviation(t.s, t.params);
     v.mean_absolute_error += std::abs(p.mean - d);
     v.mean_deviation += d;
@@ -117,12 +159,17 @@ MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Tran
   return v;
 }
 
-std::vector<SkillEntry> ModelSet::entries(bool with_deviation_estimators) const {
+std::vector<SkillEntry> ModelSet::entries(bool with_deviation_estimators,
+                                          std::shared_ptr<EdgeSimulator> simulator) const {
   std::vector<SkillEntry> out;
   for (const Slot& s : slots_) {
     if (!s.effect) continue;
     SkillModel m{s.effect, with_deviation_estimators ? s.deviation : nullptr, s.effect->type().cost()};
-    out.push_back({registry_.skill(s.config.name), {m}, s.config.beta, s.config.d_max});
+    SkillEntry entry{registry_.skill(s.config.name), {m}, s.config.beta, s.config.d_max};
+    if (simulator)
+      entry.models.push_back(
+          {nullptr, with_deviation_estimators ? s.simulator_deviation : nullptr, SimulatorModel::kCost, simulator});
+    out.push_back(std::move(entry));
   }
   return out;
 }
@@ -137,6 +184,8 @@ void ModelSet::write_manifest(const fs::path& path, int round) const {
                              {"deviation_file", s.deviation_file},
                              {"beta", s.config.beta},
                              {"d_max", s.config.d_max}};
+  for (const Slot& s : slots_)  // only where fitted: manifests without the simulator are unchanged
+    if (s.simulator_deviation) skills[s.config.name]["simulator_deviation_file"] = s.simulator_deviation_file;
   write_file_atomically(path.string(), json{{"round", round}, {"skills", skills}}.dump(2) + "\n");
 }
 
@@ -167,6 +216,13 @@ void ModelSet::load_manifest(const fs::path& path) {
       s.deviation->load((dir / mde_file).string());
     }
     s.deviation_file = mde_file;
+    s.simulator_deviation.reset();
+    s.simulator_deviation_file = j.value("simulator_deviation_file", "");
+    if (!s.simulator_deviation_file.empty()) {
+      s.simulator_deviation = std::make_shared<plugin::ModelInstance>(create(config_.mde_model, s.config.name,
+                                                                             config_.mde_options));
+      s.simulator_deviation->load((dir / s.simulator_deviation_file).string());
+    }
   }
 }
 

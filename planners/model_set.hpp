@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
 #include "planners/planner.hpp"
+#include "planners/simulator_model.hpp"
 
 namespace decant::planning {
 
@@ -31,8 +33,21 @@ class ModelSet {
                         const std::vector<Transition>& validation, std::uint64_t seed,
                         const std::filesystem::path& dir, int round);
 
-  // The planner's view: every configured skill with its current model (and MDE, if any).
-  std::vector<SkillEntry> entries(bool with_deviation_estimators) const;
+  // The simulator's MDE for the skill: fitted on d(s', S(s, params)) over `train`, where S
+  // simulates from a reconstruction of s (planners/state_reconstruction.hpp), saved and
+  // validated like fit_mde(). Transitions whose s cannot be reconstructed are left out.
+  // `progress` (optional) is told after each transition simulated.
+  MdeValidation fit_simulator_mde(const std::string& skill, const std::vector<Transition>& train,
+                                  const std::vector<Transition>& validation, SimulatorModel& simulator,
+                                  std::uint64_t seed, const std::filesystem::path& dir, int round,
+                                  const std::function<void(int done, int total)>& progress = {});
+  bool has_simulator_mde(const std::string& skill) const { return slot(skill).simulator_deviation != nullptr; }
+
+  // The planner's view: every configured skill with its current model (and MDE, if any),
+  // and, given a simulator, the simulator as each skill's second model (with its MDE, if
+  // fitted, when MDEs are asked for).
+  std::vector<SkillEntry> entries(bool with_deviation_estimators,
+                                  std::shared_ptr<EdgeSimulator> simulator = nullptr) const;
   // M(s, params) of the skill's current model for one transition.
   HighLevelState predict(const std::string& skill, const Transition& t) const;
   // d(s', M(s, params)) of the skill's current model on one transition.
@@ -48,7 +63,15 @@ class ModelSet {
     SkillConfig config;
     std::shared_ptr<plugin::ModelInstance> effect, deviation;
     std::string effect_file, deviation_file;
+    std::shared_ptr<plugin::ModelInstance> simulator_deviation;
+    std::string simulator_deviation_file;
   };
+  MdeValidation fit_deviation_estimator(const std::string& skill, const std::string& model_name,
+                                        const std::vector<Transition>& train, const std::vector<double>& train_d,
+                                        const std::vector<Transition>& validation,
+                                        const std::vector<double>& validation_d, std::uint64_t seed,
+                                        const std::filesystem::path& dir, int round,
+                                        std::shared_ptr<plugin::ModelInstance>& mde, std::string& file) const;
   plugin::ModelInstance create(const std::string& type, const std::string& skill, const std::string& options) const;
   Slot& slot(const std::string& skill);
   const Slot& slot(const std::string& skill) const;

@@ -2,9 +2,12 @@
 // in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
@@ -17,7 +20,9 @@
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
 #include "planners/experiment.hpp"
+#include "planners/execution.hpp"
 #include "planners/model_set.hpp"
+#include "planners/simulator_model.hpp"
 
 namespace decant::cli {
 
@@ -53,8 +58,66 @@ void print_plan(const planning::PlanResult& result) {
     std::printf(") with %s", s.model.c_str());
     if (std::isfinite(s.deviation_mean))
       std::printf(", MDE mu %.4f sigma %.4f", s.deviation_mean, s.deviation_std);
+    if (s.simulated_from != planning::SimulatedFrom::None)
+      std::printf(" (from the %s engine state)", planning::simulated_from_name(s.simulated_from));
     std::printf("\n     predicted: %s\n", format_state(s.predicted).c_str());
   }
+}
+
+void print_simulation(const planning::SimulationStats& sim) {
+  if (!sim.available) return;
+  std::printf("simulator: %d edges queued, %d simulated (%lld steps, %.3f s, %d reconstructions), "
+              "%d dropped over the budget, %d from states it could not rebuild\n",
+              sim.lazy_edges, sim.simulated_edges, static_cast<long long>(sim.steps), sim.seconds,
+              sim.reconstructions, sim.over_budget, sim.unrepresentable);
+}
+
+// An experiment's transitions of one skill, as it writes them (datasets/*.csv).
+std::vector<planning::Transition> read_transitions(const std::filesystem::path& path, const plugin::Skill& skill) {
+  const CsvTable table = read_csv(path.string());
+  std::vector<std::string> names{"x", "z", "theta", "w_cc", "w_tc"};
+  for (const auto& p : skill.params()) names.push_back(p.name);
+  for (const char* c : {"x_next", "z_next", "theta_next", "w_cc_next", "w_tc_next"}) names.push_back(c);
+  const std::vector<double> m = table.select(names);
+  const std::size_t n = skill.num_params(), width = names.size();
+  std::vector<planning::Transition> out;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const double* row = m.data() + r * width;
+    planning::Transition t;
+    t.skill = skill.name();
+    t.s = {row[0], row[1], row[2], row[3], row[4]};
+    t.params.assign(row + 5, row + 5 + n);
+    t.s_next = {row[5 + n], row[6 + n], row[7 + n], row[8 + n], row[9 + n]};
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+// Fits the simulator's MDE of every skill on the experiment's D_MDE split (the files its
+// own MDEs were fitted and validated on) and adds it to the folder's models.
+void fit_simulator_mdes(const std::filesystem::path& dir, planning::ModelSet& models,
+                        const plugin::PluginRegistry& registry, const planning::ExperimentConfig& config,
+                        planning::SimulatorModel& simulator) {
+  const std::filesystem::path manifest = dir / "models" / "manifest.json";
+  std::ifstream in(manifest);
+  const int round = nlohmann::json::parse(in).at("round").get<int>();
+  for (const planning::SkillConfig& skill : config.skills) {
+    const std::string stem = "round_" + std::to_string(round) + "_mde_";
+    const auto file = [&](const char* part) { return dir / "datasets" / (stem + part + "_" + skill.name + ".csv"); };
+    if (!std::filesystem::exists(file("train"))) throw std::invalid_argument(file("train").string() + ": not found");
+    const plugin::Skill& s = registry.skill(skill.name);
+    const auto train = read_transitions(file("train"), s), validation = read_transitions(file("validation"), s);
+    Progress progress("simulator MDE " + skill.name, static_cast<long long>(train.size() + validation.size()));
+    const planning::MdeValidation v = models.fit_simulator_mde(
+        skill.name, train, validation, simulator, config.seed, dir / "models", round,
+        [&](int done, int) { progress.update(done); });
+    progress.finish();
+    std::printf("simulator MDE %s: %d of %zu train and %d of %zu validation transitions reconstructible; "
+                "held out: mean deviation %.4f, MAE %.4f, below mu + sigma %.2f\n",
+                skill.name.c_str(), v.train, train.size(), v.validation, validation.size(), v.mean_deviation,
+                v.mean_absolute_error, v.coverage_beta1);
+  }
+  models.write_manifest(manifest, round);
 }
 
 }  // namespace
@@ -63,8 +126,9 @@ int plan_command(int argc, char** argv) {
   return run_guarded("plan", [&] {
     std::string task_name, goal_text, models_dir, config_path, export_dir;
     std::vector<std::string> plugins;
-    bool no_preconditions = false;
-    long long seed = 0;
+    bool no_preconditions = false, use_simulator = false, fit_simulator_mde = false;
+    long long seed = 0, budget_steps = -1;
+    double budget_seconds = -1;
     int threads = 0;
     ArgParser args("plan", "Plans one goal with the registry's skills and models, prints the plan, executes it in\n"
                            "the engine and prints the outcome (judged on the measured state).");
@@ -72,17 +136,40 @@ int plan_command(int argc, char** argv) {
         .option("goal", "VALUES", "x,z for box-at-location (m); the share V for water-in-box (e.g. 0.3)", &goal_text)
         .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs", &models_dir)
         .flag("no-preconditions", "plan without model preconditions (the paper's control)", &no_preconditions)
+        .flag("simulator", "add the engine itself as every skill's slow, accurate model, for edges no cheap\n"
+                           "model is trusted with (simulated lazily, when the search pops them)", &use_simulator)
+        .flag("fit-simulator-mde", "with --simulator and --models: first fit the simulator's MDE per skill on the\n"
+                                   "folder's D_MDE (datasets/) and add it to its models (once: later runs load it)",
+              &fit_simulator_mde)
+        .option("simulation-budget-steps", "N",
+                "with --simulator: engine steps one search may simulate (0: no limit; default 5000)", &budget_steps)
+        .option("simulation-budget-seconds", "S",
+                "with --simulator: seconds one search may simulate (0: no limit, the default)", &budget_seconds)
         .option("config", "FILE", "experiment configuration (scene, skills, planner settings)", &config_path)
         .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
         .option("threads", "T", "engine threads (default: the configuration's)", &threads)
         .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Without --models the prior models are used (the kinematic MovePourer model and the\n"
-                "round-1 Pour model); they have no MDEs, so add --no-preconditions.\n"
-                "Example: decant plan --task water-in-box --goal 0.3 --models results/");
+                "round-1 Pour model); they have no MDEs, so add --no-preconditions, or --simulator to plan\n"
+                "every edge with the engine. With --simulator an edge whose cheap model is outside its\n"
+                "precondition is simulated from the engine state the plan reached by simulating (exact),\n"
+                "or from a state rebuilt from the high-level state where the folder of --models has a\n"
+                "simulator MDE (else it is refused there).\n"
+                "Example: decant plan --task water-in-box --goal 0.3 --models results/ --simulator");
     if (!args.parse(argc, argv)) return kExitOk;
     if (task_name.empty() || goal_text.empty()) throw UsageError("--task and --goal are required");
     if (seed < 0) throw UsageError("--seed must not be negative");
+    if (use_simulator && no_preconditions)
+      throw UsageError("--simulator needs model preconditions: the control plans every edge with its cheap model");
+    if (fit_simulator_mde && (!use_simulator || models_dir.empty()))
+      throw UsageError("--fit-simulator-mde needs --simulator and --models");
+    if (!use_simulator && (args.given("simulation-budget-steps") || args.given("simulation-budget-seconds")))
+      throw UsageError("--simulation-budget-steps and --simulation-budget-seconds need --simulator");
+    if (args.given("simulation-budget-steps") && budget_steps < 0)
+      throw UsageError("--simulation-budget-steps must not be negative");
+    if (args.given("simulation-budget-seconds") && !(budget_seconds >= 0))
+      throw UsageError("--simulation-budget-seconds must not be negative");
     planning::ExperimentConfig config =
         config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
     if (threads > 0) config.threads = threads;
@@ -96,14 +183,19 @@ int plan_command(int argc, char** argv) {
     models.use_initial_models();
     if (!models_dir.empty()) models.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
     const bool preconditions = !no_preconditions;
-    const auto entries = models.entries(preconditions);
-    if (preconditions)
+    const SceneDef scene_def = load_scene_file(config.scene);
+    std::shared_ptr<planning::SimulatorModel> simulator;
+    if (use_simulator) simulator = std::make_shared<planning::SimulatorModel>(scene_def, config.threads);
+    if (fit_simulator_mde) fit_simulator_mdes(models_dir, models, registry, config, *simulator);
+    const auto entries = models.entries(preconditions, simulator);
+    if (preconditions && !simulator)
       for (const planning::SkillEntry& e : entries)
         if (!e.models.front().deviation)
           throw std::invalid_argument("skill '" + e.skill.name() + "' has no fitted MDE, so its model precondition "
-                                      "is unknown: pass --models DIR (an experiment's output) or --no-preconditions");
+                                      "is unknown: pass --models DIR (an experiment's output), --no-preconditions "
+                                      "or --simulator");
 
-    Simulation sim(load_scene_file(config.scene), config.threads);
+    Simulation sim(scene_def, config.threads);
     for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState start = sim.high_level_state();
@@ -111,8 +203,13 @@ int plan_command(int argc, char** argv) {
     planning::PlannerSettings settings = config.planner;
     settings.use_preconditions = preconditions;
     settings.seed = static_cast<std::uint64_t>(seed);
-    const planning::PlanResult result = planning::plan(*task, start, entries, scene, settings);
+    if (budget_steps >= 0) settings.simulation_budget_steps = budget_steps;
+    if (budget_seconds >= 0) settings.simulation_budget_seconds = budget_seconds;
+    // The simulator continues exactly from the start's engine state.
+    const planning::PlanResult result = planning::plan(*task, start, entries, scene, settings,
+                                                       simulator ? std::make_shared<const State>(sim.state()) : nullptr);
     print_plan(result);
+    print_simulation(result.simulation);
     if (!result.found) return kExitFailure;
 
     std::optional<FrameExporter> exporter;

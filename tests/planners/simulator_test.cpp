@@ -125,6 +125,21 @@ TEST(StateReconstruction, HoldsTheRequestedSharesWithinOneParticleAtRest) {
   EXPECT_EQ(reconstruction.cached_configurations(), cached);
 }
 
+TEST(StateReconstruction, RebuildsTheReferenceScenesFullPourer) {
+  // 510 particles, six layers deep: seeded nearer the floor than a spacing, water is
+  // thrown out of the glass while it settles.
+  const SceneDef scene = load_scene_file("scenes/pour_water.json");
+  Simulation sim(scene, 2);
+  StateReconstruction reconstruction(sim);
+  for (double w_cc : {1.0, 0.75}) {
+    std::string why;
+    const std::optional<State> st = reconstruction.reconstruct({0.0, 0.03, 0.0, w_cc, 0.0}, &why);
+    ASSERT_TRUE(st) << "w_cc " << w_cc << ": " << why;
+    const Measurement m = measure(sim.model(), *st);
+    EXPECT_LE(std::abs(m.fraction_in[sim.model().controllable_index()] - w_cc), 1.0 / 510);
+  }
+}
+
 TEST(StateReconstruction, RefusesStatesTheEngineCannotHold) {
   const SceneDef scene = load_scene_file(kScene);
   Simulation sim(scene, 2);

@@ -1,0 +1,78 @@
+// `decant plan --simulator` as a user runs it: with the prior models (no MDEs) every edge is
+// simulated from the exact engine state, so the executed plan measures what was predicted;
+// and the simulator's options are refused where they cannot apply.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/engine/test_support.hpp"
+#include "tests/plugins/command_runner.hpp"
+
+namespace {
+
+using decant::plugin::test::quote;
+using decant::plugin::test::run_command;
+
+std::string decant() { return quote(decant::testing::decant_binary()); }
+
+// The lines of `text` that follow `prefix` (after leading spaces), without it.
+std::vector<std::string> lines_after(const std::string& text, const std::string& prefix) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t start = line.find_first_not_of(' ');
+    if (start != std::string::npos && line.compare(start, prefix.size(), prefix) == 0)
+      out.push_back(line.substr(start + prefix.size()));
+  }
+  return out;
+}
+
+TEST(PlanCommand, WithTheSimulatorAPlanOfExactEdgesExecutesAsPredicted) {
+  const std::filesystem::path config = std::filesystem::path(::testing::TempDir()) / "plan_simulator_config.json";
+  std::ofstream(config) << R"({"scene": "tests/planners/small_pour.json",
+                              "planner": {"samples_per_skill": 20, "max_expansions": 20}})";
+  const auto r = run_command(decant() + " plan --task box-at-location --goal 0.2,0.3 --simulator --config " +
+                             quote(config.string()));
+  std::filesystem::remove(config);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> steps = lines_after(r.out, "predicted: ");
+  const std::vector<std::string> measured = lines_after(r.out, "measured: ");
+  ASSERT_FALSE(steps.empty()) << r.out;
+  EXPECT_EQ(steps, measured) << r.out;
+  const std::regex step(R"(\d+\. move_pourer\(.*\) with simulator, .*\(from the exact engine state\))");
+  int simulated_steps = 0;
+  for (const std::string& line : lines_after(r.out, ""))
+    simulated_steps += std::regex_match(line, step);
+  EXPECT_EQ(simulated_steps, static_cast<int>(steps.size())) << r.out;
+  const std::regex stats(R"(simulator: \d+ edges queued, ([1-9]\d*) simulated \(([1-9]\d*) steps, .*)");
+  std::smatch m;
+  const std::vector<std::string> summary = lines_after(r.out, "simulator: ");
+  ASSERT_EQ(summary.size(), 1u) << r.out;
+  const std::string line = "simulator: " + summary[0];
+  ASSERT_TRUE(std::regex_match(line, m, stats)) << line;
+  EXPECT_GE(std::stoi(m[1]), static_cast<int>(steps.size()));
+  EXPECT_NE(r.out.find("outcome: SUCCESS"), std::string::npos) << r.out;
+}
+
+TEST(PlanCommand, SimulatorOptionsWhereTheyCannotApplyExitTwo) {
+  const std::string plan = decant() + " plan --task box-at-location --goal 0.2,0.3 ";
+  const auto control = run_command(plan + "--simulator --no-preconditions");
+  EXPECT_EQ(control.exit_code, 2);
+  EXPECT_NE(control.err.find("--simulator needs model preconditions"), std::string::npos) << control.err;
+  const auto budget = run_command(plan + "--simulation-budget-steps 100");
+  EXPECT_EQ(budget.exit_code, 2);
+  EXPECT_NE(budget.err.find("need --simulator"), std::string::npos) << budget.err;
+  const auto negative = run_command(plan + "--simulator --simulation-budget-seconds -1");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("must not be negative"), std::string::npos) << negative.err;
+  const auto fit = run_command(plan + "--simulator --fit-simulator-mde");
+  EXPECT_EQ(fit.exit_code, 2);
+  EXPECT_NE(fit.err.find("--fit-simulator-mde needs --simulator and --models"), std::string::npos) << fit.err;
+}
+
+}  // namespace

@@ -1,5 +1,7 @@
 // `decant plan` plans one goal (with or without model preconditions), executes the plan
 // in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -108,10 +110,21 @@ void fit_simulator_mdes(const std::filesystem::path& dir, planning::ModelSet& mo
     const plugin::Skill& s = registry.skill(skill.name);
     const auto train = read_transitions(file("train"), s), validation = read_transitions(file("validation"), s);
     Progress progress("simulator MDE " + skill.name, static_cast<long long>(train.size() + validation.size()));
+    std::vector<double> errors;  // of the reconstruction: d(s', S(s, params)) on every transition rebuilt
     const planning::MdeValidation v = models.fit_simulator_mde(
-        skill.name, train, validation, simulator, config.seed, dir / "models", round,
-        [&](int done, int) { progress.update(done); });
+        skill.name, train, validation, simulator, config.seed, dir / "models", round, [&](int done, int, double d) {
+          if (std::isfinite(d)) errors.push_back(d);
+          progress.update(done);
+        });
     progress.finish();
+    std::sort(errors.begin(), errors.end());
+    if (!errors.empty()) {
+      double mean = 0;
+      for (double e : errors) mean += e / static_cast<double>(errors.size());
+      std::printf("simulator from reconstructed states, %s: deviation from the true s' mean %.4f, median %.4f, "
+                  "max %.4f over %zu transitions\n",
+                  skill.name.c_str(), mean, errors[errors.size() / 2], errors.back(), errors.size());
+    }
     std::printf("simulator MDE %s: %d of %zu train and %d of %zu validation transitions reconstructible; "
                 "held out: mean deviation %.4f, MAE %.4f, below mu + sigma %.2f\n",
                 skill.name.c_str(), v.train, train.size(), v.validation, validation.size(), v.mean_deviation,

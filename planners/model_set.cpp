@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "engine/atomic_file.hpp"
 #include "planners/diagnostics.hpp"
@@ -93,7 +94,7 @@ MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Tran
 MdeValidation ModelSet::fit_simulator_mde(const std::string& skill, const std::vector<Transition>& train,
                                           const std::vector<Transition>& validation, SimulatorModel& simulator,
                                           std::uint64_t seed, const fs::path& dir, int round,
-                                          const std::function<void(int done, int total)>& progress) {
+                                          const std::function<void(int done, int total, double deviation)>& progress) {
   Slot& s = slot(skill);
   const plugin::Skill& sk = registry_.skill(skill);
   const int total = static_cast<int>(train.size() + validation.size());
@@ -101,11 +102,13 @@ MdeValidation ModelSet::fit_simulator_mde(const std::string& skill, const std::v
   // d(s', S(s, params)) where s can be reconstructed; the others are left out.
   auto deviations = [&](const std::vector<Transition>& in, std::vector<Transition>& kept, std::vector<double>& d) {
     for (const Transition& t : in) {
+      double deviation = std::numeric_limits<double>::quiet_NaN();
       if (const std::optional<HighLevelState> p = simulator.predict_from(sk, t.s, t.params)) {
+        deviation = plugin::deviation(t.s_next, *p);
         kept.push_back(t);
-        d.push_back(plugin::deviation(t.s_next, *p));
+        d.push_back(deviation);
       }
-      if (progress) progress(++done, total);
+      if (progress) progress(++done, total, deviation);
     }
   };
   std::vector<Transition> train_kept, validation_kept;

@@ -36,11 +36,12 @@ class ModelSet {
   // The simulator's MDE for the skill: fitted on d(s', S(s, params)) over `train`, where S
   // simulates from a reconstruction of s (planners/state_reconstruction.hpp), saved and
   // validated like fit_mde(). Transitions whose s cannot be reconstructed are left out.
-  // `progress` (optional) is told after each transition simulated.
+  // `progress` (optional) is told after each transition, with its deviation (NaN where s
+  // could not be reconstructed): the reconstruction's error against the true execution.
   MdeValidation fit_simulator_mde(const std::string& skill, const std::vector<Transition>& train,
                                   const std::vector<Transition>& validation, SimulatorModel& simulator,
                                   std::uint64_t seed, const std::filesystem::path& dir, int round,
-                                  const std::function<void(int done, int total)>& progress = {});
+                                  const std::function<void(int done, int total, double deviation)>& progress = {});
   bool has_simulator_mde(const std::string& skill) const { return slot(skill).simulator_deviation != nullptr; }
 
   // The planner's view: every configured skill with its current model (and MDE, if any),

@@ -210,11 +210,15 @@ TEST(SimulatorModel, ItsMdeIsFittedOnReconstructedPredictionsAndIsSmallButNotZer
   models.use_initial_models();
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "simulator_mde";
   std::filesystem::remove_all(dir);
-  int reported = 0;
+  int reported = 0, reconstructed = 0;
   const std::vector<Transition> train(data.begin(), data.end() - 2), validation(data.end() - 2, data.end());
   const MdeValidation v = models.fit_simulator_mde("move_pourer", train, validation, simulator, 3, dir, 1,
-                                                   [&](int done, int) { reported = done; });
+                                                   [&](int done, int, double d) {
+                                                     reported = done;
+                                                     reconstructed += std::isfinite(d) && d >= 0;
+                                                   });
   EXPECT_EQ(reported, static_cast<int>(data.size()));
+  EXPECT_EQ(reconstructed, v.train + v.validation);
   EXPECT_EQ(v.model, "simulator");
   EXPECT_EQ(v.train, 6);  // every start here can be reconstructed
   EXPECT_EQ(v.validation, 2);

@@ -16,6 +16,7 @@
 #include "apps/experiment_figures.hpp"
 #include "apps/input_errors.hpp"
 #include "apps/plugin_options.hpp"
+#include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
 #include "engine/plugin/registry.hpp"
@@ -102,7 +103,8 @@ void fit_simulator_mdes(const std::filesystem::path& dir, planning::ModelSet& mo
                         planning::SimulatorModel& simulator) {
   const std::filesystem::path manifest = dir / "models" / "manifest.json";
   std::ifstream in(manifest);
-  const int round = nlohmann::json::parse(in).at("round").get<int>();
+  nlohmann::json root = nlohmann::json::parse(in);  // load_manifest() has read it already
+  const int round = root.at("round").get<int>();
   for (const planning::SkillConfig& skill : config.skills) {
     const std::string stem = "round_" + std::to_string(round) + "_mde_";
     const auto file = [&](const char* part) { return dir / "datasets" / (stem + part + "_" + skill.name + ".csv"); };
@@ -130,7 +132,11 @@ void fit_simulator_mdes(const std::filesystem::path& dir, planning::ModelSet& mo
                 skill.name.c_str(), v.train, train.size(), v.validation, validation.size(), v.mean_deviation,
                 v.mean_absolute_error, v.coverage_beta1);
   }
-  models.write_manifest(manifest, round);
+  // Only the new files are added: the rest of the manifest stays as the experiment wrote it.
+  for (const planning::SkillConfig& skill : config.skills)
+    if (models.has_simulator_mde(skill.name) && root["skills"].contains(skill.name))
+      root["skills"][skill.name]["simulator_deviation_file"] = models.simulator_mde_file(skill.name);
+  write_file_atomically(manifest.string(), root.dump(2) + "\n");
 }
 
 }  // namespace

@@ -43,6 +43,8 @@ class ModelSet {
                                   std::uint64_t seed, const std::filesystem::path& dir, int round,
                                   const std::function<void(int done, int total, double deviation)>& progress = {});
   bool has_simulator_mde(const std::string& skill) const { return slot(skill).simulator_deviation != nullptr; }
+  // Its file, relative to the folder fit_simulator_mde() was given ("" before a fit).
+  const std::string& simulator_mde_file(const std::string& skill) const { return slot(skill).simulator_deviation_file; }
 
   // The planner's view: every configured skill with its current model (and MDE, if any),
   // and, given a simulator, the simulator as each skill's second model (with its MDE, if

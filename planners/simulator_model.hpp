@@ -21,9 +21,9 @@ class SimulatorModel final : public EdgeSimulator {
  public:
   // The name it goes by in plans, manifests and MDE files.
   static constexpr const char* kName = "simulator";
-  // Relative cost of one prediction, in the units of the plugins' model costs (a forest
-  // prediction is 1): a MovePourer simulation takes about 10^4 times as long as one
-  // forest prediction, a Pour 10^5 times (planners/README.md).
+  // Relative cost of one prediction, in the units of the plugins' model costs (the
+  // kinematic models 0.01, the forest 1): far above them, so the simulator is chosen only
+  // where no plugin model is trusted. Only this order matters to the planner.
   static constexpr double kCost = 1e4;
 
   // An engine of its own for `scene`, with `threads` threads (results do not depend on it).

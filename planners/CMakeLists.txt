@@ -5,6 +5,7 @@ add_library(decant_planners STATIC
   execution.cpp
   experiment.cpp
   figure.cpp
+  goal_seeds.cpp
   model_set.cpp
   planner.cpp
   plot.cpp

@@ -18,6 +18,7 @@
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
 #include "planners/figure.hpp"
+#include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
 
@@ -297,21 +298,6 @@ std::string format_summary(const std::vector<SummaryRow>& rows) {
 
 namespace {
 
-std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
-  std::uint64_t z = seed;
-  for (std::uint64_t p : parts) {
-    z += 0x9e3779b97f4a7c15ull * (p + 1);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-  }
-  return z;
-}
-
-std::uint64_t phase_code(const std::string& phase) {
-  return phase == "collect_f" ? 1 : phase == "collect_mde" ? 2 : 3;
-}
-
 class Runner {
  public:
   Runner(const ExperimentConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
@@ -339,13 +325,15 @@ class Runner {
       if (round == 1) {
         models_.use_initial_models();
         append(results.records, collect(round, "collect_f", config_.collect_f, false));
-        models_.fit_effect_models(learning_data(results.records), config_.seed + round, dir_ / "models", round);
+        models_.fit_effect_models(learning_data(results.records),
+                                  fitting_seed(config_.seed, round, FitPurpose::EffectModels), dir_ / "models", round);
       }
       // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
       auto mde_records = collect(round, "collect_mde", config_.collect_mde, round > 1);
       append(results.records, mde_records);
       if (round > 1)
-        models_.fit_effect_models(learning_data(results.records), config_.seed + round, dir_ / "models", round);
+        models_.fit_effect_models(learning_data(results.records),
+                                  fitting_seed(config_.seed, round, FitPurpose::EffectModels), dir_ / "models", round);
       fit_mdes(round, results);
       for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
         append(results.records, evaluate(round, task, "ours", true));
@@ -397,16 +385,14 @@ class Runner {
     to.insert(to.end(), from.begin(), from.end());
   }
 
-  std::unique_ptr<Task> task_for(TaskKind kind, std::uint64_t seed) const {
-    std::mt19937_64 rng(seed);
-    return sample_task(kind, config_.regions, config_.pour_point,
-                       kind == TaskKind::BoxAtLocation ? config_.box_limits : config_.water_limits, rng);
-  }
 
   // Plans one goal and, if a plan was found, executes it from the settled start state.
   GoalRecord run_goal(int round, const std::string& phase, const std::string& planner_name, int index,
-                      TaskKind kind, std::uint64_t goal_seed, std::uint64_t plan_seed, bool preconditions) {
-    const std::unique_ptr<Task> task = task_for(kind, goal_seed);
+                      const GoalSeeds& seeds, bool preconditions) {
+    const TaskKind kind = seeds.task;
+    const std::unique_ptr<Task> task = sample_goal(
+        seeds, config_.regions, config_.pour_point,
+        kind == TaskKind::BoxAtLocation ? config_.box_limits : config_.water_limits);
     GoalRecord record;
     record.round = round;
     record.phase = phase;
@@ -416,7 +402,7 @@ class Runner {
     for (int k = 0; k < task->goal_size(); ++k) record.goal.push_back(task->goal_value(k));
     PlannerSettings settings = config_.planner;
     settings.use_preconditions = preconditions;
-    settings.seed = plan_seed;
+    settings.seed = seeds.planner;
     record.plan = plan(*task, start_, models_.entries(preconditions), scene_, settings);
     if (record.plan.found) {
       sim_.set_state(start_state_);
@@ -457,11 +443,8 @@ class Runner {
   std::vector<GoalRecord> collect(int round, const std::string& phase, int count, bool preconditions) {
     const fs::path progress = dir_ / "progress" / ("round_" + std::to_string(round) + "_" + phase + ".json");
     auto records = run_phase("round " + std::to_string(round) + " " + phase, progress, count, [&](int k) {
-      // D_f teaches the Pour model: WaterInBox goals. D_MDE alternates the two tasks.
-      const TaskKind kind = phase == "collect_f" || k % 2 ? TaskKind::WaterInBox : TaskKind::BoxAtLocation;
-      const std::uint64_t seed = derive_seed(config_.seed, {static_cast<std::uint64_t>(round), phase_code(phase),
-                                                            static_cast<std::uint64_t>(k)});
-      return run_goal(round, phase, preconditions ? "ours" : "prior-models", k, kind, seed, seed + 1, preconditions);
+      const GoalSeeds g = collection_goal(config_.seed, round, phase, k);
+      return run_goal(round, phase, preconditions ? "ours" : "prior-models", k, g, preconditions);
     });
     write_dataset(dir_ / "datasets" / ("round_" + std::to_string(round) + "_" + phase), records);
     return records;
@@ -469,13 +452,9 @@ class Runner {
 
   std::vector<GoalRecord> evaluate(int round, TaskKind task, const std::string& planner, bool preconditions) {
     const std::string name = "round_" + std::to_string(round) + "_test_" + task_kind_name(task) + "_" + planner;
-    const std::uint64_t task_code = task == TaskKind::BoxAtLocation ? 1 : 2;
     return run_phase("round " + std::to_string(round) + " test " + task_kind_name(task) + " (" + planner + ")",
                      dir_ / "progress" / (name + ".json"), config_.test_goals, [&](int k) {
-                       // The same goals and planner seeds for "ours" and "control", every round.
-                       const std::uint64_t seed =
-                           derive_seed(config_.seed, {phase_code("test"), task_code, static_cast<std::uint64_t>(k)});
-                       return run_goal(round, "test", planner, k, task, seed, seed + 1, preconditions);
+                       return run_goal(round, "test", planner, k, test_goal(config_.seed, task, k), preconditions);
                      });
   }
 
@@ -495,12 +474,12 @@ class Runner {
       if (r.phase == "collect_mde")
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
     for (auto& [skill, transitions] : by_skill) {
-      std::mt19937_64 rng(derive_seed(config_.seed, {static_cast<std::uint64_t>(round), 7}));
+      std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
       std::shuffle(transitions.begin(), transitions.end(), rng);
       const std::size_t held_out = static_cast<std::size_t>(std::ceil(config_.validation_fraction * transitions.size()));
       std::vector<Transition> validation(transitions.begin(), transitions.begin() + held_out);
       std::vector<Transition> train(transitions.begin() + held_out, transitions.end());
-      MdeValidation v = models_.fit_mde(skill, train, validation, derive_seed(config_.seed, {static_cast<std::uint64_t>(round), 8}),
+      MdeValidation v = models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes),
                                         dir_ / "models", round);
       v.round = round;
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +

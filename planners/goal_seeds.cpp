@@ -1,0 +1,55 @@
+#include "planners/goal_seeds.hpp"
+
+#include <stdexcept>
+
+namespace decant::planning {
+
+namespace {
+// The first part of every derivation: collection, test and fitting seeds never share a list.
+enum Domain : std::uint64_t { kCollection = 1, kTest = 2, kFitting = 3 };
+enum Role : std::uint64_t { kGoal = 0, kPlanner = 1 };
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
+  std::uint64_t z = seed;
+  for (std::uint64_t p : parts) {
+    z += 0x9e3779b97f4a7c15ull * (p + 1);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+  }
+  return z;
+}
+
+GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k) {
+  std::uint64_t code = 0;
+  if (phase == "collect_f")
+    code = 1;
+  else if (phase == "collect_mde")
+    code = 2;
+  else
+    throw std::invalid_argument("collection_goal: unknown phase '" + phase + "'");
+  const auto r = static_cast<std::uint64_t>(round), index = static_cast<std::uint64_t>(k);
+  GoalSeeds g;
+  g.task = code == 1 || k % 2 ? TaskKind::WaterInBox : TaskKind::BoxAtLocation;
+  g.goal = derive_seed(seed, {kCollection, r, code, index, kGoal});
+  g.planner = derive_seed(seed, {kCollection, r, code, index, kPlanner});
+  return g;
+}
+
+GoalSeeds test_goal(std::uint64_t seed, TaskKind task, int k) {
+  const std::uint64_t code = task == TaskKind::BoxAtLocation ? 1 : 2, index = static_cast<std::uint64_t>(k);
+  return {task, derive_seed(seed, {kTest, code, index, kGoal}), derive_seed(seed, {kTest, code, index, kPlanner})};
+}
+
+std::unique_ptr<Task> sample_goal(const GoalSeeds& g, const GoalRegions& regions, const PourPoint& pour_point,
+                                  const TaskLimits& limits) {
+  std::mt19937_64 rng(g.goal);
+  return sample_task(g.task, regions, pour_point, limits, rng);
+}
+
+std::uint64_t fitting_seed(std::uint64_t seed, int round, FitPurpose purpose) {
+  return derive_seed(seed, {kFitting, static_cast<std::uint64_t>(round), static_cast<std::uint64_t>(purpose)});
+}
+
+}  // namespace decant::planning

@@ -1,0 +1,39 @@
+// Planning: where the randomness of every goal of the experiment comes from. Each goal's
+// task parameters and its planner's sampler are seeded from the experiment's seed, the
+// phase and the goal's index, in separate derivation domains: no collection goal of any
+// round is a test goal, and no planner seed is shared between the two.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <string>
+
+#include "planners/task.hpp"
+
+namespace decant::planning {
+
+// SplitMix64 folded over `parts`: a well-mixed 64-bit seed for each distinct list.
+std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts);
+
+struct GoalSeeds {
+  TaskKind task = TaskKind::BoxAtLocation;
+  std::uint64_t goal = 0;     // samples the goal (x_d, z_d) or V
+  std::uint64_t planner = 0;  // seeds the planner's parameter sampler
+};
+
+// Goal k of a collection phase ("collect_f": WaterInBox goals, the data the Pour model
+// learns from; "collect_mde": BoxAtLocation and WaterInBox alternately) in `round`.
+GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k);
+// Test goal k of `task`: the same in every round and for both planners ("ours", "control").
+GoalSeeds test_goal(std::uint64_t seed, TaskKind task, int k);
+
+// The goal's task, its parameters drawn from `regions` with the goal seed.
+std::unique_ptr<Task> sample_goal(const GoalSeeds& g, const GoalRegions& regions, const PourPoint& pour_point,
+                                  const TaskLimits& limits);
+
+// Seeds of the fits and the MDE train/validation split of `round`.
+enum class FitPurpose : std::uint64_t { EffectModels = 1, MdeSplit = 2, Mdes = 3 };
+std::uint64_t fitting_seed(std::uint64_t seed, int round, FitPurpose purpose);
+
+}  // namespace decant::planning

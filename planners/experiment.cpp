@@ -258,10 +258,11 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.task = std::get<1>(key);
     row.planner = std::get<2>(key);
     std::vector<double> times;
-    double spill = 0;
+    double spill = 0, expansions = 0;
     for (const GoalRecord* r : group) {
       ++row.goals;
       times.push_back(r->plan.seconds);
+      expansions += r->plan.expansions;
       if (!r->plan.found) continue;
       ++row.plans_found;
       row.successes += r->execution.success;
@@ -270,6 +271,7 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.plan_found_rate = row.goals ? static_cast<double>(row.plans_found) / row.goals : 0;
     row.success_given_plan = row.plans_found ? static_cast<double>(row.successes) / row.plans_found : 0;
     row.mean_spill = row.plans_found ? spill / row.plans_found : 0;
+    row.mean_expansions = row.goals ? expansions / row.goals : 0;
     row.median_plan_seconds = median(times);
     row.mean_plan_seconds = times.empty() ? 0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
     rows.push_back(row);
@@ -340,7 +342,7 @@ class Runner {
         append(results.records, evaluate(round, task, "control", false));
       }
       results.summary = summarise(results.records);
-      write_results(results);
+      write_results(results, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       write_figure4(results.summary, round, (dir_ / "figure4.png").string());
     }
     results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -523,11 +525,12 @@ class Runner {
     write_csv(path.string(), table);
   }
 
-  void write_results(const ExperimentResults& results) {
-    const std::vector<std::string> columns{"round",      "task",      "planner",
-                                           "goals",      "plans_found", "plan_found_rate",
-                                           "successes",  "success_given_plan", "mean_spill",
-                                           "median_plan_seconds", "mean_plan_seconds"};
+  void write_results(const ExperimentResults& results, double seconds) {
+    // Only what the seeds determine: wall-clock figures go to timing.json, so that a re-run
+    // (resumed, or spread over MPI ranks) writes a byte-identical results.json.
+    const std::vector<std::string> columns{"round",     "task",        "planner",         "goals",
+                                           "plans_found", "plan_found_rate", "successes", "success_given_plan",
+                                           "mean_spill", "mean_expansions"};
     json rows = json::array();
     std::ostringstream text;  // results.csv: the same rows, one line each
     for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
@@ -542,8 +545,7 @@ class Runner {
                         {"successes", r.successes},
                         {"success_given_plan", r.success_given_plan},
                         {"mean_spill", r.mean_spill},
-                        {"median_plan_seconds", r.median_plan_seconds},
-                        {"mean_plan_seconds", r.mean_plan_seconds}};
+                        {"mean_expansions", r.mean_expansions}};
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const json& v = row.at(columns[c]);
         text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
@@ -565,6 +567,15 @@ class Runner {
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
     write_file_atomically((dir_ / "results.csv").string(), text.str());
     write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
+    json timing = json::array();
+    for (const SummaryRow& r : results.summary)
+      timing.push_back({{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"median_plan_seconds", r.median_plan_seconds},
+                        {"mean_plan_seconds", r.mean_plan_seconds}});
+    write_file_atomically((dir_ / "timing.json").string(),
+                          json{{"seconds_this_run", seconds}, {"planning", timing}}.dump(2) + "\n");
   }
 
   const ExperimentConfig& config_;

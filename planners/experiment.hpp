@@ -68,7 +68,8 @@ struct SummaryRow {
   int goals = 0, plans_found = 0, successes = 0;
   double plan_found_rate = 0, success_given_plan = 0;
   double mean_spill = 0;           // over executed plans, share of all water
-  double median_plan_seconds = 0;  // over all goals
+  double mean_expansions = 0;      // planning effort, over all goals
+  double median_plan_seconds = 0;  // wall-clock, over all goals (timing.json, not results.json)
   double mean_plan_seconds = 0;
 };
 
@@ -98,7 +99,8 @@ struct ExperimentObserver {
 
 // Runs (or resumes) the experiment in `out_dir`: every finished goal is kept on disk, so
 // a re-run with the same directory and config continues where it stopped and gives the
-// same results. Writes datasets/, models/, results.json, results.csv, figure4.png, log.txt.
+// same results. Writes datasets/, models/, results.json, results.csv, timing.json,
+// figure4.png, log.txt.
 ExperimentResults run_experiment(const ExperimentConfig& config, const std::string& out_dir,
                                  const plugin::PluginRegistry& registry, const ExperimentObserver& observer = {});
 

@@ -68,15 +68,11 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   EXPECT_EQ(run.final_state.x, sim.high_level_state().x);
 }
 
-// Everything in results.json except the timings.
-nlohmann::json results_without_timings(const fs::path& dir) {
-  std::ifstream in(dir / "results.json");
-  nlohmann::json j = nlohmann::json::parse(in);
-  for (auto& row : j["summary"]) {
-    row.erase("median_plan_seconds");
-    row.erase("mean_plan_seconds");
-  }
-  return j;
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
@@ -84,9 +80,10 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   const ExperimentConfig config = small_config();
   const fs::path whole = testing::temporary_directory("experiment-whole");
   const ExperimentResults results = run_experiment(config, whole.string(), registry());
-  for (const char* name : {"config.json", "log.txt", "results.json", "results.csv", "mde_validation.json",
-                           "figure4.png", "models/manifest.json", "datasets/round_1_collect_f_pour.csv",
-                           "datasets/round_1_collect_mde_move_pourer.csv", "datasets/round_1_mde_train_move_pourer.csv"})
+  for (const char* name :
+       {"config.json", "log.txt", "results.json", "results.csv", "timing.json", "mde_validation.json", "figure4.png",
+        "models/manifest.json", "datasets/round_1_collect_f_pour.csv", "datasets/round_1_collect_mde_move_pourer.csv",
+        "datasets/round_1_mde_train_move_pourer.csv"})
     EXPECT_TRUE(fs::exists(whole / name)) << name;
   ASSERT_EQ(results.summary.size(), 4u);  // 2 tasks x (ours, control)
   for (const SummaryRow& r : results.summary) EXPECT_EQ(r.goals, config.test_goals);
@@ -104,14 +101,12 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   EXPECT_THROW(run_experiment(config, resumed.string(), registry(), interrupt), std::runtime_error);
   EXPECT_FALSE(fs::exists(resumed / "results.json"));
   run_experiment(config, resumed.string(), registry());
-  EXPECT_EQ(results_without_timings(resumed), results_without_timings(whole));
-  for (const char* file : {"datasets/round_1_collect_mde_move_pourer.csv", "datasets/round_1_collect_f_pour.csv"}) {
-    std::ifstream a(whole / file), b(resumed / file);
-    std::stringstream sa, sb;
-    sa << a.rdbuf();
-    sb << b.rdbuf();
-    EXPECT_EQ(sa.str(), sb.str()) << file;
-  }
+  // Byte for byte: wall-clock figures live in timing.json only.
+  for (const char* file : {"results.json", "results.csv", "mde_validation.json",
+                           "datasets/round_1_collect_mde_move_pourer.csv", "datasets/round_1_collect_f_pour.csv"})
+    EXPECT_EQ(file_text(resumed / file), file_text(whole / file)) << file;
+  EXPECT_EQ(file_text(whole / "results.json").find("seconds"), std::string::npos);
+  EXPECT_NE(file_text(whole / "timing.json").find("median_plan_seconds"), std::string::npos);
   // Another configuration in the same folder is refused rather than mixed in.
   ExperimentConfig other = config;
   other.seed = 99;

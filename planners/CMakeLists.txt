@@ -11,5 +11,6 @@ add_library(decant_planners STATIC
   plot.cpp
   records.cpp
   task.cpp
+  team.cpp
 )
 target_link_libraries(decant_planners PUBLIC decant_engine decant_plugin_host PRIVATE PNG::PNG)

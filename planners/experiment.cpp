@@ -21,6 +21,7 @@
 #include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
+#include "planners/team.hpp"
 
 namespace decant::planning {
 
@@ -300,57 +301,112 @@ std::string format_summary(const std::vector<SummaryRow>& rows) {
 
 namespace {
 
-class Runner {
- public:
-  Runner(const ExperimentConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
-         const ExperimentObserver& observer)
-      : config_(config),
-        dir_(out_dir),
-        registry_(registry),
-        observer_(observer),
-        sim_(load_scene_file(config.scene), config.threads),
-        scene_(plugin::make_scene_info(sim_.model())),
-        models_(config, registry) {}
+std::string describe(const HighLevelState& s) {
+  char text[160];
+  std::snprintf(text, sizeof text, "x %.3f z %.3f theta %.3f w_cc %.3f w_tc %.3f", s.x, s.z, s.theta, s.w_cc, s.w_tc);
+  return text;
+}
 
-  ExperimentResults run() {
-    const auto t0 = std::chrono::steady_clock::now();
-    prepare_directory();
-    // Every goal starts from the same settled state: water at rest in the pourer.
+// One phase of one seed's experiment: the goals one progress file holds.
+struct Phase {
+  int round = 1;
+  std::string name;     // "collect_f", "collect_mde", "test"
+  std::string planner;  // "prior-models", "ours", "control"
+  TaskKind task = TaskKind::BoxAtLocation;  // of a test phase (collection phases choose per goal)
+  bool preconditions = false;
+  int count = 0;
+
+  std::string file() const {
+    const std::string r = "round_" + std::to_string(round) + "_";
+    return name == "test" ? r + "test_" + task_kind_name(task) + "_" + planner : r + name;
+  }
+  std::string label() const {
+    const std::string r = "round " + std::to_string(round) + " ";
+    return name == "test" ? r + "test " + task_kind_name(task) + " (" + planner + ")" : r + name;
+  }
+  GoalSeeds goal(std::uint64_t seed, int k) const {
+    return name == "test" ? test_goal(seed, task, k) : collection_goal(seed, round, name, k);
+  }
+};
+
+std::string summary_of(const std::vector<GoalRecord>& records) {
+  int found = 0, success = 0;
+  for (const GoalRecord& r : records) {
+    found += r.plan.found;
+    success += r.executed && r.execution.success;
+  }
+  return std::to_string(found) + "/" + std::to_string(records.size()) + " plans, " + std::to_string(success) +
+         " succeeded";
+}
+
+// The engine every goal is planned from and executed in: one per process, shared by the
+// seeds it runs. Every goal starts from the same settled state: water at rest in the pourer.
+class GoalRunner {
+ public:
+  GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry)
+      : registry_(registry),
+        sim_(load_scene_file(config.scene), config.threads),
+        scene_(plugin::make_scene_info(sim_.model())) {
     for (int k = 0; k < 100; ++k) sim_.step();
     start_state_ = sim_.state();
     start_ = sim_.high_level_state();
-    log("start state: " + describe(start_));
+  }
+  const HighLevelState& start() const { return start_; }
 
-    ExperimentResults results;
-    for (int round = 1; round <= config_.rounds; ++round) {
-      log("round " + std::to_string(round));
-      if (round == 1) {
-        models_.use_initial_models();
-        append(results.records, collect(round, "collect_f", config_.collect_f, false));
-        models_.fit_effect_models(learning_data(results.records),
-                                  fitting_seed(config_.seed, round, FitPurpose::EffectModels), dir_ / "models", round);
-      }
-      // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
-      auto mde_records = collect(round, "collect_mde", config_.collect_mde, round > 1);
-      append(results.records, mde_records);
-      if (round > 1)
-        models_.fit_effect_models(learning_data(results.records),
-                                  fitting_seed(config_.seed, round, FitPurpose::EffectModels), dir_ / "models", round);
-      fit_mdes(round, results);
-      for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
-        append(results.records, evaluate(round, task, "ours", true));
-        append(results.records, evaluate(round, task, "control", false));
-      }
-      results.summary = summarise(results.records);
-      write_results(results, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      write_figure4(results.summary, round, (dir_ / "figure4.png").string());
+  // Plans goal k of the phase and, if a plan was found, executes it from the start state.
+  GoalRecord run(const ExperimentConfig& config, const ModelSet& models, const Phase& phase, int k) {
+    const GoalSeeds seeds = phase.goal(config.seed, k);
+    const std::unique_ptr<Task> task =
+        sample_goal(seeds, config.regions, config.pour_point,
+                    seeds.task == TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
+    GoalRecord record;
+    record.round = phase.round;
+    record.phase = phase.name;
+    record.planner = phase.planner;
+    record.index = k;
+    record.task = seeds.task;
+    for (int v = 0; v < task->goal_size(); ++v) record.goal.push_back(task->goal_value(v));
+    PlannerSettings settings = config.planner;
+    settings.use_preconditions = phase.preconditions;
+    settings.seed = seeds.planner;
+    record.plan = plan(*task, start_, models.entries(phase.preconditions), scene_, settings);
+    if (record.plan.found) {
+      sim_.set_state(start_state_);
+      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
+      record.executed = true;
     }
-    results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    log("done in " + std::to_string(results.seconds) + " s");
-    return results;
+    return record;
   }
 
  private:
+  const plugin::PluginRegistry& registry_;
+  Simulation sim_;
+  decant_scene_info scene_;
+  State start_state_;
+  HighLevelState start_;
+};
+
+// One seed's experiment: its settings, its folder, its models and its goals so far. Only
+// the member that writes (the team's root) touches the folder.
+class SeedExperiment {
+ public:
+  SeedExperiment(const ExperimentConfig& config, fs::path dir, const plugin::PluginRegistry& registry, bool writes,
+                 const ExperimentObserver& observer, std::string tag)
+      : config_(config),
+        dir_(std::move(dir)),
+        registry_(registry),
+        writes_(writes),
+        observer_(observer),
+        tag_(std::move(tag)),
+        models_(config_, registry) {}
+
+  const ExperimentConfig& config() const { return config_; }
+  const fs::path& dir() const { return dir_; }
+  const std::string& tag() const { return tag_; }
+  bool writes() const { return writes_; }
+  const ModelSet& models() const { return models_; }
+  ExperimentResults& results() { return results_; }
+
   void prepare_directory() {
     fs::create_directories(dir_ / "datasets");
     fs::create_directories(dir_ / "models");
@@ -371,108 +427,25 @@ class Runner {
     log_.open(dir_ / "log.txt", std::ios::app);
   }
 
+  // A line in log.txt and, through the observer, on the console (prefixed by the seed's
+  // tag when several seeds run together).
   void log(const std::string& line) {
+    if (!writes_) return;
     if (log_) log_ << line << "\n" << std::flush;
-    if (observer_.message) observer_.message(line);
+    if (observer_.message) observer_.message(tag_.empty() ? line : tag_ + ": " + line);
   }
 
-  static std::string describe(const HighLevelState& s) {
-    char text[160];
-    std::snprintf(text, sizeof text, "x %.3f z %.3f theta %.3f w_cc %.3f w_tc %.3f", s.x, s.z, s.theta, s.w_cc,
-                  s.w_tc);
-    return text;
+  void use_initial_models() { models_.use_initial_models(); }
+
+  void fit_effect_models(int round) {
+    models_.fit_effect_models(learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels),
+                              model_dir(), round);
   }
 
-  static void append(std::vector<GoalRecord>& to, const std::vector<GoalRecord>& from) {
-    to.insert(to.end(), from.begin(), from.end());
-  }
-
-
-  // Plans one goal and, if a plan was found, executes it from the settled start state.
-  GoalRecord run_goal(int round, const std::string& phase, const std::string& planner_name, int index,
-                      const GoalSeeds& seeds, bool preconditions) {
-    const TaskKind kind = seeds.task;
-    const std::unique_ptr<Task> task = sample_goal(
-        seeds, config_.regions, config_.pour_point,
-        kind == TaskKind::BoxAtLocation ? config_.box_limits : config_.water_limits);
-    GoalRecord record;
-    record.round = round;
-    record.phase = phase;
-    record.planner = planner_name;
-    record.index = index;
-    record.task = kind;
-    for (int k = 0; k < task->goal_size(); ++k) record.goal.push_back(task->goal_value(k));
-    PlannerSettings settings = config_.planner;
-    settings.use_preconditions = preconditions;
-    settings.seed = seeds.planner;
-    record.plan = plan(*task, start_, models_.entries(preconditions), scene_, settings);
-    if (record.plan.found) {
-      sim_.set_state(start_state_);
-      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config_.execution);
-      record.executed = true;
-    }
-    return record;
-  }
-
-  // Runs the goals of one phase, keeping each finished goal on disk (resumable).
-  template <class Goal>
-  std::vector<GoalRecord> run_phase(const std::string& label, const fs::path& progress_file, int count, Goal&& goal) {
-    std::vector<GoalRecord> records = load_records(progress_file);
-    if (static_cast<int>(records.size()) > count)
-      throw std::runtime_error(progress_file.string() + ": holds more goals than the configuration asks for");
-    if (!records.empty()) log(label + ": resuming after " + std::to_string(records.size()) + " goals");
-    if (observer_.begin_phase) observer_.begin_phase(label, count);
-    for (int k = static_cast<int>(records.size()); k < count; ++k) {
-      records.push_back(goal(k));
-      save_records(progress_file, records);
-      if (observer_.advance) observer_.advance(k + 1, summary_of(records));
-    }
-    if (observer_.end_phase) observer_.end_phase();
-    log(label + ": " + summary_of(records));
-    return records;
-  }
-
-  static std::string summary_of(const std::vector<GoalRecord>& records) {
-    int found = 0, success = 0;
-    for (const GoalRecord& r : records) {
-      found += r.plan.found;
-      success += r.executed && r.execution.success;
-    }
-    return std::to_string(found) + "/" + std::to_string(records.size()) + " plans, " + std::to_string(success) +
-           " succeeded";
-  }
-
-  std::vector<GoalRecord> collect(int round, const std::string& phase, int count, bool preconditions) {
-    const fs::path progress = dir_ / "progress" / ("round_" + std::to_string(round) + "_" + phase + ".json");
-    auto records = run_phase("round " + std::to_string(round) + " " + phase, progress, count, [&](int k) {
-      const GoalSeeds g = collection_goal(config_.seed, round, phase, k);
-      return run_goal(round, phase, preconditions ? "ours" : "prior-models", k, g, preconditions);
-    });
-    write_dataset(dir_ / "datasets" / ("round_" + std::to_string(round) + "_" + phase), records);
-    return records;
-  }
-
-  std::vector<GoalRecord> evaluate(int round, TaskKind task, const std::string& planner, bool preconditions) {
-    const std::string name = "round_" + std::to_string(round) + "_test_" + task_kind_name(task) + "_" + planner;
-    return run_phase("round " + std::to_string(round) + " test " + task_kind_name(task) + " (" + planner + ")",
-                     dir_ / "progress" / (name + ".json"), config_.test_goals, [&](int k) {
-                       return run_goal(round, "test", planner, k, test_goal(config_.seed, task, k), preconditions);
-                     });
-  }
-
-  // Every executed transition so far, by skill.
-  std::map<std::string, std::vector<Transition>> learning_data(const std::vector<GoalRecord>& records) const {
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : records)
-      if (r.phase != "test")
-        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
-    return by_skill;
-  }
-
-  void fit_mdes(int round, ExperimentResults& results) {
+  void fit_mdes(int round) {
     // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
     std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : results.records)
+    for (const GoalRecord& r : results_.records)
       if (r.phase == "collect_mde")
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
     for (auto& [skill, transitions] : by_skill) {
@@ -481,28 +454,99 @@ class Runner {
       const std::size_t held_out = static_cast<std::size_t>(std::ceil(config_.validation_fraction * transitions.size()));
       std::vector<Transition> validation(transitions.begin(), transitions.begin() + held_out);
       std::vector<Transition> train(transitions.begin() + held_out, transitions.end());
-      MdeValidation v = models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes),
-                                        dir_ / "models", round);
+      MdeValidation v =
+          models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(), round);
       v.round = round;
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
           std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
           ", within 1 sigma " + std::to_string(v.within_one_sigma));
-      results.validation.push_back(v);
+      results_.validation.push_back(v);
+      if (!writes_) continue;
       write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
                             skill, train, &models_);
-      write_transitions_csv(
-          dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_validation_" + skill + ".csv"), skill,
-          validation, &models_);
+      write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_validation_" + skill + ".csv"),
+                            skill, validation, &models_);
     }
-    models_.write_manifest(dir_ / "models" / "manifest.json", round);
+    if (writes_) models_.write_manifest(dir_ / "models" / "manifest.json", round);
   }
 
-  void write_dataset(const fs::path& stem, const std::vector<GoalRecord>& records) {
+  // The transitions of a finished collection phase, one CSV per skill.
+  void write_dataset(const Phase& phase, const std::vector<GoalRecord>& records) {
+    if (!writes_) return;
     std::map<std::string, std::vector<Transition>> by_skill;
     for (const GoalRecord& r : records)
       for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
     for (const auto& [skill, transitions] : by_skill)
-      write_transitions_csv(stem.string() + "_" + skill + ".csv", skill, transitions, nullptr);
+      write_transitions_csv(dir_ / "datasets" / (phase.file() + "_" + skill + ".csv"), skill, transitions, nullptr);
+  }
+
+  void write_results(int round, const HighLevelState& start, double seconds) {
+    results_.summary = summarise(results_.records);
+    if (!writes_) return;
+    // Only what the seeds determine: wall-clock figures go to timing.json, so that a re-run
+    // (resumed, or spread over MPI ranks) writes a byte-identical results.json.
+    const std::vector<std::string> columns{"round",      "task",       "planner",
+                                           "goals",      "plans_found", "plan_found_rate",
+                                           "successes",  "success_given_plan", "mean_spill",
+                                           "mean_expansions"};
+    json rows = json::array();
+    std::ostringstream text;  // results.csv: the same rows, one line each
+    for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
+    text << "\n";
+    for (const SummaryRow& r : results_.summary) {
+      const json row = {{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"goals", r.goals},
+                        {"plans_found", r.plans_found},
+                        {"plan_found_rate", r.plan_found_rate},
+                        {"successes", r.successes},
+                        {"success_given_plan", r.success_given_plan},
+                        {"mean_spill", r.mean_spill},
+                        {"mean_expansions", r.mean_expansions}};
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const json& v = row.at(columns[c]);
+        text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
+      }
+      text << "\n";
+      rows.push_back(row);
+    }
+    json validation = json::array();
+    for (const MdeValidation& v : results_.validation)
+      validation.push_back({{"round", v.round},
+                            {"skill", v.skill},
+                            {"model", v.model},
+                            {"train", v.train},
+                            {"validation", v.validation},
+                            {"mean_absolute_error", v.mean_absolute_error},
+                            {"within_one_sigma", v.within_one_sigma},
+                            {"mean_deviation", v.mean_deviation}});
+    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start.as_array()}};
+    write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
+    write_file_atomically((dir_ / "results.csv").string(), text.str());
+    write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
+    json timing = json::array();
+    for (const SummaryRow& r : results_.summary)
+      timing.push_back({{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"median_plan_seconds", r.median_plan_seconds},
+                        {"mean_plan_seconds", r.mean_plan_seconds}});
+    write_file_atomically((dir_ / "timing.json").string(),
+                          json{{"seconds_this_run", seconds}, {"planning", timing}}.dump(2) + "\n");
+    write_figure4(results_.summary, round, (dir_ / "figure4.png").string());
+  }
+
+ private:
+  fs::path model_dir() const { return writes_ ? dir_ / "models" : fs::path(); }
+
+  // Every executed transition so far outside the test phases, by skill.
+  std::map<std::string, std::vector<Transition>> learning_data() const {
+    std::map<std::string, std::vector<Transition>> by_skill;
+    for (const GoalRecord& r : results_.records)
+      if (r.phase != "test")
+        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    return by_skill;
   }
 
   void write_transitions_csv(const fs::path& path, const std::string& skill, const std::vector<Transition>& rows,
@@ -525,77 +569,186 @@ class Runner {
     write_csv(path.string(), table);
   }
 
-  void write_results(const ExperimentResults& results, double seconds) {
-    // Only what the seeds determine: wall-clock figures go to timing.json, so that a re-run
-    // (resumed, or spread over MPI ranks) writes a byte-identical results.json.
-    const std::vector<std::string> columns{"round",     "task",        "planner",         "goals",
-                                           "plans_found", "plan_found_rate", "successes", "success_given_plan",
-                                           "mean_spill", "mean_expansions"};
-    json rows = json::array();
-    std::ostringstream text;  // results.csv: the same rows, one line each
-    for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
-    text << "\n";
-    for (const SummaryRow& r : results.summary) {
-      const json row = {{"round", r.round},
-                        {"task", r.task},
-                        {"planner", r.planner},
-                        {"goals", r.goals},
-                        {"plans_found", r.plans_found},
-                        {"plan_found_rate", r.plan_found_rate},
-                        {"successes", r.successes},
-                        {"success_given_plan", r.success_given_plan},
-                        {"mean_spill", r.mean_spill},
-                        {"mean_expansions", r.mean_expansions}};
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        const json& v = row.at(columns[c]);
-        text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
-      }
-      text << "\n";
-      rows.push_back(row);
+  ExperimentConfig config_;
+  fs::path dir_;
+  const plugin::PluginRegistry& registry_;
+  bool writes_;
+  const ExperimentObserver& observer_;
+  std::string tag_;
+  ModelSet models_;
+  ExperimentResults results_;
+  std::ofstream log_;
+};
+
+// The protocol for several seeds at once: each phase's goals of every seed form one pool
+// of jobs spread over the team; between the pools every member fits every seed's models.
+class Protocol {
+ public:
+  Protocol(const ExperimentConfig& config, const std::vector<SeedFolder>& seeds, const plugin::PluginRegistry& registry,
+           const ExperimentObserver& observer, Team& team)
+      : config_(config), registry_(registry), observer_(observer), team_(team) {
+    for (const SeedFolder& s : seeds) {
+      ExperimentConfig c = config;
+      c.seed = s.seed;
+      seeds_.push_back(std::make_unique<SeedExperiment>(c, s.dir, registry, team.is_root(), observer,
+                                                        seeds.size() > 1 ? "seed " + std::to_string(s.seed) : ""));
     }
-    json validation = json::array();
-    for (const MdeValidation& v : results.validation)
-      validation.push_back({{"round", v.round},
-                            {"skill", v.skill},
-                            {"model", v.model},
-                            {"train", v.train},
-                            {"validation", v.validation},
-                            {"mean_absolute_error", v.mean_absolute_error},
-                            {"within_one_sigma", v.within_one_sigma},
-                            {"mean_deviation", v.mean_deviation}});
-    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start_.as_array()}};
-    write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
-    write_file_atomically((dir_ / "results.csv").string(), text.str());
-    write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
-    json timing = json::array();
-    for (const SummaryRow& r : results.summary)
-      timing.push_back({{"round", r.round},
-                        {"task", r.task},
-                        {"planner", r.planner},
-                        {"median_plan_seconds", r.median_plan_seconds},
-                        {"mean_plan_seconds", r.mean_plan_seconds}});
-    write_file_atomically((dir_ / "timing.json").string(),
-                          json{{"seconds_this_run", seconds}, {"planning", timing}}.dump(2) + "\n");
+    if (seeds.size() == 1) label_ = "";
+    else if (seeds.size() > 1) label_ = "seeds " + tag_list(seeds) + ": ";
+  }
+
+  std::vector<ExperimentResults> run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (team_.is_root())
+      for (auto& s : seeds_) s->prepare_directory();
+    GoalRunner runner(config_, registry_);
+    for (auto& s : seeds_) s->log("start state: " + describe(runner.start()));
+    for (int round = 1; round <= config_.rounds; ++round) {
+      for (auto& s : seeds_) s->log("round " + std::to_string(round));
+      if (round == 1) {
+        for (auto& s : seeds_) s->use_initial_models();
+        run_stage(runner, round, "collect_f", {{"collect_f", "prior-models", TaskKind::WaterInBox, false}});
+        for (auto& s : seeds_) s->fit_effect_models(round);
+      }
+      // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
+      const bool later = round > 1;
+      run_stage(runner, round, "collect_mde",
+                {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
+      for (auto& s : seeds_) {
+        if (later) s->fit_effect_models(round);
+        s->fit_mdes(round);
+      }
+      // The same test goals and planner seeds for "ours" and "control".
+      run_stage(runner, round, "test",
+                {{"test", "ours", TaskKind::BoxAtLocation, true},
+                 {"test", "control", TaskKind::BoxAtLocation, false},
+                 {"test", "ours", TaskKind::WaterInBox, true},
+                 {"test", "control", TaskKind::WaterInBox, false}});
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (auto& s : seeds_) s->write_results(round, runner.start(), seconds);
+    }
+    std::vector<ExperimentResults> out;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& s : seeds_) {
+      s->results().seconds = seconds;
+      s->log("done in " + std::to_string(seconds) + " s");
+      out.push_back(s->results());
+    }
+    return out;
+  }
+
+ private:
+  struct PhaseSpec {
+    std::string name, planner;
+    TaskKind task;
+    bool preconditions;
+  };
+  // One phase of one seed in a stage, with its goals so far.
+  struct Part {
+    SeedExperiment* seed;
+    Phase phase;
+    fs::path progress;
+    std::vector<GoalRecord> records;  // sorted by index
+  };
+
+  static std::string tag_list(const std::vector<SeedFolder>& seeds) {
+    std::string out;
+    for (std::size_t k = 0; k < seeds.size(); ++k) out += (k ? ", " : "") + std::to_string(seeds[k].seed);
+    return out;
+  }
+
+  // Runs the phases of one stage for every seed: resumes from the progress files, shares
+  // the missing goals over the team, saves each finished goal (root) and collects all.
+  void run_stage(GoalRunner& runner, int round, const std::string& stage, const std::vector<PhaseSpec>& specs) {
+    std::vector<Part> parts;
+    for (auto& s : seeds_)
+      for (const PhaseSpec& spec : specs) {
+        Phase p{round, spec.name, spec.planner, spec.task, spec.preconditions, 0};
+        p.count = spec.name == "collect_f" ? s->config().collect_f
+                  : spec.name == "collect_mde" ? s->config().collect_mde
+                                               : s->config().test_goals;
+        parts.push_back({s.get(), p, s->dir() / "progress" / (p.file() + ".json"), {}});
+      }
+    // The root reads the progress files; every member parses the same text.
+    std::vector<std::pair<std::size_t, int>> jobs;  // (part, goal index) still to run
+    int done = 0, total = 0;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      Part& part = parts[i];
+      part.records = parse_records(team_.broadcast(team_.is_root() ? read_progress_text(part.progress) : ""),
+                                   part.progress);
+      std::vector<bool> have(static_cast<std::size_t>(part.phase.count), false);
+      for (const GoalRecord& r : part.records) {
+        if (r.index < 0 || r.index >= part.phase.count || have[r.index] || r.round != round ||
+            r.phase != part.phase.name || r.planner != part.phase.planner)
+          throw std::runtime_error(part.progress.string() + ": holds goal " + std::to_string(r.index) +
+                                   " of another phase or beyond the " + std::to_string(part.phase.count) +
+                                   " goals the configuration asks for; remove it to redo the phase");
+        have[r.index] = true;
+      }
+      if (!part.records.empty())
+        part.seed->log(part.phase.label() + ": resuming after " + std::to_string(part.records.size()) + " goals");
+      for (int k = 0; k < part.phase.count; ++k)
+        if (!have[k]) jobs.emplace_back(i, k);
+      done += static_cast<int>(part.records.size());
+      total += part.phase.count;
+    }
+    const bool root = team_.is_root();
+    const std::string label = label_ + "round " + std::to_string(round) + " " + stage;
+    if (root && observer_.begin_phase) observer_.begin_phase(label, total);
+    auto insert = [&](Part& part, GoalRecord record) {
+      auto at = std::lower_bound(part.records.begin(), part.records.end(), record.index,
+                                 [](const GoalRecord& r, int index) { return r.index < index; });
+      part.records.insert(at, std::move(record));
+    };
+    const std::vector<std::string> results = share_jobs(
+        team_, static_cast<int>(jobs.size()),
+        [&](int j) {
+          const Part& part = parts[jobs[j].first];
+          return to_json(runner.run(part.seed->config(), part.seed->models(), part.phase, jobs[j].second)).dump();
+        },
+        [&](int j, const std::string& bytes) {  // the root, as each goal finishes
+          Part& part = parts[jobs[j].first];
+          insert(part, record_from_json(json::parse(bytes)));
+          save_records(part.progress, part.records);
+          ++done;
+          if (!observer_.advance) return;
+          // Name the phase and seed when the stage holds several.
+          std::string detail = specs.size() > 1 ? part.phase.label() + ": " : "";
+          if (!part.seed->tag().empty()) detail = part.seed->tag() + " " + detail;
+          observer_.advance(done, detail + summary_of(part.records));
+        });
+    if (!root)
+      for (std::size_t j = 0; j < jobs.size(); ++j)
+        insert(parts[jobs[j].first], record_from_json(json::parse(results[j])));
+    if (root && observer_.end_phase) observer_.end_phase();
+    for (Part& part : parts) {
+      part.seed->log(part.phase.label() + ": " + summary_of(part.records));
+      auto& all = part.seed->results().records;
+      all.insert(all.end(), part.records.begin(), part.records.end());
+      if (part.phase.name != "test") part.seed->write_dataset(part.phase, part.records);
+    }
   }
 
   const ExperimentConfig& config_;
-  fs::path dir_;
   const plugin::PluginRegistry& registry_;
   const ExperimentObserver& observer_;
-  Simulation sim_;
-  decant_scene_info scene_;
-  ModelSet models_;
-  State start_state_;
-  HighLevelState start_;
-  std::ofstream log_;
+  Team& team_;
+  std::vector<std::unique_ptr<SeedExperiment>> seeds_;
+  std::string label_;
 };
 
 }  // namespace
 
+std::vector<ExperimentResults> run_experiments(const ExperimentConfig& config, const std::vector<SeedFolder>& seeds,
+                                               const plugin::PluginRegistry& registry,
+                                               const ExperimentObserver& observer, Team& team) {
+  return Protocol(config, seeds, registry, observer, team).run();
+}
+
 ExperimentResults run_experiment(const ExperimentConfig& config, const std::string& out_dir,
-                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer) {
-  Runner runner(config, out_dir, registry, observer);
-  return runner.run();
+                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer,
+                                 Team& team) {
+  return run_experiments(config, {{config.seed, out_dir}}, registry, observer, team).front();
 }
 
 }  // namespace decant::planning

@@ -11,6 +11,7 @@
 #include "planners/execution.hpp"
 #include "planners/planner.hpp"
 #include "planners/task.hpp"
+#include "planners/team.hpp"
 
 namespace decant::planning {
 
@@ -89,7 +90,8 @@ struct ExperimentResults {
   double seconds = 0;
 };
 
-// Progress of long phases and messages for the log; all callbacks optional.
+// Progress of long phases and messages for the log; all callbacks optional, called on the
+// team's root only. A phase here is a stage of the protocol: all goals between two fits.
 struct ExperimentObserver {
   std::function<void(const std::string& phase, int total)> begin_phase;
   std::function<void(int done, const std::string& detail)> advance;
@@ -100,9 +102,23 @@ struct ExperimentObserver {
 // Runs (or resumes) the experiment in `out_dir`: every finished goal is kept on disk, so
 // a re-run with the same directory and config continues where it stopped and gives the
 // same results. Writes datasets/, models/, results.json, results.csv, timing.json,
-// figure4.png, log.txt.
+// figure4.png, log.txt. The goals of each phase are spread over the team's members (see
+// team.hpp); the results do not depend on how many there are.
 ExperimentResults run_experiment(const ExperimentConfig& config, const std::string& out_dir,
-                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer = {});
+                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer = {},
+                                 Team& team = solo_team());
+
+// One seed's experiment and its folder.
+struct SeedFolder {
+  std::uint64_t seed = 0;
+  std::string dir;
+};
+// The experiments of several seeds (config.seed is replaced by each), run together: each
+// phase's goals of every seed form one pool of goals for the team. Each folder ends up as
+// run_experiment would leave it. Results in the order of `seeds`.
+std::vector<ExperimentResults> run_experiments(const ExperimentConfig& config, const std::vector<SeedFolder>& seeds,
+                                               const plugin::PluginRegistry& registry,
+                                               const ExperimentObserver& observer = {}, Team& team = solo_team());
 
 // The Figure-4 table as text.
 std::string format_summary(const std::vector<SummaryRow>& rows);

@@ -63,9 +63,11 @@ void ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transit
     for (const Transition& t : it->second) rows.add(t.s, t.params, t.s_next);
     auto model = std::make_shared<plugin::ModelInstance>(create(s.config.model, s.config.name, s.config.model_options));
     model->fit(rows, seed);
-    fs::create_directories(dir / ("round_" + std::to_string(round)));
     s.effect_file = "round_" + std::to_string(round) + "/" + s.config.name + "." + s.config.model + ".model";
-    model->save((dir / s.effect_file).string());
+    if (!dir.empty()) {
+      fs::create_directories(dir / ("round_" + std::to_string(round)));
+      model->save((dir / s.effect_file).string());
+    }
     s.effect = model;
   }
 }
@@ -89,9 +91,11 @@ MdeValidation ModelSet::fit_mde(const std::string& skill, const std::vector<Tran
   for (const Transition& t : train) rows.add(t.s, t.params, t.s_next, deviation_of(skill, t));
   auto mde = std::make_shared<plugin::ModelInstance>(create(config_.mde_model, skill, config_.mde_options));
   mde->fit(rows, seed);
-  fs::create_directories(dir / ("round_" + std::to_string(round)));
   s.deviation_file = "round_" + std::to_string(round) + "/" + skill + "." + v.model + "." + config_.mde_model + ".model";
-  mde->save((dir / s.deviation_file).string());
+  if (!dir.empty()) {
+    fs::create_directories(dir / ("round_" + std::to_string(round)));
+    mde->save((dir / s.deviation_file).string());
+  }
   s.deviation = mde;
   int inside = 0;
   for (const Transition& t : validation) {

@@ -22,11 +22,11 @@ class ModelSet {
   // Before any data: a learned skill uses its initial model, the others their model.
   void use_initial_models();
   // Fits every skill's model that needs data on that skill's transitions (at least two),
-  // saves it under dir/round_<r>/ and uses it from now on.
+  // saves it under dir/round_<r>/ (unless dir is empty) and uses it from now on.
   void fit_effect_models(const std::map<std::string, std::vector<Transition>>& data, std::uint64_t seed,
                          const std::filesystem::path& dir, int round);
-  // Fits the skill's MDE on the deviations of its current model over `train`, saves it and
-  // reports its error on `validation`.
+  // Fits the skill's MDE on the deviations of its current model over `train`, saves it
+  // (unless dir is empty) and reports its error on `validation`.
   MdeValidation fit_mde(const std::string& skill, const std::vector<Transition>& train,
                         const std::vector<Transition>& validation, std::uint64_t seed,
                         const std::filesystem::path& dir, int round);

@@ -97,18 +97,30 @@ GoalRecord record_from_json(const json& j) {
   return r;
 }
 
-std::vector<GoalRecord> load_records(const std::filesystem::path& path) {
+std::string read_progress_text(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) return "";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open this progress file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<GoalRecord> parse_records(const std::string& text, const std::filesystem::path& path) {
   std::vector<GoalRecord> records;
-  if (!std::filesystem::exists(path)) return records;
-  std::ifstream in(path);
+  if (text.empty()) return records;
   try {
-    const json root = json::parse(in);
+    const json root = json::parse(text);
     for (const json& r : root.at("records")) records.push_back(record_from_json(r));
   } catch (const std::exception& e) {
     throw std::runtime_error(path.string() + ": cannot resume from this progress file (" + e.what() +
                              "); remove it to redo the phase");
   }
   return records;
+}
+
+std::vector<GoalRecord> load_records(const std::filesystem::path& path) {
+  return parse_records(read_progress_text(path), path);
 }
 
 void save_records(const std::filesystem::path& path, const std::vector<GoalRecord>& records) {

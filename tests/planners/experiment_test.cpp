@@ -107,6 +107,17 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
     EXPECT_EQ(file_text(resumed / file), file_text(whole / file)) << file;
   EXPECT_EQ(file_text(whole / "results.json").find("seconds"), std::string::npos);
   EXPECT_NE(file_text(whole / "timing.json").find("median_plan_seconds"), std::string::npos);
+  // Goals finished out of order (as ranks of an MPI run finish them) leave holes in a
+  // progress file: the re-run fills them and gives the same results.
+  const fs::path progress = resumed / "progress" / "round_1_collect_mde.json";
+  nlohmann::json records = nlohmann::json::parse(file_text(progress));
+  ASSERT_EQ(records["records"].size(), 4u);
+  records["records"].erase(records["records"].begin() + 1);
+  std::ofstream(progress) << records.dump();
+  fs::remove(resumed / "results.json");
+  run_experiment(config, resumed.string(), registry());
+  EXPECT_EQ(file_text(resumed / "results.json"), file_text(whole / "results.json"));
+  EXPECT_EQ(nlohmann::json::parse(file_text(progress))["records"].size(), 4u);
   // Another configuration in the same folder is refused rather than mixed in.
   ExperimentConfig other = config;
   other.seed = 99;

@@ -10,6 +10,7 @@ add_library(decant_planners STATIC
   planner.cpp
   plot.cpp
   records.cpp
+  statistics.cpp
   task.cpp
   team.cpp
 )

@@ -1,5 +1,9 @@
 #include "planners/figure.hpp"
 
+#include <algorithm>
+
+#include "planners/statistics.hpp"
+
 namespace decant::planning {
 
 plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle) {
@@ -41,11 +45,16 @@ void write_figure4(const std::vector<Figure4Bar>& bars, const std::string& title
 
 void write_figure4(const std::vector<SummaryRow>& rows, int round, const std::string& path) {
   std::vector<Figure4Bar> bars;
-  for (const SummaryRow& r : rows)
-    if (r.round == round)
-      bars.push_back({r.task, r.planner, r.plan_found_rate, plot::kAuto, plot::kAuto, r.success_given_plan, plot::kAuto,
-                      plot::kAuto});
-  write_figure4(bars, "Planning with and without model preconditions, round " + std::to_string(round), "", path);
+  int goals = 0;
+  for (const SummaryRow& r : rows) {
+    if (r.round != round) continue;
+    const Interval found = wilson_interval(r.plans_found, r.goals), success = wilson_interval(r.successes, r.plans_found);
+    bars.push_back({r.task, r.planner, r.plan_found_rate, found.low, found.high, r.success_given_plan, success.low,
+                    success.high});
+    goals = std::max(goals, r.goals);
+  }
+  write_figure4(bars, "Planning with and without model preconditions, round " + std::to_string(round),
+                std::to_string(goals) + " goals per task; error bars: 95% Wilson intervals", path);
 }
 
 }  // namespace decant::planning

@@ -11,5 +11,6 @@ int ml_command(int argc, char** argv);
 int render_command(int argc, char** argv);
 int plan_command(int argc, char** argv);
 int experiment_command(int argc, char** argv);
+int study_command(int argc, char** argv);
 
 }  // namespace decant::cli

@@ -22,6 +22,7 @@ const Command kCommands[] = {
     {"render", decant::cli::render_command, "render a rollout or exported frames off-screen (PNG, filmstrip, GIF)"},
     {"plan", decant::cli::plan_command, "plan one goal with model preconditions, execute it, print the outcome"},
     {"experiment", decant::cli::experiment_command, "run the paper's data collection and evaluation end to end"},
+    {"study", decant::cli::study_command, "run the experiment for many seeds and pool them with 95% intervals"},
 };
 
 void print_help() {

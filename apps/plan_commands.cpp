@@ -18,6 +18,7 @@
 #include "engine/simulation.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
+#include "planners/study.hpp"
 
 namespace decant::cli {
 
@@ -55,6 +56,37 @@ void print_plan(const planning::PlanResult& result) {
       std::printf(", MDE mu %.4f sigma %.4f", s.deviation_mean, s.deviation_std);
     std::printf("\n     predicted: %s\n", format_state(s.predicted).c_str());
   }
+}
+
+// Progress bars and log lines on stderr for a long run.
+struct ConsoleObserver {
+  ConsoleObserver() {
+    observer.begin_phase = [this](const std::string& phase, int total) {
+      progress = std::make_unique<Progress>(phase, total, true);
+    };
+    observer.advance = [this](int done, const std::string& detail) { progress->update(done, detail); };
+    observer.end_phase = [this] {
+      progress->finish();
+      progress.reset();
+    };
+    observer.message = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  ConsoleObserver(const ConsoleObserver&) = delete;
+  ConsoleObserver& operator=(const ConsoleObserver&) = delete;
+  std::unique_ptr<Progress> progress;
+  planning::ExperimentObserver observer;
+};
+
+// The experiment's configuration with the command line's overrides.
+planning::ExperimentConfig experiment_config(const ArgParser& args, const std::string& config_path, int rounds,
+                                             int threads) {
+  planning::ExperimentConfig config =
+      config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
+  if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
+  if (args.given("threads") && threads < 1) throw UsageError("--threads must be at least 1");
+  if (rounds > 0) config.rounds = rounds;
+  if (threads > 0) config.threads = threads;
+  return config;
 }
 
 }  // namespace
@@ -157,28 +189,14 @@ int experiment_command(int argc, char** argv) {
                 "figure5_accurate.png / figure5_inaccurate.png. Interrupt at any time: re-running\n"
                 "with the same DIR and settings continues after the last finished goal.");
     if (!args.parse(argc, argv)) return kExitOk;
-    planning::ExperimentConfig config =
-        config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
-    if (rounds > 0) config.rounds = rounds;
-    if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
+    planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads);
+    if (args.given("seed") && seed < 0) throw UsageError("--seed must not be negative");
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
-    if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
 
-    std::unique_ptr<Progress> progress;
-    planning::ExperimentObserver observer;
-    observer.begin_phase = [&](const std::string& phase, int total) {
-      progress = std::make_unique<Progress>(phase, total, true);
-    };
-    observer.advance = [&](int done, const std::string& detail) { progress->update(done, detail); };
-    observer.end_phase = [&] {
-      progress->finish();
-      progress.reset();
-    };
-    observer.message = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-
-    const planning::ExperimentResults results = planning::run_experiment(config, out_dir, registry, observer);
+    ConsoleObserver console;
+    const planning::ExperimentResults results = planning::run_experiment(config, out_dir, registry, console.observer);
     std::printf("\nFigure 4: planning with model preconditions (ours) and without (control)\n%s",
                 planning::format_summary(results.summary).c_str());
     for (const planning::MdeValidation& v : results.validation)
@@ -187,6 +205,48 @@ int experiment_command(int argc, char** argv) {
                   100 * v.within_one_sigma);
     if (!no_figures) write_figure5(config, registry, results, out_dir);
     std::printf("experiment took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
+    return kExitOk;
+  }, is_bad_input);
+}
+
+int study_command(int argc, char** argv) {
+  return run_guarded("study", [&] {
+    std::string config_path, out_dir = "study", seeds_text = "0-9";
+    std::vector<std::string> plugins;
+    int rounds = 0, threads = 0, resamples = 10000;
+    ArgParser args("study",
+                   "Runs the paper's experiment for several seeds, each in OUT/seed_S/ exactly as 'decant\n"
+                   "experiment' leaves it (resumable, inspectable), then pools them: per round, task and\n"
+                   "planner the plan-found rate and success given a plan with 95% Wilson intervals and the\n"
+                   "mean of per-seed rates with a bootstrap over seeds; and ours - control on the same goals\n"
+                   "with Newcombe's paired 95% interval and an exact McNemar p-value.");
+    args.option("seeds", "LIST", "seeds to run: ranges and lists, e.g. 0-9 or 0,3,5-7 (default 0-9)", &seeds_text)
+        .option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
+        .option("out", "DIR", "output folder (default: study); re-running with it resumes", &out_dir)
+        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
+        .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
+        .epilog("Outputs in DIR: seed_S/ (one experiment per seed), study.json and study.csv (every\n"
+                "estimate with its interval; byte-identical for the same settings), timing.json,\n"
+                "figure4.png (the last round, with error bars) and rounds.png (with --rounds > 1).\n"
+                "Under 'mpirun -n N decant study ...' the goals are spread over the N ranks and the\n"
+                "files are the same as a serial run's. Interrupt at any time: re-running with the same\n"
+                "DIR and settings continues after the last finished goal of every seed.");
+    if (!args.parse(argc, argv)) return kExitOk;
+    if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
+    planning::StudyConfig study;
+    study.experiment = experiment_config(args, config_path, rounds, threads);
+    study.seeds = planning::parse_seed_list(seeds_text);
+    study.bootstrap_resamples = resamples;
+    plugins.insert(plugins.begin(), study.experiment.plugins.begin(), study.experiment.plugins.end());
+    const plugin::PluginRegistry registry = load_registry(plugins);
+
+    ConsoleObserver console;
+    const planning::StudyResults results = planning::run_study(study, out_dir, registry, console.observer);
+    std::printf("\nFigure 4 over %zu seeds (pooled goals; intervals are 95%%)\n%s", results.seeds.size(),
+                planning::format_study(results).c_str());
+    std::printf("study took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
   }, is_bad_input);
 }

@@ -11,6 +11,7 @@ add_library(decant_planners STATIC
   plot.cpp
   records.cpp
   statistics.cpp
+  study.cpp
   task.cpp
   team.cpp
 )

@@ -7,17 +7,14 @@
 
 namespace decant::planning {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
-
 Interval wilson_interval(int k, int n, double z) {
   if (n <= 0) return {};
   if (k < 0 || k > n) throw std::invalid_argument("wilson_interval: k must lie in [0, n]");
   const double p = static_cast<double>(k) / n, z2 = z * z, denominator = 1 + z2 / n;
   const double centre = (p + z2 / (2.0 * n)) / denominator;
   const double half = z / denominator * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 and k = n the ends are exactly 0 and 1 (rounding would leave 1e-17 off).
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double PairedCounts::difference() const {

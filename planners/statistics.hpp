@@ -19,9 +19,10 @@
 
 namespace decant::planning {
 
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct Interval {
-  double low = std::numeric_limits<double>::quiet_NaN();
-  double high = std::numeric_limits<double>::quiet_NaN();
+  double low = kNaN, high = kNaN;
 };
 
 inline constexpr double kZ95 = 1.959963984540054;  // the standard normal's 97.5% quantile

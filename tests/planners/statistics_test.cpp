@@ -21,6 +21,8 @@ TEST(Statistics, WilsonIntervalsOfKnownProportions) {
   const Interval b = wilson_interval(48, 50);
   EXPECT_NEAR(b.low, 0.865399093125, 1e-11);
   EXPECT_NEAR(b.high, 0.988961115672, 1e-11);
+  EXPECT_DOUBLE_EQ(wilson_interval(10, 10).high, 1.0);
+  EXPECT_NEAR(wilson_interval(10, 10).low, 1 - 0.277532799863, 1e-11);
   EXPECT_TRUE(std::isnan(wilson_interval(0, 0).low));
   EXPECT_THROW(wilson_interval(3, 2), std::invalid_argument);
 }

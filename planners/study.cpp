@@ -1,0 +1,437 @@
+#include "planners/study.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "engine/atomic_file.hpp"
+#include "planners/figure.hpp"
+#include "planners/plot.hpp"
+
+namespace decant::planning {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::vector<std::uint64_t> parse_seed_list(const std::string& text) {
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument("--seeds: expected seeds such as 0-9 or 0,3,5-7, got '" + text + "'");
+    try {
+      return static_cast<std::uint64_t>(std::stoull(part));
+    } catch (const std::out_of_range&) {
+      throw std::invalid_argument("--seeds: '" + part + "' is too large");
+    }
+  };
+  std::set<std::uint64_t> seeds;
+  std::stringstream parts(text);
+  std::string part;
+  while (std::getline(parts, part, ',')) {
+    const auto dash = part.find('-');
+    if (dash == std::string::npos) {
+      seeds.insert(number(part));
+      continue;
+    }
+    const std::uint64_t first = number(part.substr(0, dash)), last = number(part.substr(dash + 1));
+    if (last < first) throw std::invalid_argument("--seeds: the range '" + part + "' runs backwards");
+    if (last - first >= 100000) throw std::invalid_argument("--seeds: the range '" + part + "' is too long");
+    for (std::uint64_t s = first; s <= last; ++s) seeds.insert(s);
+  }
+  if (seeds.empty() || text.back() == ',')
+    throw std::invalid_argument("--seeds: expected seeds such as 0-9 or 0,3,5-7, got '" + text + "'");
+  return {seeds.begin(), seeds.end()};
+}
+
+std::string seed_folder(const std::string& out_dir, std::uint64_t seed) {
+  return (fs::path(out_dir) / ("seed_" + std::to_string(seed))).string();
+}
+
+// --- Aggregation ------------------------------------------------------------------------
+
+namespace {
+
+double ratio(int k, int n) { return n > 0 ? static_cast<double>(k) / n : kNaN; }
+
+// Counts of one seed's goals of one round, task and planner.
+struct SeedCounts {
+  int goals = 0, found = 0, successes = 0;
+};
+
+RateEstimate estimate(const std::vector<std::pair<int, int>>& per_seed, int resamples, std::uint64_t seed) {
+  RateEstimate e;
+  std::vector<double> rates;
+  for (const auto& [k, n] : per_seed) {
+    e.count += k;
+    e.total += n;
+    if (n > 0) rates.push_back(ratio(k, n));
+  }
+  e.pooled = ratio(e.count, e.total);
+  e.wilson = wilson_interval(e.count, e.total);
+  e.seeds = static_cast<int>(rates.size());
+  e.seed_mean = mean_of(rates);
+  e.bootstrap = bootstrap_mean_interval(rates, resamples, seed);
+  return e;
+}
+
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+}  // namespace
+
+StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std::vector<ExperimentResults>& experiments,
+                             int resamples, std::uint64_t bootstrap_seed) {
+  if (seeds.size() != experiments.size()) throw std::invalid_argument("aggregate_study: one experiment per seed");
+  StudyResults out;
+  out.seeds = seeds;
+  out.experiments = experiments;
+  using Key = std::tuple<int, std::string, std::string>;  // round, task, planner
+  std::map<Key, std::vector<SeedCounts>> counts;
+  std::map<Key, std::vector<double>> times;
+  std::map<Key, std::pair<double, int>> spill;  // sum over executed plans, executed plans
+  std::map<Key, double> expansions;
+  // Paired: for each round and task, the (ours, control) outcomes of each goal of each seed.
+  using Outcome = std::pair<bool, bool>;  // found, succeeded
+  std::map<std::pair<int, std::string>, std::vector<std::map<int, std::pair<Outcome, Outcome>>>> pairs;
+  for (std::size_t s = 0; s < experiments.size(); ++s) {
+    std::map<Key, SeedCounts> mine;
+    for (const GoalRecord& r : experiments[s].records) {
+      if (r.phase != "test") continue;
+      const Key key{r.round, task_kind_name(r.task), r.planner};
+      SeedCounts& c = mine[key];
+      const bool succeeded = r.plan.found && r.executed && r.execution.success;
+      ++c.goals;
+      c.found += r.plan.found;
+      c.successes += succeeded;
+      times[key].push_back(r.plan.seconds);
+      expansions[key] += r.plan.expansions;
+      if (r.executed) {
+        spill[key].first += planning::spilled(r.execution.final_state);
+        ++spill[key].second;
+      }
+      auto& by_goal = pairs[{r.round, task_kind_name(r.task)}];
+      by_goal.resize(experiments.size());
+      auto& pair = by_goal[s][r.index];
+      (r.planner == "ours" ? pair.first : pair.second) = {r.plan.found, succeeded};
+    }
+    for (auto& [key, c] : mine) {
+      auto& list = counts[key];
+      list.resize(experiments.size());
+      list[s] = c;
+    }
+  }
+  for (const auto& [key, per_seed] : counts) {
+    StudyRow row;
+    std::tie(row.round, row.task, row.planner) = key;
+    std::vector<std::pair<int, int>> found, given_plan, overall;
+    for (const SeedCounts& c : per_seed) {
+      if (c.goals == 0) continue;  // this seed has not run the row
+      ++row.seeds;
+      row.goals += c.goals;
+      found.emplace_back(c.found, c.goals);
+      given_plan.emplace_back(c.successes, c.found);
+      overall.emplace_back(c.successes, c.goals);
+    }
+    row.plan_found = estimate(found, resamples, bootstrap_seed);
+    row.success_given_plan = estimate(given_plan, resamples, bootstrap_seed);
+    row.success = estimate(overall, resamples, bootstrap_seed);
+    const auto& [spill_sum, executed] = spill[key];
+    row.mean_spill = executed ? spill_sum / executed : kNaN;
+    row.mean_expansions = row.goals ? expansions[key] / row.goals : kNaN;
+    row.median_plan_seconds = median(times[key]);
+    row.mean_plan_seconds = mean_of(times[key]);
+    out.rows.push_back(row);
+  }
+  for (const auto& [key, per_seed] : pairs) {
+    for (const char* metric : {"plan_found", "success", "success_both_planned"}) {
+      PairedComparison c;
+      std::tie(c.round, c.task) = key;
+      c.metric = metric;
+      std::vector<double> differences;
+      for (const auto& goals : per_seed) {
+        PairedCounts mine;
+        for (const auto& [index, pair] : goals) {
+          const auto& [ours, control] = pair;
+          bool a = false, b = false;
+          if (c.metric == "plan_found") {
+            a = ours.first, b = control.first;
+          } else if (c.metric == "success") {
+            a = ours.second, b = control.second;
+          } else {
+            if (!ours.first || !control.first) continue;
+            a = ours.second, b = control.second;
+          }
+          (a && b ? mine.both : a ? mine.first_only : b ? mine.second_only : mine.neither) += 1;
+        }
+        if (mine.pairs() == 0) continue;
+        differences.push_back(mine.difference());
+        c.counts.both += mine.both;
+        c.counts.first_only += mine.first_only;
+        c.counts.second_only += mine.second_only;
+        c.counts.neither += mine.neither;
+      }
+      c.difference = c.counts.difference();
+      c.newcombe = newcombe_paired_interval(c.counts);
+      c.mcnemar_p = mcnemar_exact_p(c.counts.first_only, c.counts.second_only);
+      c.seeds = static_cast<int>(differences.size());
+      c.seed_mean = mean_of(differences);
+      c.bootstrap = bootstrap_mean_interval(differences, resamples, bootstrap_seed);
+      out.comparisons.push_back(c);
+    }
+  }
+  return out;
+}
+
+// --- Output files --------------------------------------------------------------------------
+
+namespace {
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json interval(const Interval& i) { return json::array({number(i.low), number(i.high)}); }
+
+json to_json(const RateEstimate& e) {
+  return {{"count", e.count},
+          {"total", e.total},
+          {"pooled", number(e.pooled)},
+          {"wilson", interval(e.wilson)},
+          {"seeds", e.seeds},
+          {"seed_mean", number(e.seed_mean)},
+          {"bootstrap", interval(e.bootstrap)}};
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  return json(v).dump();
+}
+
+// study.csv, tidy: one estimate per line.
+std::string study_csv(const StudyResults& r) {
+  std::ostringstream out;
+  out << "round,task,planner,metric,estimate,ci_low,ci_high,interval,count,total,seeds,p_value\n";
+  auto line = [&](int round, const std::string& task, const std::string& planner, const std::string& metric,
+                  double value, const Interval& i, const std::string& method, const std::string& count,
+                  const std::string& total, int seeds, double p) {
+    out << round << "," << task << "," << planner << "," << metric << "," << csv_number(value) << ","
+        << csv_number(i.low) << "," << csv_number(i.high) << "," << method << "," << count << "," << total << ","
+        << seeds << "," << csv_number(p) << "\n";
+  };
+  for (const StudyRow& row : r.rows) {
+    for (const auto& [name, e] : {std::pair<const char*, const RateEstimate&>{"plan_found_rate", row.plan_found},
+                                  {"success_given_plan", row.success_given_plan},
+                                  {"success_rate", row.success}}) {
+      line(row.round, row.task, row.planner, name, e.pooled, e.wilson, "wilson", std::to_string(e.count),
+           std::to_string(e.total), row.seeds, kNaN);
+      line(row.round, row.task, row.planner, std::string(name) + "_seed_mean", e.seed_mean, e.bootstrap,
+           "bootstrap_over_seeds", "", "", e.seeds, kNaN);
+    }
+    line(row.round, row.task, row.planner, "mean_spill", row.mean_spill, {}, "", "", "", row.seeds, kNaN);
+    line(row.round, row.task, row.planner, "mean_expansions", row.mean_expansions, {}, "", "", "", row.seeds, kNaN);
+  }
+  for (const PairedComparison& c : r.comparisons) {
+    const std::string discordant = std::to_string(c.counts.first_only) + "/" + std::to_string(c.counts.second_only);
+    line(c.round, c.task, "ours-control", c.metric + "_difference", c.difference, c.newcombe, "newcombe_paired",
+         discordant, std::to_string(c.counts.pairs()), c.seeds, c.mcnemar_p);
+    line(c.round, c.task, "ours-control", c.metric + "_difference_seed_mean", c.seed_mean, c.bootstrap,
+         "bootstrap_over_seeds", "", "", c.seeds, kNaN);
+  }
+  return out.str();
+}
+
+json study_json(const StudyConfig& config, const StudyResults& r) {
+  json rows = json::array();
+  for (const StudyRow& row : r.rows)
+    rows.push_back({{"round", row.round},
+                    {"task", row.task},
+                    {"planner", row.planner},
+                    {"seeds", row.seeds},
+                    {"goals", row.goals},
+                    {"plan_found", to_json(row.plan_found)},
+                    {"success_given_plan", to_json(row.success_given_plan)},
+                    {"success", to_json(row.success)},
+                    {"mean_spill", number(row.mean_spill)},
+                    {"mean_expansions", number(row.mean_expansions)}});
+  json paired = json::array();
+  for (const PairedComparison& c : r.comparisons)
+    paired.push_back({{"round", c.round},
+                      {"task", c.task},
+                      {"metric", c.metric},
+                      {"pairs", c.counts.pairs()},
+                      {"both", c.counts.both},
+                      {"ours_only", c.counts.first_only},
+                      {"control_only", c.counts.second_only},
+                      {"neither", c.counts.neither},
+                      {"difference", number(c.difference)},
+                      {"newcombe", interval(c.newcombe)},
+                      {"mcnemar_p", number(c.mcnemar_p)},
+                      {"seeds", c.seeds},
+                      {"seed_mean", number(c.seed_mean)},
+                      {"bootstrap", interval(c.bootstrap)}});
+  json settings = json::parse(experiment_config_to_json(config.experiment));
+  settings.erase("seed");
+  settings.erase("threads");  // how fast, not what: results do not depend on it
+  return {{"seeds", r.seeds},
+          {"settings", settings},
+          {"methods",
+           {{"pooled", "Wilson score interval, 95%, over all goals of all seeds"},
+            {"seed_mean", "percentile bootstrap over seeds of the mean of per-seed rates, 95%"},
+            {"paired_difference", "ours minus control on the same goals; Newcombe (1998) method 10, 95%"},
+            {"paired_test", "exact McNemar test (two-sided binomial on the discordant pairs)"},
+            {"bootstrap_resamples", config.bootstrap_resamples},
+            {"bootstrap_seed", config.bootstrap_seed}}},
+          {"rows", rows},
+          {"paired", paired}};
+}
+
+// Plan found and success given a plan per round, with Wilson intervals: does "ours" find
+// more plans round over round?
+void write_rounds_figure(const StudyResults& r, const std::string& path) {
+  plot::Figure figure(1100, 560, "Round over round, " + std::to_string(r.seeds.size()) + " seeds pooled");
+  figure.set_subtitle("error bars: 95% Wilson intervals");
+  figure.set_shared_legend(true);
+  int rounds = 0;
+  for (const StudyRow& row : r.rows) rounds = std::max(rounds, row.round);
+  const std::vector<std::pair<std::string, std::string>> lines = {{"box-at-location", "ours"},
+                                                                  {"box-at-location", "control"},
+                                                                  {"water-in-box", "ours"},
+                                                                  {"water-in-box", "control"}};
+  for (int panel = 0; panel < 2; ++panel) {
+    plot::Panel& p = figure.add_panel(panel == 0 ? "Plan found (%)" : "Success given a plan (%)");
+    p.x.label = "round";
+    p.x.min = 0.75;
+    p.x.max = rounds + 0.25;
+    p.x.tick_step = 1;
+    p.y.min = 0;
+    p.y.max = 100;
+    p.y.tick_step = 25;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      plot::Series s;
+      s.label =
+          std::string(lines[k].first == "box-at-location" ? "BoxAtLocation" : "WaterInBox") + ", " + lines[k].second;
+      s.colour = plot::colour(lines[k].second == "ours" ? 0 : 1);
+      s.marker = lines[k].first == "box-at-location" ? plot::Marker::Square : plot::Marker::Circle;
+      s.dash = lines[k].first == "box-at-location" ? 6 : 0;
+      for (const StudyRow& row : r.rows) {
+        if (row.task != lines[k].first || row.planner != lines[k].second) continue;
+        const RateEstimate& e = panel == 0 ? row.plan_found : row.success_given_plan;
+        const double shift = (static_cast<double>(k) - 1.5) * 0.04;  // keep error bars apart
+        s.x.push_back(row.round + shift);
+        s.y.push_back(100 * e.pooled);
+        s.y_low.push_back(100 * e.wilson.low);
+        s.y_high.push_back(100 * e.wilson.high);
+      }
+      p.series.push_back(s);
+    }
+  }
+  figure.write_png(path);
+}
+
+void write_study_files(const StudyConfig& config, const StudyResults& r, const std::string& out_dir) {
+  write_file_atomically((fs::path(out_dir) / "study.json").string(), study_json(config, r).dump(2) + "\n");
+  write_file_atomically((fs::path(out_dir) / "study.csv").string(), study_csv(r));
+  json timing = json::array();
+  for (const StudyRow& row : r.rows)
+    timing.push_back({{"round", row.round},
+                      {"task", row.task},
+                      {"planner", row.planner},
+                      {"median_plan_seconds", number(row.median_plan_seconds)},
+                      {"mean_plan_seconds", number(row.mean_plan_seconds)}});
+  write_file_atomically((fs::path(out_dir) / "timing.json").string(),
+                        json{{"seconds_this_run", r.seconds}, {"planning", timing}}.dump(2) + "\n");
+  int last = 0;
+  for (const StudyRow& row : r.rows) last = std::max(last, row.round);
+  std::vector<Figure4Bar> bars;
+  int goals = 0;
+  for (const StudyRow& row : r.rows)
+    if (row.round == last) {
+      bars.push_back({row.task, row.planner, row.plan_found.pooled, row.plan_found.wilson.low,
+                      row.plan_found.wilson.high, row.success_given_plan.pooled, row.success_given_plan.wilson.low,
+                      row.success_given_plan.wilson.high});
+      goals = std::max(goals, row.goals);
+    }
+  write_figure4(bars, "Planning with and without model preconditions, round " + std::to_string(last),
+                std::to_string(r.seeds.size()) + " seeds, " + std::to_string(goals) +
+                    " goals per task and planner; error bars: 95% Wilson intervals",
+                (fs::path(out_dir) / "figure4.png").string());
+  if (last > 1) write_rounds_figure(r, (fs::path(out_dir) / "rounds.png").string());
+}
+
+}  // namespace
+
+StudyResults run_study(const StudyConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
+                       const ExperimentObserver& observer, Team& team) {
+  if (config.seeds.empty()) throw std::invalid_argument("a study needs at least one seed");
+  const auto t0 = std::chrono::steady_clock::now();
+  if (team.is_root()) fs::create_directories(out_dir);
+  // N members run N seeds at a time: enough goals per stage for all, and finished seeds early.
+  const std::size_t group = static_cast<std::size_t>(config.seeds_at_once > 0 ? config.seeds_at_once : team.size());
+  std::vector<ExperimentResults> experiments;
+  for (std::size_t first = 0; first < config.seeds.size(); first += group) {
+    std::vector<SeedFolder> folders;
+    for (std::size_t k = first; k < std::min(config.seeds.size(), first + group); ++k)
+      folders.push_back({config.seeds[k], seed_folder(out_dir, config.seeds[k])});
+    for (ExperimentResults& e : run_experiments(config.experiment, folders, registry, observer, team))
+      experiments.push_back(std::move(e));
+    if (team.is_root() && observer.message)
+      observer.message("study: " + std::to_string(experiments.size()) + "/" + std::to_string(config.seeds.size()) +
+                       " seeds done");
+  }
+  StudyResults results = aggregate_study(config.seeds, experiments, config.bootstrap_resamples, config.bootstrap_seed);
+  results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (team.is_root()) write_study_files(config, results, out_dir);
+  return results;
+}
+
+// --- The table ---------------------------------------------------------------------------
+
+std::string format_study(const StudyResults& r) {
+  std::ostringstream out;
+  char line[320];
+  // "value [low, high]" in percent, or "-" where a rate is undefined (no plans, no pairs).
+  auto cell = [](double v, const Interval& i, bool sign) {
+    if (!std::isfinite(v)) return std::string("-");
+    char text[64];
+    std::snprintf(text, sizeof text, sign ? "%+5.1f [%+5.1f, %+5.1f]" : "%5.1f [%5.1f, %5.1f]", 100 * v, 100 * i.low,
+                  100 * i.high);
+    return std::string(text);
+  };
+  std::snprintf(line, sizeof line, "%-5s %-16s %-8s %5s %6s  %-24s %-24s %7s\n", "round", "task", "planner", "seeds",
+                "goals", "plan found % [95% CI]", "success|plan % [95% CI]", "spill %");
+  out << line;
+  for (const StudyRow& row : r.rows) {
+    char spill[32] = "-";
+    if (std::isfinite(row.mean_spill)) std::snprintf(spill, sizeof spill, "%.2f", 100 * row.mean_spill);
+    std::snprintf(line, sizeof line, "%-5d %-16s %-8s %5d %6d  %-24s %-24s %7s\n", row.round, row.task.c_str(),
+                  row.planner.c_str(), row.seeds, row.goals,
+                  cell(row.plan_found.pooled, row.plan_found.wilson, false).c_str(),
+                  cell(row.success_given_plan.pooled, row.success_given_plan.wilson, false).c_str(), spill);
+    out << line;
+  }
+  out << "\nours - control on the same goals, in percentage points: the pooled difference with\n"
+         "Newcombe's paired 95% CI and the exact McNemar p; the mean of per-seed differences with\n"
+         "a bootstrap 95% CI over seeds. ours/ctl: the pairs only ours / only control achieved.\n";
+  std::snprintf(line, sizeof line, "%-5s %-16s %-21s %6s %9s  %-26s %9s  %-26s\n", "round", "task", "metric", "pairs",
+                "ours/ctl", "difference [95% CI]", "McNemar p", "seed mean [95% CI]");
+  out << line;
+  for (const PairedComparison& c : r.comparisons) {
+    const std::string discordant = std::to_string(c.counts.first_only) + "/" + std::to_string(c.counts.second_only);
+    char p[32] = "-";
+    if (c.counts.pairs() > 0) std::snprintf(p, sizeof p, "%.3g", c.mcnemar_p);
+    std::snprintf(line, sizeof line, "%-5d %-16s %-21s %6d %9s  %-26s %9s  %-26s\n", c.round, c.task.c_str(),
+                  c.metric.c_str(), c.counts.pairs(), discordant.c_str(), cell(c.difference, c.newcombe, true).c_str(),
+                  p, cell(c.seed_mean, c.bootstrap, true).c_str());
+    out << line;
+  }
+  std::string text = out.str(), trimmed;  // without the padding at the ends of lines
+  std::stringstream lines(text);
+  for (std::string l; std::getline(lines, l);) trimmed += l.substr(0, l.find_last_not_of(' ') + 1) + "\n";
+  return trimmed;
+}
+
+}  // namespace decant::planning

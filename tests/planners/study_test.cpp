@@ -1,0 +1,202 @@
+// The study: its statistics on hand-made records (two seeds, every number worked out by
+// hand from the closed formulas), its seed lists, and a small study on the engine whose
+// files do not depend on how many seeds run at once.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/plugin/registry.hpp"
+#include "planners/study.hpp"
+#include "tests/engine/test_support.hpp"
+
+namespace decant::planning {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A test record: found = -1 means no plan; otherwise whether the executed plan succeeded.
+GoalRecord record(const std::string& task, const std::string& planner, int index, int outcome) {
+  GoalRecord r;
+  r.round = 1;
+  r.phase = "test";
+  r.planner = planner;
+  r.index = index;
+  r.task = parse_task_kind(task);
+  r.plan.found = outcome >= 0;
+  r.executed = r.plan.found;
+  r.execution.success = outcome == 1;
+  r.execution.final_state = {0, 0, 0, 0.9, 0.1};  // nothing spilled
+  return r;
+}
+
+ExperimentResults seed_records(const std::vector<int>& box_ours, const std::vector<int>& box_control,
+                               const std::vector<int>& water_ours, const std::vector<int>& water_control) {
+  ExperimentResults e;
+  for (std::size_t k = 0; k < box_ours.size(); ++k) {
+    e.records.push_back(record("box-at-location", "ours", static_cast<int>(k), box_ours[k]));
+    e.records.push_back(record("box-at-location", "control", static_cast<int>(k), box_control[k]));
+  }
+  for (std::size_t k = 0; k < water_ours.size(); ++k) {
+    e.records.push_back(record("water-in-box", "ours", static_cast<int>(k), water_ours[k]));
+    e.records.push_back(record("water-in-box", "control", static_cast<int>(k), water_control[k]));
+  }
+  GoalRecord collection = record("water-in-box", "prior-models", 0, 1);  // not a test goal: ignored
+  collection.phase = "collect_mde";
+  e.records.push_back(collection);
+  return e;
+}
+
+const StudyRow& row_of(const StudyResults& r, const std::string& task, const std::string& planner) {
+  for (const StudyRow& row : r.rows)
+    if (row.task == task && row.planner == planner) return row;
+  throw std::runtime_error("no row " + task + " " + planner);
+}
+
+const PairedComparison& pair_of(const StudyResults& r, const std::string& task, const std::string& metric) {
+  for (const PairedComparison& c : r.comparisons)
+    if (c.task == task && c.metric == metric) return c;
+  throw std::runtime_error("no comparison " + task + " " + metric);
+}
+
+TEST(Study, AggregatesTwoSeedsAsWorkedOutByHand) {
+  // Outcomes per goal: 1 success, 0 failure, -1 no plan.
+  const std::vector<ExperimentResults> seeds = {
+      seed_records({1, 1, 0, -1}, {1, 0, 0, 1}, {1, -1}, {0, 1}),
+      seed_records({1, 1, 1, 0}, {1, 1, -1, 0}, {-1, -1}, {1, -1}),
+  };
+  const StudyResults r = aggregate_study({0, 1}, seeds, 2000, 7);
+  ASSERT_EQ(r.rows.size(), 4u);
+
+  const StudyRow& box_ours = row_of(r, "box-at-location", "ours");
+  EXPECT_EQ(box_ours.seeds, 2);
+  EXPECT_EQ(box_ours.goals, 8);
+  EXPECT_EQ(box_ours.plan_found.count, 7);  // 3 + 4 of 8
+  EXPECT_NEAR(box_ours.plan_found.wilson.low, 0.529111817787, 1e-11);
+  EXPECT_NEAR(box_ours.plan_found.wilson.high, 0.977582508550, 1e-11);
+  EXPECT_NEAR(box_ours.plan_found.seed_mean, (0.75 + 1.0) / 2, 1e-15);
+  EXPECT_EQ(box_ours.success_given_plan.count, 5);  // 2 of 3, 3 of 4
+  EXPECT_EQ(box_ours.success_given_plan.total, 7);
+  EXPECT_NEAR(box_ours.success_given_plan.pooled, 5.0 / 7, 1e-15);
+  EXPECT_NEAR(box_ours.success_given_plan.wilson.low, 0.358934451833, 1e-11);
+  EXPECT_NEAR(box_ours.success_given_plan.wilson.high, 0.917781075996, 1e-11);
+  EXPECT_NEAR(box_ours.success_given_plan.seed_mean, (2.0 / 3 + 3.0 / 4) / 2, 1e-15);
+  EXPECT_NEAR(box_ours.success.pooled, 5.0 / 8, 1e-15);
+  EXPECT_NEAR(box_ours.success.wilson.low, 0.305742394603, 1e-11);
+  EXPECT_DOUBLE_EQ(box_ours.mean_spill, 0.0);
+
+  // A seed without a plan has no success-given-plan rate: one seed enters the mean.
+  const StudyRow& water_ours = row_of(r, "water-in-box", "ours");
+  EXPECT_EQ(water_ours.plan_found.count, 1);
+  EXPECT_NEAR(water_ours.plan_found.wilson.low, 0.045587260810, 1e-11);
+  EXPECT_NEAR(water_ours.plan_found.wilson.high, 0.699358157418, 1e-11);
+  EXPECT_EQ(water_ours.success_given_plan.seeds, 1);
+  EXPECT_DOUBLE_EQ(water_ours.success_given_plan.seed_mean, 1.0);
+  EXPECT_NEAR(water_ours.success_given_plan.wilson.low, 0.206549314377, 1e-11);
+  EXPECT_DOUBLE_EQ(water_ours.success_given_plan.wilson.high, 1.0);
+  const StudyRow& water_control = row_of(r, "water-in-box", "control");
+  EXPECT_EQ(water_control.success_given_plan.count, 2);
+  EXPECT_EQ(water_control.success_given_plan.total, 3);
+
+  // Paired, box, plan found: 6 both, ours only seed 1 goal 2, control only seed 0 goal 3.
+  const PairedComparison& found = pair_of(r, "box-at-location", "plan_found");
+  EXPECT_EQ(found.counts.both, 6);
+  EXPECT_EQ(found.counts.first_only, 1);
+  EXPECT_EQ(found.counts.second_only, 1);
+  EXPECT_DOUBLE_EQ(found.difference, 0.0);
+  EXPECT_DOUBLE_EQ(found.mcnemar_p, 1.0);  // 2 P(X <= 1), X ~ B(2, 1/2), capped at 1
+  EXPECT_NEAR(found.newcombe.low, -0.374565804709, 1e-11);
+  EXPECT_NEAR(found.newcombe.high, 0.374565804709, 1e-11);
+  // Paired, box, success: seed 0 (both 1, ours 1, control 1, neither 1), seed 1 (2, 1, 0, 1).
+  const PairedComparison& success = pair_of(r, "box-at-location", "success");
+  EXPECT_EQ(success.counts.both, 3);
+  EXPECT_EQ(success.counts.first_only, 2);
+  EXPECT_EQ(success.counts.second_only, 1);
+  EXPECT_EQ(success.counts.neither, 2);
+  EXPECT_DOUBLE_EQ(success.difference, 1.0 / 8);
+  EXPECT_DOUBLE_EQ(success.mcnemar_p, 1.0);  // 2 P(X <= 1), X ~ B(3, 1/2) = 1
+  EXPECT_NEAR(success.newcombe.low, -0.302816911570, 1e-11);
+  EXPECT_NEAR(success.newcombe.high, 0.496241209210, 1e-11);
+  EXPECT_EQ(success.seeds, 2);
+  EXPECT_DOUBLE_EQ(success.seed_mean, 0.125);  // seeds: 0/4 and 1/4
+  // Resampling two seeds gives means 0, 0.125 or 0.25; each end has probability 1/4.
+  EXPECT_DOUBLE_EQ(success.bootstrap.low, 0.0);
+  EXPECT_DOUBLE_EQ(success.bootstrap.high, 0.25);
+  // Only the goals both planners found a plan for.
+  const PairedComparison& both = pair_of(r, "box-at-location", "success_both_planned");
+  EXPECT_EQ(both.counts.pairs(), 6);
+  EXPECT_EQ(both.counts.first_only, 1);
+  EXPECT_EQ(both.counts.second_only, 0);
+  EXPECT_NEAR(both.newcombe.low, -0.221970625865, 1e-11);
+  EXPECT_NEAR(both.newcombe.high, 0.484929571482, 1e-11);
+  // Water, plan found: control alone found 2 plans; McNemar p = 2 / 4.
+  const PairedComparison& water = pair_of(r, "water-in-box", "plan_found");
+  EXPECT_DOUBLE_EQ(water.difference, -0.5);
+  EXPECT_DOUBLE_EQ(water.mcnemar_p, 0.5);
+  EXPECT_NEAR(water.newcombe.low, -0.789083268085, 1e-11);
+  EXPECT_NEAR(water.newcombe.high, 0.135488400583, 1e-11);
+  const std::string table = format_study(r);
+  EXPECT_NE(table.find("water-in-box"), std::string::npos);
+  EXPECT_NE(table.find(" 87.5 [ 52.9,  97.8]"), std::string::npos) << table;
+}
+
+TEST(Study, SeedListsTakeRangesAndLists) {
+  EXPECT_EQ(parse_seed_list("0-3"), (std::vector<std::uint64_t>{0, 1, 2, 3}));
+  EXPECT_EQ(parse_seed_list("5,1,2-3,2"), (std::vector<std::uint64_t>{1, 2, 3, 5}));
+  EXPECT_EQ(parse_seed_list("7"), (std::vector<std::uint64_t>{7}));
+  for (const char* bad : {"", "a", "3-1", "1,,2", "1,", "-2", "1-2-3", "0-1000000"})
+    EXPECT_THROW(parse_seed_list(bad), std::invalid_argument) << bad;
+}
+
+const plugin::PluginRegistry& registry() {
+  static const plugin::PluginRegistry r = [] {
+    plugin::PluginRegistry reg;
+    reg.load(testing::build_dir() + "/bin/plugins");
+    return reg;
+  }();
+  return r;
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnce) {
+  StudyConfig config;
+  config.experiment = load_experiment_config("tests/planners/small_experiment.json");
+  config.seeds = {0, 1};
+  config.bootstrap_resamples = 500;
+  const fs::path one = testing::temporary_directory("study-one"), two = testing::temporary_directory("study-two");
+  config.seeds_at_once = 1;
+  const StudyResults a = run_study(config, one.string(), registry());
+  config.seeds_at_once = 2;
+  int stages = 0;
+  ExperimentObserver observer;
+  observer.begin_phase = [&](const std::string& label, int total) {
+    ++stages;
+    if (label.find("test") != std::string::npos) {
+      EXPECT_EQ(total, 2 * 4 * 2);  // 2 seeds x 4 phases x 2 goals
+    }
+  };
+  const StudyResults b = run_study(config, two.string(), registry(), observer);
+  EXPECT_EQ(stages, 3);  // collect_f, collect_mde, test: both seeds in each
+  ASSERT_EQ(a.rows.size(), 4u);
+  EXPECT_EQ(a.rows[0].goals, 4);
+  for (const char* file : {"study.json", "study.csv", "seed_0/results.json", "seed_1/results.json",
+                           "seed_1/datasets/round_1_collect_mde_move_pourer.csv", "seed_0/models/manifest.json"})
+    EXPECT_EQ(file_text(one / file), file_text(two / file)) << file;
+  for (const char* file :
+       {"figure4.png", "timing.json", "seed_0/config.json", "seed_1/progress/round_1_collect_f.json"})
+    EXPECT_TRUE(fs::exists(two / file)) << file;
+  EXPECT_FALSE(fs::exists(two / "rounds.png"));  // one round
+  EXPECT_EQ(file_text(one / "study.json").find("plan_seconds"), std::string::npos);  // wall-clock: timing.json
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
+
+}  // namespace
+}  // namespace decant::planning

@@ -699,17 +699,40 @@ Panel& Figure::add_panel(std::string title) {
 
 namespace {
 
-constexpr int kSharedLegendHeight = 56;
+constexpr int kEntryGap = 40, kLegendRow = 26;
 
-// The panels' cells: rows of `columns` below the title, above a shared legend.
+// The shared legend's entries (each label once), in rows that fit the figure's width.
+std::vector<std::vector<LegendEntry>> shared_legend_rows(const std::vector<Panel>& panels, int width) {
+  std::vector<LegendEntry> entries;
+  for (const Panel& p : panels)
+    for (const LegendEntry& e : legend_entries(p))
+      if (std::none_of(entries.begin(), entries.end(), [&](const LegendEntry& o) { return o.label == e.label; }))
+        entries.push_back(e);
+  std::vector<std::vector<LegendEntry>> rows;
+  int used = 0;
+  for (const LegendEntry& e : entries) {
+    const int w = entry_width(e) + kEntryGap;
+    if (rows.empty() || used + w - kEntryGap > width - 20) {
+      rows.emplace_back();
+      used = 0;
+    }
+    rows.back().push_back(e);
+    used += w;
+  }
+  return rows;
+}
+
+int shared_legend_height(std::size_t rows) { return rows ? 30 + static_cast<int>(rows) * kLegendRow : 0; }
+
+// The panels' cells: rows of `columns` below the title, above `legend` pixels of legend.
 std::vector<Cell> cells(int width, int height, int columns, int n, const std::string& title,
-                        const std::string& subtitle, bool shared_legend) {
+                        const std::string& subtitle, int legend) {
   std::vector<Cell> out;
   if (n == 0) return out;
   columns = columns > 0 ? std::min(columns, n) : n;
   const int rows = (n + columns - 1) / columns;
   const int top = (title.empty() ? 8 : 20 + kTextHeight + 12) + (subtitle.empty() ? 0 : kTextHeight + 10);
-  const int bottom = height - (shared_legend ? kSharedLegendHeight : 0);
+  const int bottom = height - legend;
   for (int k = 0; k < n; ++k) {
     const int c = k % columns, r = k / columns;
     out.push_back({width * c / columns, top + (bottom - top) * r / rows, width * (c + 1) / columns,
@@ -722,8 +745,9 @@ std::vector<Cell> cells(int width, int height, int columns, int n, const std::st
 
 std::vector<Frame> Figure::frames() const {
   std::vector<Frame> out;
+  const int legend = shared_legend_ ? shared_legend_height(shared_legend_rows(panels_, width_).size()) : 0;
   const std::vector<Cell> c =
-      cells(width_, height_, columns_, static_cast<int>(panels_.size()), title_, subtitle_, shared_legend_);
+      cells(width_, height_, columns_, static_cast<int>(panels_.size()), title_, subtitle_, legend);
   for (std::size_t k = 0; k < panels_.size(); ++k) out.push_back(lay_out(panels_[k], c[k]).frame);
   return out;
 }
@@ -733,27 +757,25 @@ Image Figure::render() const {
   if (!title_.empty()) img.text(width_ / 2, 20, title_, kBlack, kScale, Image::Align::Centre);
   if (!subtitle_.empty())
     img.text(width_ / 2, title_.empty() ? 8 : 20 + kTextHeight + 10, subtitle_, kBlack, kScale, Image::Align::Centre);
+  const auto legend_rows =
+      shared_legend_ ? shared_legend_rows(panels_, width_) : std::vector<std::vector<LegendEntry>>{};
+  const int legend = shared_legend_height(legend_rows.size());
   const std::vector<Cell> c =
-      cells(width_, height_, columns_, static_cast<int>(panels_.size()), title_, subtitle_, shared_legend_);
+      cells(width_, height_, columns_, static_cast<int>(panels_.size()), title_, subtitle_, legend);
   for (std::size_t k = 0; k < panels_.size(); ++k) {
     Panel p = panels_[k];
     if (shared_legend_) p.legend = LegendPlace::None;
     draw_panel(img, p, lay_out(p, c[k]), c[k].y0);
   }
-  if (shared_legend_) {
-    std::vector<LegendEntry> entries;
-    for (const Panel& p : panels_)
-      for (const LegendEntry& e : legend_entries(p))
-        if (std::none_of(entries.begin(), entries.end(), [&](const LegendEntry& o) { return o.label == e.label; }))
-          entries.push_back(e);
-    int total = 0;
-    for (const LegendEntry& e : entries) total += entry_width(e) + 40;
-    int x = (width_ - total + 40) / 2;
-    const int y = height_ - kSharedLegendHeight + 16;
-    for (const LegendEntry& e : entries) {
+  for (std::size_t r = 0; r < legend_rows.size(); ++r) {
+    int total = -kEntryGap;
+    for (const LegendEntry& e : legend_rows[r]) total += entry_width(e) + kEntryGap;
+    int x = (width_ - total) / 2;
+    const int y = height_ - legend + 16 + static_cast<int>(r) * kLegendRow;
+    for (const LegendEntry& e : legend_rows[r]) {
       draw_swatch(img, x, y, e);
       img.text(x + kSwatch + 8, y + 2, e.label, kBlack, kScale);
-      x += entry_width(e) + 40;
+      x += entry_width(e) + kEntryGap;
     }
   }
   return img;

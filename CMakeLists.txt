@@ -14,6 +14,7 @@ option(DECANT_WERROR "Treat compiler warnings as errors" OFF)
 option(DECANT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DECANT_BUILD_TESTS "Build the test suite" ON)
 option(DECANT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(DECANT_MPI "Spread experiments over MPI ranks (mpirun -n N decant experiment|study)" ON)
 
 include(GNUInstallDirs)
 
@@ -28,6 +29,9 @@ find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+if(DECANT_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)  # Open MPI from Debian (libopenmpi-dev)
+endif()
 
 # Project-wide warnings and sanitizers, applied through one interface target.
 add_library(decant_options INTERFACE)

@@ -12,8 +12,15 @@ add_executable(decant
   render_command.cpp
   plan_commands.cpp
   experiment_figures.cpp
+  mpi_team.cpp
 )
 target_compile_definitions(decant PRIVATE DECANT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(decant PRIVATE decant_cli decant_engine decant_plugin_host decant_models decant_render
                                      decant_planners)
+# MPI is linked, but only initialised when an MPI launcher started the process (mpi_team.cpp).
+if(DECANT_MPI)
+  target_link_libraries(decant PRIVATE MPI::MPI_C)
+  # The C API only: the deprecated C++ bindings would need libmpi_cxx.
+  target_compile_definitions(decant PRIVATE DECANT_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 install(TARGETS decant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,8 @@
 // `decant plan` plans one goal (with or without model preconditions), executes the plan
 // in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
+#include <tbb/global_control.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +13,7 @@
 #include "apps/commands.hpp"
 #include "apps/experiment_figures.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/mpi_team.hpp"
 #include "apps/plugin_options.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -89,6 +93,14 @@ planning::ExperimentConfig experiment_config(const ArgParser& args, const std::s
   return config;
 }
 
+// Under MPI every rank uses `threads` threads in all (engine steps and model fits), so N
+// ranks on one node ask for N x threads cores; a plain run keeps TBB's default.
+std::unique_ptr<tbb::global_control> limit_threads(planning::Team& team, int threads) {
+  if (team.size() == 1) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(std::max(1, threads)));
+}
+
 }  // namespace
 
 int plan_command(int argc, char** argv) {
@@ -166,7 +178,8 @@ int plan_command(int argc, char** argv) {
 }
 
 int experiment_command(int argc, char** argv) {
-  return run_guarded("experiment", [&] {
+  std::unique_ptr<CommandTeam> processes;  // outlives the command's body: MPI ends after it
+  const int code = run_guarded("experiment", [&] {
     std::string config_path, out_dir = "experiment";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0;
@@ -195,8 +208,13 @@ int experiment_command(int argc, char** argv) {
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
 
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), config.threads);
     ConsoleObserver console;
-    const planning::ExperimentResults results = planning::run_experiment(config, out_dir, registry, console.observer);
+    const planning::ExperimentResults results = planning::run_experiment(
+        config, out_dir, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;  // rank 0 reports
     std::printf("\nFigure 4: planning with model preconditions (ours) and without (control)\n%s",
                 planning::format_summary(results.summary).c_str());
     for (const planning::MdeValidation& v : results.validation)
@@ -207,10 +225,12 @@ int experiment_command(int argc, char** argv) {
     std::printf("experiment took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
   }, is_bad_input);
+  return processes ? processes->finish(code) : code;
 }
 
 int study_command(int argc, char** argv) {
-  return run_guarded("study", [&] {
+  std::unique_ptr<CommandTeam> processes;
+  const int code = run_guarded("study", [&] {
     std::string config_path, out_dir = "study", seeds_text = "0-9";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0, resamples = 10000;
@@ -242,13 +262,19 @@ int study_command(int argc, char** argv) {
     plugins.insert(plugins.begin(), study.experiment.plugins.begin(), study.experiment.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
 
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), study.experiment.threads);
     ConsoleObserver console;
-    const planning::StudyResults results = planning::run_study(study, out_dir, registry, console.observer);
+    const planning::StudyResults results = planning::run_study(
+        study, out_dir, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;
     std::printf("\nFigure 4 over %zu seeds (pooled goals; intervals are 95%%)\n%s", results.seeds.size(),
                 planning::format_study(results).c_str());
     std::printf("study took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
   }, is_bad_input);
+  return processes ? processes->finish(code) : code;
 }
 
 }  // namespace decant::cli

@@ -1,0 +1,119 @@
+// `decant study` and `decant experiment` under mpirun: with 2 ranks and with 3 (more
+// ranks than cores) they write byte for byte the files a serial run writes, and a run
+// killed with SIGKILL mid-way, started again under mpirun, finishes with the same files.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "tests/engine/test_support.hpp"
+
+namespace decant {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_command;
+
+// A small study: two seeds, two rounds, a few goals of each phase on a small scene.
+const std::string kStudy = " --config tests/planners/small_experiment.json --seeds 0-1 --rounds 2 --bootstrap 500";
+
+std::string mpirun(int ranks) {
+  // As root, Open MPI refuses to start unless told this is intended (test machines only).
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  return std::string(DECANT_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe ";
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What must not depend on how many processes ran the study.
+void expect_same_study(const fs::path& a, const fs::path& b) {
+  for (const char* file : {"study.json", "study.csv", "seed_0/results.json", "seed_1/results.json",
+                           "seed_0/results.csv", "seed_1/mde_validation.json", "seed_1/models/manifest.json",
+                           "seed_0/datasets/round_1_collect_f_pour.csv", "figure4.png", "rounds.png"})
+    EXPECT_EQ(file_text(a / file), file_text(b / file)) << file << " differs between " << a << " and " << b;
+}
+
+fs::path serial_study(const std::string& name) {
+  const fs::path dir = testing::temporary_directory(name);
+  const auto run = run_command(testing::decant_binary() + " study" + kStudy + " --out " + dir.string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  return dir;
+}
+
+TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
+  const fs::path serial = serial_study("mpi-serial");
+  for (int ranks : {2, 3}) {
+    const fs::path dir = testing::temporary_directory("mpi-ranks");
+    // One thread per rank: results do not depend on the thread count either.
+    const auto run =
+        run_command(mpirun(ranks) + testing::decant_binary() + " study" + kStudy + " --threads 1 --out " + dir.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    expect_same_study(serial, dir);
+    EXPECT_NE(run.output.find("study took"), std::string::npos);
+    EXPECT_EQ(run.output.find("study took"), run.output.rfind("study took")) << "only rank 0 reports";
+    fs::remove_all(dir);
+  }
+  // `decant experiment` under mpirun: seed 0's folder of the serial study.
+  const fs::path dir = testing::temporary_directory("mpi-experiment");
+  const auto run = run_command(mpirun(2) + testing::decant_binary() +
+                               " experiment --config tests/planners/small_experiment.json --seed 0 --rounds 2 "
+                               "--no-figures --out " +
+                               dir.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* file : {"results.json", "results.csv", "mde_validation.json", "models/manifest.json"})
+    EXPECT_EQ(file_text(dir / file), file_text(serial / "seed_0" / file)) << file;
+  fs::remove_all(dir);
+  fs::remove_all(serial);
+}
+
+TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
+  const fs::path serial = serial_study("mpi-serial-kill");
+  const fs::path dir = testing::temporary_directory("mpi-killed");
+  // Started in a session of its own, so that every rank can be killed and nothing else.
+  const auto started = run_command("setsid " + mpirun(2) + testing::decant_binary() + " study" + kStudy +
+                                   " --out " + dir.string() + " > " + (dir / "first.log").string() + " 2>&1 & echo $!");
+  const int session = std::atoi(started.output.c_str());
+  ASSERT_GT(session, 1) << started.output;
+  // Wait until both seeds have finished some goals of round 1's D_MDE, then SIGKILL all.
+  const fs::path progress = dir / "seed_1" / "progress" / "round_1_collect_mde.json";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (!fs::exists(progress) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(progress)) << file_text(dir / "first.log");
+  run_command("pkill -KILL -s " + std::to_string(session));
+  while (kill(session, 0) == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(fs::exists(dir / "study.json")) << "the run finished before it was killed";
+  // Started again, it resumes every seed from its progress files.
+  const auto again = run_command(mpirun(2) + testing::decant_binary() + " study" + kStudy + " --out " + dir.string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming after"), std::string::npos) << again.output;
+  expect_same_study(serial, dir);
+  fs::remove_all(dir);
+  fs::remove_all(serial);
+}
+
+TEST(Mpi, APlainRunRefusesTasksStartedWithoutAnMpiPlugin) {
+  // srun --mpi=none would start every task as a serial run writing the same files.
+  const auto run = run_command("SLURM_STEP_NUM_TASKS=4 " + testing::decant_binary() + " study" + kStudy +
+                               " --out " + (fs::temp_directory_path() / "decant-never-written").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--mpi=pmix"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "decant-never-written"));
+}
+
+}  // namespace
+}  // namespace decant

@@ -5,6 +5,8 @@ add_library(decant_planners STATIC
   execution.cpp
   experiment.cpp
   figure.cpp
+  goal_pool.cpp
+  goal_runner.cpp
   goal_seeds.cpp
   model_set.cpp
   planner.cpp

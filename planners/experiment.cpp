@@ -15,13 +15,11 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
-#include "engine/plugin/scene_info.hpp"
-#include "engine/simulation.hpp"
 #include "planners/figure.hpp"
+#include "planners/goal_pool.hpp"
+#include "planners/goal_runner.hpp"
 #include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
-#include "planners/records.hpp"
-#include "planners/team.hpp"
 
 namespace decant::planning {
 
@@ -329,63 +327,6 @@ struct Phase {
   }
 };
 
-std::string summary_of(const std::vector<GoalRecord>& records) {
-  int found = 0, success = 0;
-  for (const GoalRecord& r : records) {
-    found += r.plan.found;
-    success += r.executed && r.execution.success;
-  }
-  return std::to_string(found) + "/" + std::to_string(records.size()) + " plans, " + std::to_string(success) +
-         " succeeded";
-}
-
-// The engine every goal is planned from and executed in: one per process, shared by the
-// seeds it runs. Every goal starts from the same settled state: water at rest in the pourer.
-class GoalRunner {
- public:
-  GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry)
-      : registry_(registry),
-        sim_(load_scene_file(config.scene), config.threads),
-        scene_(plugin::make_scene_info(sim_.model())) {
-    for (int k = 0; k < 100; ++k) sim_.step();
-    start_state_ = sim_.state();
-    start_ = sim_.high_level_state();
-  }
-  const HighLevelState& start() const { return start_; }
-
-  // Plans goal k of the phase and, if a plan was found, executes it from the start state.
-  GoalRecord run(const ExperimentConfig& config, const ModelSet& models, const Phase& phase, int k) {
-    const GoalSeeds seeds = phase.goal(config.seed, k);
-    const std::unique_ptr<Task> task =
-        sample_goal(seeds, config.regions, config.pour_point,
-                    seeds.task == TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
-    GoalRecord record;
-    record.round = phase.round;
-    record.phase = phase.name;
-    record.planner = phase.planner;
-    record.index = k;
-    record.task = seeds.task;
-    for (int v = 0; v < task->goal_size(); ++v) record.goal.push_back(task->goal_value(v));
-    PlannerSettings settings = config.planner;
-    settings.use_preconditions = phase.preconditions;
-    settings.seed = seeds.planner;
-    record.plan = plan(*task, start_, models.entries(phase.preconditions), scene_, settings);
-    if (record.plan.found) {
-      sim_.set_state(start_state_);
-      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
-      record.executed = true;
-    }
-    return record;
-  }
-
- private:
-  const plugin::PluginRegistry& registry_;
-  Simulation sim_;
-  decant_scene_info scene_;
-  State start_state_;
-  HighLevelState start_;
-};
-
 // One seed's experiment: its settings, its folder, its models and its goals so far. Only
 // the member that writes (the team's root) touches the folder.
 class SeedExperiment {
@@ -643,14 +584,6 @@ class Protocol {
     TaskKind task;
     bool preconditions;
   };
-  // One phase of one seed in a stage, with its goals so far.
-  struct Part {
-    SeedExperiment* seed;
-    Phase phase;
-    fs::path progress;
-    std::vector<GoalRecord> records;  // sorted by index
-  };
-
   static std::string tag_list(const std::vector<SeedFolder>& seeds) {
     std::string out;
     for (std::size_t k = 0; k < seeds.size(); ++k) out += (k ? ", " : "") + std::to_string(seeds[k].seed);
@@ -660,72 +593,40 @@ class Protocol {
   // Runs the phases of one stage for every seed: resumes from the progress files, shares
   // the missing goals over the team, saves each finished goal (root) and collects all.
   void run_stage(GoalRunner& runner, int round, const std::string& stage, const std::vector<PhaseSpec>& specs) {
-    std::vector<Part> parts;
+    std::vector<SeedExperiment*> owner;
+    std::vector<Phase> phases;
+    std::vector<GoalSet> sets;
     for (auto& s : seeds_)
       for (const PhaseSpec& spec : specs) {
         Phase p{round, spec.name, spec.planner, spec.task, spec.preconditions, 0};
         p.count = spec.name == "collect_f" ? s->config().collect_f
                   : spec.name == "collect_mde" ? s->config().collect_mde
                                                : s->config().test_goals;
-        parts.push_back({s.get(), p, s->dir() / "progress" / (p.file() + ".json"), {}});
+        owner.push_back(s.get());
+        phases.push_back(p);
+        sets.push_back({s->dir() / "progress" / (p.file() + ".json"), p.count, round, p.name, p.planner, {}});
       }
-    // The root reads the progress files; every member parses the same text.
-    std::vector<std::pair<std::size_t, int>> jobs;  // (part, goal index) still to run
-    int done = 0, total = 0;
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      Part& part = parts[i];
-      part.records = parse_records(team_.broadcast(team_.is_root() ? read_progress_text(part.progress) : ""),
-                                   part.progress);
-      std::vector<bool> have(static_cast<std::size_t>(part.phase.count), false);
-      for (const GoalRecord& r : part.records) {
-        if (r.index < 0 || r.index >= part.phase.count || have[r.index] || r.round != round ||
-            r.phase != part.phase.name || r.planner != part.phase.planner)
-          throw std::runtime_error(part.progress.string() + ": holds goal " + std::to_string(r.index) +
-                                   " of another phase or beyond the " + std::to_string(part.phase.count) +
-                                   " goals the configuration asks for; remove it to redo the phase");
-        have[r.index] = true;
-      }
-      if (!part.records.empty())
-        part.seed->log(part.phase.label() + ": resuming after " + std::to_string(part.records.size()) + " goals");
-      for (int k = 0; k < part.phase.count; ++k)
-        if (!have[k]) jobs.emplace_back(i, k);
-      done += static_cast<int>(part.records.size());
-      total += part.phase.count;
-    }
-    const bool root = team_.is_root();
-    const std::string label = label_ + "round " + std::to_string(round) + " " + stage;
-    if (root && observer_.begin_phase) observer_.begin_phase(label, total);
-    auto insert = [&](Part& part, GoalRecord record) {
-      auto at = std::lower_bound(part.records.begin(), part.records.end(), record.index,
-                                 [](const GoalRecord& r, int index) { return r.index < index; });
-      part.records.insert(at, std::move(record));
-    };
-    const std::vector<std::string> results = share_jobs(
-        team_, static_cast<int>(jobs.size()),
-        [&](int j) {
-          const Part& part = parts[jobs[j].first];
-          return to_json(runner.run(part.seed->config(), part.seed->models(), part.phase, jobs[j].second)).dump();
+    load_goal_sets(sets, team_);
+    for (std::size_t i = 0; i < sets.size(); ++i)
+      if (!sets[i].records.empty())
+        owner[i]->log(phases[i].label() + ": resuming after " + std::to_string(sets[i].records.size()) + " goals");
+    run_goal_pool(
+        sets, label_ + "round " + std::to_string(round) + " " + stage,
+        [&](std::size_t i, int k) {
+          const SeedExperiment& seed = *owner[i];
+          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions),
+                            phases[i].goal(seed.config().seed, k), phases[i].preconditions);
         },
-        [&](int j, const std::string& bytes) {  // the root, as each goal finishes
-          Part& part = parts[jobs[j].first];
-          insert(part, record_from_json(json::parse(bytes)));
-          save_records(part.progress, part.records);
-          ++done;
-          if (!observer_.advance) return;
-          // Name the phase and seed when the stage holds several.
-          std::string detail = specs.size() > 1 ? part.phase.label() + ": " : "";
-          if (!part.seed->tag().empty()) detail = part.seed->tag() + " " + detail;
-          observer_.advance(done, detail + summary_of(part.records));
+        team_, observer_,
+        [&](std::size_t i) {  // name the phase and seed when the stage holds several
+          std::string detail = specs.size() > 1 ? phases[i].label() + ": " : "";
+          return owner[i]->tag().empty() ? detail : owner[i]->tag() + " " + detail;
         });
-    if (!root)
-      for (std::size_t j = 0; j < jobs.size(); ++j)
-        insert(parts[jobs[j].first], record_from_json(json::parse(results[j])));
-    if (root && observer_.end_phase) observer_.end_phase();
-    for (Part& part : parts) {
-      part.seed->log(part.phase.label() + ": " + summary_of(part.records));
-      auto& all = part.seed->results().records;
-      all.insert(all.end(), part.records.begin(), part.records.end());
-      if (part.phase.name != "test") part.seed->write_dataset(part.phase, part.records);
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      owner[i]->log(phases[i].label() + ": " + summary_of(sets[i].records));
+      auto& all = owner[i]->results().records;
+      all.insert(all.end(), sets[i].records.begin(), sets[i].records.end());
+      if (phases[i].name != "test") owner[i]->write_dataset(phases[i], sets[i].records);
     }
   }
 

@@ -1,0 +1,36 @@
+#include "planners/goal_runner.hpp"
+
+#include "engine/plugin/scene_info.hpp"
+
+namespace decant::planning {
+
+GoalRunner::GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry)
+    : registry_(registry),
+      sim_(load_scene_file(config.scene), config.threads),
+      scene_(plugin::make_scene_info(sim_.model())) {
+  for (int k = 0; k < 100; ++k) sim_.step();
+  start_state_ = sim_.state();
+  start_ = sim_.high_level_state();
+}
+
+GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills,
+                           const GoalSeeds& seeds, bool preconditions) {
+  const std::unique_ptr<Task> task =
+      sample_goal(seeds, config.regions, config.pour_point,
+                  seeds.task == TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
+  GoalRecord record;
+  record.task = seeds.task;
+  for (int v = 0; v < task->goal_size(); ++v) record.goal.push_back(task->goal_value(v));
+  PlannerSettings settings = config.planner;
+  settings.use_preconditions = preconditions;
+  settings.seed = seeds.planner;
+  record.plan = plan(*task, start_, skills, scene_, settings);
+  if (record.plan.found) {
+    sim_.set_state(start_state_);
+    record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
+    record.executed = true;
+  }
+  return record;
+}
+
+}  // namespace decant::planning

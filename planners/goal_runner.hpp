@@ -1,0 +1,36 @@
+// Planning: the engine one process plans and executes goals in. Every goal starts from
+// the same state, the scene's water settled for 1 s in the pourer, and its outcome is
+// judged on the measured state after the plan.
+#pragma once
+
+#include "engine/plugin/registry.hpp"
+#include "engine/simulation.hpp"
+#include "planners/execution.hpp"
+#include "planners/experiment.hpp"
+#include "planners/goal_seeds.hpp"
+#include "planners/planner.hpp"
+
+namespace decant::planning {
+
+class GoalRunner {
+ public:
+  // Loads config.scene with config.threads engine threads and settles it (100 steps).
+  GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
+  const HighLevelState& start() const { return start_; }
+
+  // Samples the goal from `seeds` (regions, limits and planner settings from `config`),
+  // plans it with `skills` (with or without model preconditions) and, if a plan was
+  // found, executes it from the start state. The record's round, phase, planner and
+  // index are the caller's to set.
+  GoalRecord run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills, const GoalSeeds& seeds,
+                 bool preconditions);
+
+ private:
+  const plugin::PluginRegistry& registry_;
+  Simulation sim_;
+  decant_scene_info scene_;
+  State start_state_;
+  HighLevelState start_;
+};
+
+}  // namespace decant::planning

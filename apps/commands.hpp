@@ -12,5 +12,6 @@ int render_command(int argc, char** argv);
 int plan_command(int argc, char** argv);
 int experiment_command(int argc, char** argv);
 int study_command(int argc, char** argv);
+int trade_off_command(int argc, char** argv);
 
 }  // namespace decant::cli

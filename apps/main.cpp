@@ -23,6 +23,7 @@ const Command kCommands[] = {
     {"plan", decant::cli::plan_command, "plan one goal with model preconditions, execute it, print the outcome"},
     {"experiment", decant::cli::experiment_command, "run the paper's data collection and evaluation end to end"},
     {"study", decant::cli::study_command, "run the experiment for many seeds and pool them with 95% intervals"},
+    {"trade-off", decant::cli::trade_off_command, "re-plan a study's test goals over a grid of beta and d_max"},
 };
 
 void print_help() {

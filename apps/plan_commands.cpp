@@ -23,6 +23,7 @@
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
 #include "planners/study.hpp"
+#include "planners/trade_off.hpp"
 
 namespace decant::cli {
 
@@ -272,6 +273,62 @@ int study_command(int argc, char** argv) {
     std::printf("\nFigure 4 over %zu seeds (pooled goals; intervals are 95%%)\n%s", results.seeds.size(),
                 planning::format_study(results).c_str());
     std::printf("study took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
+    return kExitOk;
+  }, is_bad_input);
+  return processes ? processes->finish(code) : code;
+}
+
+int trade_off_command(int argc, char** argv) {
+  std::unique_ptr<CommandTeam> processes;
+  const int code = run_guarded("trade-off", [&] {
+    std::string dir, betas_text = "0,0.5,1,2,3", scales_text = "0.5,1,2", seeds_text;
+    std::vector<std::string> plugins;
+    int threads = 0, resamples = 10000;
+    ArgParser args("trade-off",
+                   "Plans the test goals of finished experiments again with their fitted models (no\n"
+                   "refitting, no new data) for a grid of beta and of d_max scales, executes every plan\n"
+                   "found and draws plan found against success given a plan per task; control (no model\n"
+                   "preconditions) is the experiments' own.");
+    args.positional("DIR", "a study's folder (seed_S/ inside) or one experiment's folder", &dir)
+        .option("betas", "LIST", "values of beta (default 0,0.5,1,2,3)", &betas_text)
+        .option("d-max-scales", "LIST", "factors on each skill's d_max (default 0.5,1,2)", &scales_text)
+        .option("seeds", "LIST", "only these seeds of a study (default: every finished one)", &seeds_text)
+        .option("threads", "T", "engine threads (per MPI rank; default: the experiments')", &threads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
+        .epilog("Writes DIR/trade_off.json, trade_off.csv and trade_off.png; each point's goals are\n"
+                "kept in <experiment>/trade_off/, so an interrupted run continues. Under 'mpirun -n N'\n"
+                "the goals are spread over the ranks (every rank reads DIR's models).\n"
+                "Example: decant trade-off study --betas 0,1,3 --d-max-scales 1");
+    if (!args.parse(argc, argv)) return kExitOk;
+    planning::TradeOffConfig config;
+    config.betas.clear();
+    for (const std::string& b : split_names(betas_text)) {
+      config.betas.push_back(parse_number("--betas", b));
+      if (config.betas.back() < 0) throw UsageError("--betas: beta must not be negative");
+    }
+    config.d_max_scales.clear();
+    for (const std::string& d : split_names(scales_text)) {
+      config.d_max_scales.push_back(parse_number("--d-max-scales", d));
+      if (config.d_max_scales.back() <= 0) throw UsageError("--d-max-scales: a scale must be positive");
+    }
+    if (!seeds_text.empty()) config.seeds = planning::parse_seed_list(seeds_text);
+    if (args.given("threads") && threads < 1) throw UsageError("--threads must be at least 1");
+    if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
+    config.threads = threads;
+    config.bootstrap_resamples = resamples;
+    const plugin::PluginRegistry registry = load_registry(plugins);
+
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), threads > 0 ? threads : 2);
+    ConsoleObserver console;
+    const planning::TradeOffResults results = planning::run_trade_off(
+        dir, config, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;
+    std::printf("\nTrade-off over %zu seeds, round %d (pooled goals; 95%% Wilson intervals)\n%s", results.seeds.size(),
+                results.round, planning::format_trade_off(results).c_str());
+    std::printf("trade-off took %.0f s; outputs in %s\n", results.seconds, dir.c_str());
     return kExitOk;
   }, is_bad_input);
   return processes ? processes->finish(code) : code;

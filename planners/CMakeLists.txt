@@ -16,5 +16,6 @@ add_library(decant_planners STATIC
   study.cpp
   task.cpp
   team.cpp
+  trade_off.cpp
 )
 target_link_libraries(decant_planners PUBLIC decant_engine decant_plugin_host PRIVATE PNG::PNG)

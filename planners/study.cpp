@@ -57,30 +57,28 @@ std::string seed_folder(const std::string& out_dir, std::uint64_t seed) {
 
 // --- Aggregation ------------------------------------------------------------------------
 
-namespace {
-
-double ratio(int k, int n) { return n > 0 ? static_cast<double>(k) / n : kNaN; }
-
-// Counts of one seed's goals of one round, task and planner.
-struct SeedCounts {
-  int goals = 0, found = 0, successes = 0;
-};
-
-RateEstimate estimate(const std::vector<std::pair<int, int>>& per_seed, int resamples, std::uint64_t seed) {
+RateEstimate estimate_rate(const std::vector<std::pair<int, int>>& per_seed, int resamples, std::uint64_t seed) {
   RateEstimate e;
   std::vector<double> rates;
   for (const auto& [k, n] : per_seed) {
     e.count += k;
     e.total += n;
-    if (n > 0) rates.push_back(ratio(k, n));
+    if (n > 0) rates.push_back(static_cast<double>(k) / n);
   }
-  e.pooled = ratio(e.count, e.total);
+  e.pooled = e.total > 0 ? static_cast<double>(e.count) / e.total : kNaN;
   e.wilson = wilson_interval(e.count, e.total);
   e.seeds = static_cast<int>(rates.size());
   e.seed_mean = mean_of(rates);
   e.bootstrap = bootstrap_mean_interval(rates, resamples, seed);
   return e;
 }
+
+namespace {
+
+// Counts of one seed's goals of one round, task and planner.
+struct SeedCounts {
+  int goals = 0, found = 0, successes = 0;
+};
 
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
@@ -139,9 +137,9 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       given_plan.emplace_back(c.successes, c.found);
       overall.emplace_back(c.successes, c.goals);
     }
-    row.plan_found = estimate(found, resamples, bootstrap_seed);
-    row.success_given_plan = estimate(given_plan, resamples, bootstrap_seed);
-    row.success = estimate(overall, resamples, bootstrap_seed);
+    row.plan_found = estimate_rate(found, resamples, bootstrap_seed);
+    row.success_given_plan = estimate_rate(given_plan, resamples, bootstrap_seed);
+    row.success = estimate_rate(overall, resamples, bootstrap_seed);
     const auto& [spill_sum, executed] = spill[key];
     row.mean_spill = executed ? spill_sum / executed : kNaN;
     row.mean_expansions = row.goals ? expansions[key] / row.goals : kNaN;

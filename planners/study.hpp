@@ -29,20 +29,25 @@ std::vector<std::uint64_t> parse_seed_list(const std::string& text);
 struct RateEstimate {
   int count = 0, total = 0;  // pooled: successes k of n trials
   double pooled = kNaN;      // k / n
-  Interval wilson;           // of k / n
+  Interval wilson{};         // of k / n
   int seeds = 0;             // seeds whose rate is defined (n_seed > 0)
   double seed_mean = kNaN;   // the mean of those seeds' rates
-  Interval bootstrap;        // percentile bootstrap over those seeds
+  Interval bootstrap{};      // percentile bootstrap over those seeds
 };
+
+// A rate from per-seed (k, n): pooled with its Wilson interval, and the mean of the
+// seeds' rates (those with n > 0) with its bootstrap interval.
+RateEstimate estimate_rate(const std::vector<std::pair<int, int>>& per_seed, int bootstrap_resamples,
+                           std::uint64_t bootstrap_seed);
 
 // One round, task and planner over all seeds.
 struct StudyRow {
   int round = 1;
-  std::string task, planner;
+  std::string task{}, planner{};
   int seeds = 0, goals = 0;
-  RateEstimate plan_found;                                      // plans found / goals
-  RateEstimate success_given_plan;                              // successes / plans found
-  RateEstimate success;                                         // successes / goals
+  RateEstimate plan_found{};                                    // plans found / goals
+  RateEstimate success_given_plan{};                            // successes / plans found
+  RateEstimate success{};                                       // successes / goals
   double mean_spill = kNaN;                                     // over executed plans, share of all water
   double mean_expansions = kNaN;                                // planning effort, over all goals
   double median_plan_seconds = kNaN, mean_plan_seconds = kNaN;  // wall-clock (timing.json only)
@@ -51,15 +56,15 @@ struct StudyRow {
 // "ours" minus "control" on the same goals (same goal, same sampler seed) of one round and task.
 struct PairedComparison {
   int round = 1;
-  std::string task;
-  std::string metric;        // "plan_found", "success" (over all goals), "success_both_planned"
-  PairedCounts counts;       // first: ours, second: control
+  std::string task{};
+  std::string metric{};      // "plan_found", "success" (over all goals), "success_both_planned"
+  PairedCounts counts{};     // first: ours, second: control
   double difference = kNaN;  // ours' rate minus control's
-  Interval newcombe;         // Newcombe's method 10
+  Interval newcombe{};       // Newcombe's method 10
   double mcnemar_p = kNaN;   // exact
   int seeds = 0;             // seeds with at least one pair
   double seed_mean = kNaN;   // the mean of per-seed differences
-  Interval bootstrap;        // percentile bootstrap over seeds
+  Interval bootstrap{};      // percentile bootstrap over seeds
 };
 
 struct StudyResults {

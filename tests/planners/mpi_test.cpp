@@ -1,6 +1,7 @@
-// `decant study` and `decant experiment` under mpirun: with 2 ranks and with 3 (more
-// ranks than cores) they write byte for byte the files a serial run writes, and a run
-// killed with SIGKILL mid-way, started again under mpirun, finishes with the same files.
+// `decant study`, `decant experiment` and `decant trade-off` under mpirun: with 2 ranks and
+// with 3 (more ranks than cores) they write byte for byte the files a serial run writes,
+// and a study killed with SIGKILL mid-way, started again under mpirun, finishes with the
+// same files.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -53,8 +54,12 @@ fs::path serial_study(const std::string& name) {
   return dir;
 }
 
+const std::string kGrid = " --betas 0,1 --d-max-scales 1 --bootstrap 500";
+
 TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
   const fs::path serial = serial_study("mpi-serial");
+  const auto curve = run_command(testing::decant_binary() + " trade-off " + serial.string() + kGrid);
+  ASSERT_EQ(curve.exit_code, 0) << curve.output;
   for (int ranks : {2, 3}) {
     const fs::path dir = testing::temporary_directory("mpi-ranks");
     // One thread per rank: results do not depend on the thread count either.
@@ -64,6 +69,12 @@ TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
     expect_same_study(serial, dir);
     EXPECT_NE(run.output.find("study took"), std::string::npos);
     EXPECT_EQ(run.output.find("study took"), run.output.rfind("study took")) << "only rank 0 reports";
+    if (ranks == 3) {  // the trade-off curve too
+      const auto t = run_command(mpirun(ranks) + testing::decant_binary() + " trade-off " + dir.string() + kGrid);
+      ASSERT_EQ(t.exit_code, 0) << t.output;
+      for (const char* file : {"trade_off.json", "trade_off.csv", "trade_off.png"})
+        EXPECT_EQ(file_text(dir / file), file_text(serial / file)) << file;
+    }
     fs::remove_all(dir);
   }
   // `decant experiment` under mpirun: seed 0's folder of the serial study.

@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "engine/plugin/registry.hpp"
+#include "planners/records.hpp"
 #include "planners/study.hpp"
+#include "planners/trade_off.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
@@ -165,7 +167,7 @@ std::string file_text(const fs::path& path) {
   return text.str();
 }
 
-TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnce) {
+TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTestGoals) {
   StudyConfig config;
   config.experiment = load_experiment_config("tests/planners/small_experiment.json");
   config.seeds = {0, 1};
@@ -194,6 +196,48 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnce) {
     EXPECT_TRUE(fs::exists(two / file)) << file;
   EXPECT_FALSE(fs::exists(two / "rounds.png"));  // one round
   EXPECT_EQ(file_text(one / "study.json").find("plan_seconds"), std::string::npos);  // wall-clock: timing.json
+
+  // The trade-off re-plans the test goals with the models loaded from the seeds' folders:
+  // at the experiment's own beta and d_max it reproduces "ours" goal by goal, and its
+  // control is the experiment's.
+  TradeOffConfig grid;
+  grid.betas = {0, 1};
+  grid.d_max_scales = {1};
+  grid.bootstrap_resamples = 500;
+  const TradeOffResults t = run_trade_off(one.string(), grid, registry());
+  EXPECT_EQ(t.seeds, (std::vector<std::uint64_t>{0, 1}));
+  EXPECT_EQ(t.round, 1);
+  ASSERT_EQ(t.points.size(), 6u);  // per task: beta 0, beta 1, control
+  for (const char* task : {"box-at-location", "water-in-box"}) {
+    for (const std::uint64_t seed : {0, 1}) {
+      const fs::path dir = one / ("seed_" + std::to_string(seed));
+      const auto ours = load_records(dir / "progress" / ("round_1_test_" + std::string(task) + "_ours.json"));
+      const auto again = load_records(dir / "trade_off" / ("round_1_" + std::string(task) + "_beta_1_dmax_x1.json"));
+      ASSERT_EQ(ours.size(), again.size());
+      for (std::size_t k = 0; k < ours.size(); ++k) {
+        EXPECT_EQ(again[k].plan.found, ours[k].plan.found) << task << " seed " << seed << " goal " << k;
+        EXPECT_EQ(again[k].plan.steps.size(), ours[k].plan.steps.size());
+        EXPECT_EQ(again[k].execution.final_state.as_array(), ours[k].execution.final_state.as_array());
+        EXPECT_EQ(again[k].goal, ours[k].goal);
+      }
+    }
+    for (const TradeOffPoint& p : t.points) {
+      if (p.task != task || (p.preconditions && p.beta != 1)) continue;
+      const StudyRow& row = row_of(a, task, p.preconditions ? "ours" : "control");
+      EXPECT_EQ(p.plan_found.count, row.plan_found.count) << task;
+      EXPECT_EQ(p.success_given_plan.count, row.success_given_plan.count) << task;
+      EXPECT_EQ(p.goals, row.goals);
+    }
+  }
+  for (const char* file : {"trade_off.json", "trade_off.csv", "trade_off.png"}) EXPECT_TRUE(fs::exists(one / file));
+  // Run again, it finds every goal done and writes the same files.
+  const std::string before = file_text(one / "trade_off.json");
+  int planned = 0;
+  ExperimentObserver count;
+  count.advance = [&](int, const std::string&) { ++planned; };
+  run_trade_off(one.string(), grid, registry(), count);
+  EXPECT_EQ(planned, 0);
+  EXPECT_EQ(file_text(one / "trade_off.json"), before);
   fs::remove_all(one);
   fs::remove_all(two);
 }

@@ -378,6 +378,17 @@ class SeedExperiment {
 
   void use_initial_models() { models_.use_initial_models(); }
 
+  // Wall-clock seconds of a step of this seed's run, for timing.json.
+  void record_time(int round, const std::string& step, double seconds) {
+    steps_.push_back({{"round", round}, {"step", step}, {"seconds", seconds}});
+  }
+  template <class Step>
+  void timed(int round, const std::string& step, Step&& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    record_time(round, step, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+
   void fit_effect_models(int round) {
     models_.fit_effect_models(learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels),
                               model_dir(), round);
@@ -474,7 +485,7 @@ class SeedExperiment {
                         {"median_plan_seconds", r.median_plan_seconds},
                         {"mean_plan_seconds", r.mean_plan_seconds}});
     write_file_atomically((dir_ / "timing.json").string(),
-                          json{{"seconds_this_run", seconds}, {"planning", timing}}.dump(2) + "\n");
+                          json{{"seconds_this_run", seconds}, {"planning", timing}, {"steps", steps_}}.dump(2) + "\n");
     write_figure4(results_.summary, round, (dir_ / "figure4.png").string());
   }
 
@@ -518,6 +529,7 @@ class SeedExperiment {
   std::string tag_;
   ModelSet models_;
   ExperimentResults results_;
+  json steps_ = json::array();  // this run's stages and fits, with their seconds
   std::ofstream log_;
 };
 
@@ -548,23 +560,23 @@ class Protocol {
       for (auto& s : seeds_) s->log("round " + std::to_string(round));
       if (round == 1) {
         for (auto& s : seeds_) s->use_initial_models();
-        run_stage(runner, round, "collect_f", {{"collect_f", "prior-models", TaskKind::WaterInBox, false}});
-        for (auto& s : seeds_) s->fit_effect_models(round);
+        stage(runner, round, "collect_f", {{"collect_f", "prior-models", TaskKind::WaterInBox, false}});
+        for (auto& s : seeds_) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
       }
       // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
       const bool later = round > 1;
-      run_stage(runner, round, "collect_mde",
-                {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
+      stage(runner, round, "collect_mde",
+            {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
       for (auto& s : seeds_) {
-        if (later) s->fit_effect_models(round);
-        s->fit_mdes(round);
+        if (later) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
+        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round); });
       }
       // The same test goals and planner seeds for "ours" and "control".
-      run_stage(runner, round, "test",
-                {{"test", "ours", TaskKind::BoxAtLocation, true},
-                 {"test", "control", TaskKind::BoxAtLocation, false},
-                 {"test", "ours", TaskKind::WaterInBox, true},
-                 {"test", "control", TaskKind::WaterInBox, false}});
+      stage(runner, round, "test",
+            {{"test", "ours", TaskKind::BoxAtLocation, true},
+             {"test", "control", TaskKind::BoxAtLocation, false},
+             {"test", "ours", TaskKind::WaterInBox, true},
+             {"test", "control", TaskKind::WaterInBox, false}});
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (auto& s : seeds_) s->write_results(round, runner.start(), seconds);
     }
@@ -588,6 +600,14 @@ class Protocol {
     std::string out;
     for (std::size_t k = 0; k < seeds.size(); ++k) out += (k ? ", " : "") + std::to_string(seeds[k].seed);
     return out;
+  }
+
+  // A stage, its wall-clock time in every seed's timing.json (the seeds shared it).
+  void stage(GoalRunner& runner, int round, const std::string& name, const std::vector<PhaseSpec>& specs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run_stage(runner, round, name, specs);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& s : seeds_) s->record_time(round, name + " goals", seconds);
   }
 
   // Runs the phases of one stage for every seed: resumes from the progress files, shares

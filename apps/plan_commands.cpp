@@ -270,8 +270,8 @@ int study_command(int argc, char** argv) {
         study, out_dir, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
         processes->team());
     if (!processes->is_root()) return kExitOk;
-    std::printf("\nFigure 4 over %zu seeds (pooled goals; intervals are 95%%)\n%s", results.seeds.size(),
-                planning::format_study(results).c_str());
+    std::printf("\nFigure 4 over %s (pooled goals; intervals are 95%%)\n%s",
+                planning::seeds_text(results.seeds.size()).c_str(), planning::format_study(results).c_str());
     std::printf("study took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
   }, is_bad_input);
@@ -326,8 +326,9 @@ int trade_off_command(int argc, char** argv) {
         dir, config, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
         processes->team());
     if (!processes->is_root()) return kExitOk;
-    std::printf("\nTrade-off over %zu seeds, round %d (pooled goals; 95%% Wilson intervals)\n%s", results.seeds.size(),
-                results.round, planning::format_trade_off(results).c_str());
+    std::printf("\nTrade-off over %s, round %d (pooled goals; 95%% Wilson intervals)\n%s",
+                planning::seeds_text(results.seeds.size()).c_str(), results.round,
+                planning::format_trade_off(results).c_str());
     std::printf("trade-off took %.0f s; outputs in %s\n", results.seconds, dir.c_str());
     return kExitOk;
   }, is_bad_input);

@@ -51,6 +51,8 @@ std::vector<std::uint64_t> parse_seed_list(const std::string& text) {
   return {seeds.begin(), seeds.end()};
 }
 
+std::string seeds_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " seed" : " seeds"); }
+
 std::string seed_folder(const std::string& out_dir, std::uint64_t seed) {
   return (fs::path(out_dir) / ("seed_" + std::to_string(seed))).string();
 }
@@ -290,7 +292,7 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
 // Plan found and success given a plan per round, with Wilson intervals: does "ours" find
 // more plans round over round?
 void write_rounds_figure(const StudyResults& r, const std::string& path) {
-  plot::Figure figure(1100, 560, "Round over round, " + std::to_string(r.seeds.size()) + " seeds pooled");
+  plot::Figure figure(1100, 560, "Round over round, " + seeds_text(r.seeds.size()) + " pooled");
   figure.set_subtitle("error bars: 95% Wilson intervals");
   figure.set_shared_legend(true);
   int rounds = 0;
@@ -354,7 +356,7 @@ void write_study_files(const StudyConfig& config, const StudyResults& r, const s
       goals = std::max(goals, row.goals);
     }
   write_figure4(bars, "Planning with and without model preconditions, round " + std::to_string(last),
-                std::to_string(r.seeds.size()) + " seeds, " + std::to_string(goals) +
+                seeds_text(r.seeds.size()) + ", " + std::to_string(goals) +
                     " goals per task and planner; error bars: 95% Wilson intervals",
                 (fs::path(out_dir) / "figure4.png").string());
   if (last > 1) write_rounds_figure(r, (fs::path(out_dir) / "rounds.png").string());

@@ -86,6 +86,9 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
 StudyResults run_study(const StudyConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
                        const ExperimentObserver& observer = {}, Team& team = solo_team());
 
+// "1 seed", "10 seeds".
+std::string seeds_text(std::size_t n);
+
 // The folder of one seed inside a study's folder.
 std::string seed_folder(const std::string& out_dir, std::uint64_t seed);
 

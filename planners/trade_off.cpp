@@ -158,7 +158,7 @@ void write_files(const fs::path& dir, const TradeOffConfig& config, const TradeO
 
   plot::Figure figure(1200, 620, "Trade-off: plan found against success given a plan, round " + std::to_string(r.round),
                       2);
-  figure.set_subtitle(std::to_string(r.seeds.size()) + " seeds pooled; point labels: β; error bars: 95% Wilson");
+  figure.set_subtitle(seeds_text(r.seeds.size()) + " pooled; point labels: β; error bars: 95% Wilson");
   figure.set_shared_legend(true);
   for (const char* task : {"box-at-location", "water-in-box"}) {
     plot::Panel& panel = figure.add_panel(std::string(task) == "box-at-location" ? "BoxAtLocation" : "WaterInBox");
@@ -265,7 +265,7 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
 
   GoalRunner runner(settings, registry);
   run_goal_pool(
-      sets, "trade-off, " + std::to_string(experiments.size()) + " seeds",
+      sets, "trade-off, " + seeds_text(experiments.size()),
       [&](std::size_t s, int k) {
         const Point& p = points[s];
         const Experiment& e = experiments[p.experiment];

@@ -22,6 +22,7 @@ trap 'rm -rf "$out"' EXIT
 # As root, Open MPI wants to be told twice (a benchmark machine, not the product).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) on $cores cores"
 printf "%-6s %-8s %-8s %-10s %-9s %s\n" ranks threads seconds "goals/s" speed-up "study.json"
 base_seconds=""
 for n in "${ranks[@]}"; do
@@ -45,6 +46,9 @@ print(f"{ranks:<6} {threads:<8} {seconds:<8.1f} {goals / seconds:<10.3f} {speed_
 PY
   [[ -n "$base_seconds" ]] || base_seconds=$(/usr/bin/python3 -c "print($end - $start)")
 done
+
+# What the 1-rank study found (the same for every rank count).
+sed -n '/^Figure 4 over/,$p' "$out/ranks_${ranks[0]}.log"
 
 # The serial share: every rank fits every model itself, so fitting time does not shrink.
 /usr/bin/python3 - "$out/ranks_${ranks[0]}" <<'PY'

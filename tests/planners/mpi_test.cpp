@@ -28,6 +28,8 @@ std::string mpirun(int ranks) {
   // As root, Open MPI refuses to start unless told this is intended (test machines only).
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  // Containers often forbid the cross-memory attach Open MPI tries first; copy instead.
+  setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   return std::string(DECANT_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe ";
 }
 

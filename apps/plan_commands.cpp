@@ -199,9 +199,11 @@ int experiment_command(int argc, char** argv) {
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
-                "files), mde_validation.json, results.json, results.csv, figure4.png and\n"
-                "figure5_accurate.png / figure5_inaccurate.png. Interrupt at any time: re-running\n"
-                "with the same DIR and settings continues after the last finished goal.");
+                "files), mde_validation.json, results.json and results.csv (byte-identical for the same\n"
+                "settings), timing.json (wall-clock), figure4.png and figure5_accurate.png /\n"
+                "figure5_inaccurate.png. Interrupt at any time: re-running with the same DIR and\n"
+                "settings continues after the last finished goal. Under 'mpirun -n N decant\n"
+                "experiment ...' the goals are spread over N ranks; --threads is per rank.");
     if (!args.parse(argc, argv)) return kExitOk;
     planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads);
     if (args.given("seed") && seed < 0) throw UsageError("--seed must not be negative");

@@ -376,11 +376,20 @@ StudyResults run_study(const StudyConfig& config, const std::string& out_dir, co
     std::vector<SeedFolder> folders;
     for (std::size_t k = first; k < std::min(config.seeds.size(), first + group); ++k)
       folders.push_back({config.seeds[k], seed_folder(out_dir, config.seeds[k])});
+    if (team.is_root() && observer.message) {
+      std::string names;
+      for (const SeedFolder& f : folders) names += (names.empty() ? "" : ", ") + std::to_string(f.seed);
+      observer.message("study: seed" + std::string(folders.size() > 1 ? "s " : " ") + names);
+    }
     for (ExperimentResults& e : run_experiments(config.experiment, folders, registry, observer, team))
       experiments.push_back(std::move(e));
-    if (team.is_root() && observer.message)
-      observer.message("study: " + std::to_string(experiments.size()) + "/" + std::to_string(config.seeds.size()) +
-                       " seeds done");
+    if (team.is_root() && observer.message) {  // a bar over the seeds, between the bars over goals
+      const std::size_t width = 30, filled = width * experiments.size() / config.seeds.size();
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      observer.message("study [" + std::string(filled, '#') + std::string(width - filled, '.') + "] " +
+                       std::to_string(experiments.size()) + "/" + std::to_string(config.seeds.size()) +
+                       " seeds done, " + std::to_string(static_cast<long>(elapsed)) + " s");
+    }
   }
   StudyResults results = aggregate_study(config.seeds, experiments, config.bootstrap_resamples, config.bootstrap_seed);
   results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

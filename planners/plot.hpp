@@ -11,8 +11,10 @@
 //   p.bars.push_back({"ours", plot::colour(0), {100, 92}, {93, 81}, {100, 97}});
 //   figure.write_png("figure4.png");
 //
+// Every member of the description structs has a default: set only what a figure needs
+// (designated initializers: {.label = "ours", .colour = plot::colour(0), .x = ..., .y = ...}).
 // Panels fill the figure left to right in rows of `columns`. An axis whose min or max is
-// NaN takes it from the data, widened to whole ticks. Text is drawn in a built-in 5x7
+// NaN (kAuto) takes it from the data, widened to whole ticks. Text is drawn in a built-in 5x7
 // font: letters appear in upper case; digits, ASCII punctuation and β μ σ θ Δ ± × ≤ ≥
 // are known, any other character is drawn as '?'.
 #pragma once

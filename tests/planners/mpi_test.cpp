@@ -21,8 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_command;
 
-// A small study: two seeds, two rounds, a few goals of each phase on a small scene.
-const std::string kStudy = " --config tests/planners/small_experiment.json --seeds 0-1 --rounds 2 --bootstrap 500";
+// A small study: two seeds, a few goals of each phase on a small scene; two rounds where
+// round 2's collection with preconditions and refits matter, one for the resume.
+const std::string kOneRound = " --config tests/planners/small_experiment.json --seeds 0-1 --bootstrap 500";
+const std::string kStudy = kOneRound + " --rounds 2";
 
 std::string mpirun(int ranks) {
   // As root, Open MPI refuses to start unless told this is intended (test machines only).
@@ -30,7 +32,13 @@ std::string mpirun(int ranks) {
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   // Containers often forbid the cross-memory attach Open MPI tries first; copy instead.
   setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
-  return std::string(DECANT_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe ";
+  // Under AddressSanitizer: Open MPI never frees what MPI_Init allocates, from components
+  // it has unloaded by exit, so LeakSanitizer can neither suppress nor attribute it. The
+  // ranks keep every address and UB check; the planners' code is leak-checked in-process
+  // by the other tests, and the serial runs here too.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "detect_leaks=0";
+  return "env ASAN_OPTIONS=" + options + " " + DECANT_MPIEXEC + " -n " + std::to_string(ranks) + " --oversubscribe ";
 }
 
 std::string file_text(const fs::path& path) {
@@ -45,13 +53,17 @@ std::string file_text(const fs::path& path) {
 void expect_same_study(const fs::path& a, const fs::path& b) {
   for (const char* file : {"study.json", "study.csv", "seed_0/results.json", "seed_1/results.json",
                            "seed_0/results.csv", "seed_1/mde_validation.json", "seed_1/models/manifest.json",
-                           "seed_0/datasets/round_1_collect_f_pour.csv", "figure4.png", "rounds.png"})
+                           "seed_0/datasets/round_1_collect_f_pour.csv", "figure4.png"})
     EXPECT_EQ(file_text(a / file), file_text(b / file)) << file << " differs between " << a << " and " << b;
+  EXPECT_EQ(fs::exists(a / "rounds.png"), fs::exists(b / "rounds.png"));
+  if (fs::exists(a / "rounds.png")) {
+    EXPECT_EQ(file_text(a / "rounds.png"), file_text(b / "rounds.png"));
+  }
 }
 
-fs::path serial_study(const std::string& name) {
+fs::path serial_study(const std::string& name, const std::string& study) {
   const fs::path dir = testing::temporary_directory(name);
-  const auto run = run_command(testing::decant_binary() + " study" + kStudy + " --out " + dir.string());
+  const auto run = run_command(testing::decant_binary() + " study" + study + " --out " + dir.string());
   EXPECT_EQ(run.exit_code, 0) << run.output;
   return dir;
 }
@@ -59,14 +71,14 @@ fs::path serial_study(const std::string& name) {
 const std::string kGrid = " --betas 0,1 --d-max-scales 1 --bootstrap 500";
 
 TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
-  const fs::path serial = serial_study("mpi-serial");
+  const fs::path serial = serial_study("mpi-serial", kStudy);
   const auto curve = run_command(testing::decant_binary() + " trade-off " + serial.string() + kGrid);
   ASSERT_EQ(curve.exit_code, 0) << curve.output;
   for (int ranks : {2, 3}) {
     const fs::path dir = testing::temporary_directory("mpi-ranks");
     // One thread per rank: results do not depend on the thread count either.
-    const auto run =
-        run_command(mpirun(ranks) + testing::decant_binary() + " study" + kStudy + " --threads 1 --out " + dir.string());
+    const auto run = run_command(mpirun(ranks) + testing::decant_binary() + " study" + kStudy + " --threads 1 --out " +
+                                 dir.string());
     ASSERT_EQ(run.exit_code, 0) << run.output;
     expect_same_study(serial, dir);
     EXPECT_NE(run.output.find("study took"), std::string::npos);
@@ -93,11 +105,11 @@ TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
 }
 
 TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
-  const fs::path serial = serial_study("mpi-serial-kill");
+  const fs::path serial = serial_study("mpi-serial-kill", kOneRound);
   const fs::path dir = testing::temporary_directory("mpi-killed");
   // Started in a session of its own, so that every rank can be killed and nothing else.
-  const auto started = run_command("setsid " + mpirun(2) + testing::decant_binary() + " study" + kStudy +
-                                   " --out " + dir.string() + " > " + (dir / "first.log").string() + " 2>&1 & echo $!");
+  const auto started = run_command("setsid " + mpirun(2) + testing::decant_binary() + " study" + kOneRound + " --out " +
+                                   dir.string() + " > " + (dir / "first.log").string() + " 2>&1 & echo $!");
   const int session = std::atoi(started.output.c_str());
   ASSERT_GT(session, 1) << started.output;
   // Wait until both seeds have finished some goals of round 1's D_MDE, then SIGKILL all.
@@ -111,7 +123,8 @@ TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_FALSE(fs::exists(dir / "study.json")) << "the run finished before it was killed";
   // Started again, it resumes every seed from its progress files.
-  const auto again = run_command(mpirun(2) + testing::decant_binary() + " study" + kStudy + " --out " + dir.string());
+  const auto again =
+      run_command(mpirun(2) + testing::decant_binary() + " study" + kOneRound + " --out " + dir.string());
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("resuming after"), std::string::npos) << again.output;
   expect_same_study(serial, dir);
@@ -121,8 +134,8 @@ TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
 
 TEST(Mpi, APlainRunRefusesTasksStartedWithoutAnMpiPlugin) {
   // srun --mpi=none would start every task as a serial run writing the same files.
-  const auto run = run_command("SLURM_STEP_NUM_TASKS=4 " + testing::decant_binary() + " study" + kStudy +
-                               " --out " + (fs::temp_directory_path() / "decant-never-written").string());
+  const auto run = run_command("SLURM_STEP_NUM_TASKS=4 " + testing::decant_binary() + " study" + kOneRound + " --out " +
+                               (fs::temp_directory_path() / "decant-never-written").string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("--mpi=pmix"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "decant-never-written"));

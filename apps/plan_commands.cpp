@@ -1,5 +1,7 @@
 // `decant plan` plans one goal (with or without model preconditions), executes the plan
-// in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
+// in the engine and prints the outcome; `decant experiment` runs the paper's protocol,
+// `decant study` runs it for many seeds and pools them, `decant trade-off` re-plans their
+// test goals over a grid of beta and d_max. The last three also run under mpirun.
 #include <tbb/global_control.h>
 
 #include <algorithm>

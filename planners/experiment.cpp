@@ -15,6 +15,7 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
+#include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
 #include "planners/goal_pool.hpp"
 #include "planners/goal_runner.hpp"
@@ -387,6 +388,7 @@ class SeedExperiment {
     const auto t0 = std::chrono::steady_clock::now();
     run();
     record_time(round, step, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
   }
 
   void fit_effect_models(int round) {
@@ -411,7 +413,8 @@ class SeedExperiment {
       v.round = round;
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
           std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
-          ", within 1 sigma " + std::to_string(v.within_one_sigma));
+          ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
+          std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
       results_.validation.push_back(v);
       if (!writes_) continue;
       write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
@@ -432,7 +435,8 @@ class SeedExperiment {
       write_transitions_csv(dir_ / "datasets" / (phase.file() + "_" + skill + ".csv"), skill, transitions, nullptr);
   }
 
-  void write_results(int round, const HighLevelState& start, double seconds) {
+  void write_results(int round, const GoalRunner& runner, double seconds) {
+    const HighLevelState& start = runner.start();
     results_.summary = summarise(results_.records);
     if (!writes_) return;
     // Only what the seeds determine: wall-clock figures go to timing.json, so that a re-run
@@ -472,6 +476,8 @@ class SeedExperiment {
                             {"validation", v.validation},
                             {"mean_absolute_error", v.mean_absolute_error},
                             {"within_one_sigma", v.within_one_sigma},
+                            {"coverage_beta1", v.coverage_beta1},
+                            {"coverage_beta2", v.coverage_beta2},
                             {"mean_deviation", v.mean_deviation}});
     const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start.as_array()}};
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
@@ -487,10 +493,21 @@ class SeedExperiment {
     write_file_atomically((dir_ / "timing.json").string(),
                           json{{"seconds_this_run", seconds}, {"planning", timing}, {"steps", steps_}}.dump(2) + "\n");
     write_figure4(results_.summary, round, (dir_ / "figure4.png").string());
+    write_diagnostics({round, &results_.records, &results_.validation, &runner.scene(), start,
+                       [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer"),
+                       config_.regions},
+                      dir_);
   }
 
  private:
   fs::path model_dir() const { return writes_ ? dir_ / "models" : fs::path(); }
+
+  // The skill's configured d_max (0 when the configuration has no such skill).
+  double skill_d_max(const std::string& skill) const {
+    for (const SkillConfig& s : config_.skills)
+      if (s.name == skill) return s.d_max;
+    return 0;
+  }
 
   // Every executed transition so far outside the test phases, by skill.
   std::map<std::string, std::vector<Transition>> learning_data() const {
@@ -578,7 +595,7 @@ class Protocol {
              {"test", "ours", TaskKind::WaterInBox, true},
              {"test", "control", TaskKind::WaterInBox, false}});
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      for (auto& s : seeds_) s->write_results(round, runner.start(), seconds);
+      for (auto& s : seeds_) s->write_results(round, runner, seconds);
     }
     std::vector<ExperimentResults> out;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -17,6 +17,7 @@ class GoalRunner {
   // Loads config.scene with config.threads engine threads and settles it (100 steps).
   GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
   const HighLevelState& start() const { return start_; }
+  const decant_scene_info& scene() const { return scene_; }
 
   // Samples the goal from `seeds` (regions, limits and planner settings from `config`),
   // plans it with `skills` (with or without model preconditions) and, if a plan was

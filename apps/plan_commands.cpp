@@ -252,9 +252,11 @@ int study_command(int argc, char** argv) {
         .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads)
         .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
-        .epilog("Outputs in DIR: seed_S/ (one experiment per seed), study.json and study.csv (every\n"
-                "estimate with its interval; byte-identical for the same settings), timing.json,\n"
-                "figure4.png (the last round, with error bars) and rounds.png (with --rounds > 1).\n"
+        .epilog("Outputs in DIR: seed_S/ (one experiment per seed, with its diagnostics), study.json\n"
+                "and study.csv (every estimate with its interval, and the seeds' diagnostics pooled;\n"
+                "byte-identical for the same settings), study.md (study.json's tables in Markdown,\n"
+                "for a README), timing.json, figure4.png (the last round, with error bars) and\n"
+                "rounds.png (with --rounds > 1).\n"
                 "Under 'mpirun -n N decant study ...' the goals are spread over the N ranks and the\n"
                 "files are the same as a serial run's. Interrupt at any time: re-running with the same\n"
                 "DIR and settings continues after the last finished goal of every seed.");
@@ -276,7 +278,8 @@ int study_command(int argc, char** argv) {
     if (!processes->is_root()) return kExitOk;
     std::printf("\nFigure 4 over %s (pooled goals; intervals are 95%%)\n%s",
                 planning::seeds_text(results.seeds.size()).c_str(), planning::format_study(results).c_str());
-    std::printf("study took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
+    std::printf("study took %.0f s; outputs in %s (tables for a README: %s)\n", results.seconds, out_dir.c_str(),
+                (std::filesystem::path(out_dir) / "study.md").string().c_str());
     return kExitOk;
   }, is_bad_input);
   return processes ? processes->finish(code) : code;

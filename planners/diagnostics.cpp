@@ -16,11 +16,13 @@ namespace fs = std::filesystem;
 
 // --- MDE calibration ---------------------------------------------------------------------
 
+int count_below(const std::vector<HeldOutDeviation>& rows, double beta) {
+  return static_cast<int>(std::count_if(rows.begin(), rows.end(),
+                                        [&](const HeldOutDeviation& r) { return r.d < r.mean + beta * r.std; }));
+}
+
 double coverage(const std::vector<HeldOutDeviation>& rows, double beta) {
-  if (rows.empty()) return 0;
-  const auto below = std::count_if(rows.begin(), rows.end(),
-                                   [&](const HeldOutDeviation& r) { return r.d < r.mean + beta * r.std; });
-  return static_cast<double>(below) / rows.size();
+  return rows.empty() ? 0 : static_cast<double>(count_below(rows, beta)) / rows.size();
 }
 
 double standard_normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }

@@ -15,7 +15,8 @@ namespace decant::planning {
 
 // --- MDE calibration ---------------------------------------------------------------------
 
-// Share of rows with d < mean + beta * std (0 for no rows).
+// The number and the share of rows with d < mean + beta * std (share 0 for no rows).
+int count_below(const std::vector<HeldOutDeviation>& rows, double beta);
 double coverage(const std::vector<HeldOutDeviation>& rows, double beta);
 // Phi(x), the standard normal CDF: the coverage of mu + beta sigma for a calibrated Gaussian.
 double standard_normal_cdf(double x);

@@ -600,6 +600,8 @@ class Protocol {
     std::vector<ExperimentResults> out;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (auto& s : seeds_) {
+      s->results().start = runner.start();
+      s->results().target_rim_z = target_rim(runner.scene());
       s->results().seconds = seconds;
       s->log("done in " + std::to_string(seconds) + " s");
       out.push_back(s->results());

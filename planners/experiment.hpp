@@ -96,6 +96,8 @@ struct ExperimentResults {
   std::vector<SummaryRow> summary;
   std::vector<MdeValidation> validation;
   std::vector<GoalRecord> records;  // every goal of every phase
+  HighLevelState start;             // where every goal started: the scene's water settled
+  double target_rim_z = 0;          // the top of the target's walls (pour heights start there)
   double seconds = 0;
 };
 

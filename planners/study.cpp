@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -83,6 +84,62 @@ struct SeedCounts {
 };
 
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+// The scene diagnostics of one round, pooled over the seeds that ran it.
+StudyDiagnostics pool_diagnostics(int round, const std::vector<ExperimentResults>& experiments, int resamples,
+                                  std::uint64_t bootstrap_seed) {
+  StudyDiagnostics d;
+  d.round = round;
+  const std::size_t seeds = experiments.size();
+  // Per (task, skill) and per seed: (refused, checked), as plan_shapes.json counts them.
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<int, int>>> edges;
+  // Per skill and per seed: (below mu + sigma, held out), (below mu + 2 sigma, held out).
+  std::map<std::string, std::pair<std::string, std::vector<std::array<int, 3>>>> coverage;
+  for (std::size_t s = 0; s < seeds; ++s) {
+    for (const GoalRecord& r : experiments[s].records) {
+      if (r.phase != "test" || r.round != round || r.planner != "ours") continue;
+      for (const auto& [skill, checked] : r.plan.checked_by_skill) {
+        auto& per_seed = edges[{task_kind_name(r.task), skill}];
+        per_seed.resize(seeds);
+        const auto refused = r.plan.refused_by_skill.find(skill);
+        per_seed[s].first += refused == r.plan.refused_by_skill.end() ? 0 : refused->second;
+        per_seed[s].second += checked;
+      }
+    }
+    for (const MdeValidation& v : experiments[s].validation) {
+      if (v.round != round) continue;
+      auto& [model, per_seed] = coverage[v.skill];
+      model = v.model;
+      per_seed.resize(seeds);
+      per_seed[s] = {count_below(v.held_out, 1.0), count_below(v.held_out, 2.0), static_cast<int>(v.held_out.size())};
+    }
+  }
+  for (const auto& [key, per_seed] : edges)
+    d.refused_edges.push_back({key.first, key.second, estimate_rate(per_seed, resamples, bootstrap_seed)});
+  for (const auto& [skill, entry] : coverage) {
+    std::vector<std::pair<int, int>> beta1, beta2;
+    for (const auto& c : entry.second) {
+      beta1.emplace_back(c[0], c[2]);
+      beta2.emplace_back(c[1], c[2]);
+    }
+    d.mde_coverage.push_back({skill, entry.first, estimate_rate(beta1, resamples, bootstrap_seed),
+                              estimate_rate(beta2, resamples, bootstrap_seed)});
+  }
+  for (const char* planner : {"ours", "control"}) {
+    PlanShapeSummary summary{planner};
+    std::vector<double> moves, pours;
+    for (const ExperimentResults& e : experiments) {
+      const PlanShapes shapes = plan_shapes(e.records, round, planner, e.start, e.target_rim_z);
+      summary.plans += shapes.plans;
+      moves.insert(moves.end(), shapes.move_distance.begin(), shapes.move_distance.end());
+      pours.insert(pours.end(), shapes.pour_height.begin(), shapes.pour_height.end());
+    }
+    summary.move_distance = describe(moves);
+    summary.pour_height = describe(pours);
+    d.plan_shapes.push_back(summary);
+  }
+  return d;
+}
 
 }  // namespace
 
@@ -186,6 +243,9 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       out.comparisons.push_back(c);
     }
   }
+  std::set<int> rounds;
+  for (const StudyRow& row : out.rows) rounds.insert(row.round);
+  for (int round : rounds) out.diagnostics.push_back(pool_diagnostics(round, experiments, resamples, bootstrap_seed));
   return out;
 }
 
@@ -204,6 +264,36 @@ json to_json(const RateEstimate& e) {
           {"seeds", e.seeds},
           {"seed_mean", number(e.seed_mean)},
           {"bootstrap", interval(e.bootstrap)}};
+}
+
+json to_json(const Distribution& d) {
+  const auto value = [&](double v) { return d.n ? number(v) : json(nullptr); };
+  return {{"n", d.n},
+          {"mean", value(d.mean)},
+          {"mean_ci95", d.n ? interval({d.ci_low, d.ci_high}) : interval({})},
+          {"median", value(d.median)},
+          {"q25", value(d.q25)},
+          {"q75", value(d.q75)},
+          {"p90", value(d.p90)},
+          {"max", value(d.max)}};
+}
+
+json to_json(const StudyDiagnostics& d) {
+  json edges = json::array(), coverage = json::array(), shapes = json::array();
+  for (const RefusedEdges& e : d.refused_edges)
+    edges.push_back({{"task", e.task}, {"skill", e.skill}, {"refused", to_json(e.refused)}});
+  for (const MdeCoverage& c : d.mde_coverage)
+    coverage.push_back({{"skill", c.skill},
+                        {"model", c.model},
+                        {"held_out", c.beta1.total},
+                        {"below_mu_plus_sigma", to_json(c.beta1)},
+                        {"below_mu_plus_2_sigma", to_json(c.beta2)}});
+  for (const PlanShapeSummary& s : d.plan_shapes)
+    shapes.push_back({{"planner", s.planner},
+                      {"plans", s.plans},
+                      {"move_distance", to_json(s.move_distance)},
+                      {"pour_height", to_json(s.pour_height)}});
+  return {{"round", d.round}, {"refused_edges", edges}, {"mde_coverage", coverage}, {"plan_shapes", shapes}};
 }
 
 std::string csv_number(double v) {
@@ -241,6 +331,25 @@ std::string study_csv(const StudyResults& r) {
     line(c.round, c.task, "ours-control", c.metric + "_difference_seed_mean", c.seed_mean, c.bootstrap,
          "bootstrap_over_seeds", "", "", c.seeds, kNaN);
   }
+  for (const StudyDiagnostics& d : r.diagnostics) {
+    for (const RefusedEdges& e : d.refused_edges) {
+      const std::string metric = "refused_share_" + e.skill;
+      line(d.round, e.task, "ours", metric, e.refused.pooled, {}, "", std::to_string(e.refused.count),
+           std::to_string(e.refused.total), e.refused.seeds, kNaN);
+      line(d.round, e.task, "ours", metric + "_seed_mean", e.refused.seed_mean, e.refused.bootstrap,
+           "bootstrap_over_seeds", "", "", e.refused.seeds, kNaN);
+    }
+    for (const MdeCoverage& c : d.mde_coverage)
+      for (const auto& [name, e] :
+           {std::pair<const char*, const RateEstimate&>{"mde_coverage_beta1", c.beta1}, {"mde_coverage_beta2", c.beta2}})
+        line(d.round, "", c.skill, name, e.pooled, e.wilson, "wilson", std::to_string(e.count), std::to_string(e.total),
+             e.seeds, kNaN);
+    for (const PlanShapeSummary& s : d.plan_shapes)
+      for (const auto& [name, v] : {std::pair<const char*, const Distribution&>{"mean_move_distance", s.move_distance},
+                                    {"mean_pour_height", s.pour_height}})
+        line(d.round, "", s.planner, name, v.n ? v.mean : kNaN, v.n ? Interval{v.ci_low, v.ci_high} : Interval{},
+             "normal", "", std::to_string(v.n), static_cast<int>(r.seeds.size()), kNaN);
+  }
   return out.str();
 }
 
@@ -273,6 +382,8 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
                       {"seeds", c.seeds},
                       {"seed_mean", number(c.seed_mean)},
                       {"bootstrap", interval(c.bootstrap)}});
+  json diagnostics = json::array();
+  for (const StudyDiagnostics& d : r.diagnostics) diagnostics.push_back(to_json(d));
   json settings = json::parse(experiment_config_to_json(config.experiment));
   settings.erase("seed");
   settings.erase("threads");  // how fast, not what: results do not depend on it
@@ -283,11 +394,24 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
             {"seed_mean", "percentile bootstrap over seeds of the mean of per-seed rates, 95%"},
             {"paired_difference", "ours minus control on the same goals; Newcombe (1998) method 10, 95%"},
             {"paired_test", "exact McNemar test (two-sided binomial on the discordant pairs)"},
+            {"diagnostics",
+             "pooled over seeds: edges refused of edges checked by the model preconditions in the ours test "
+             "searches; MDE coverage (held-out d below mu + beta sigma) with Wilson intervals; plan shapes with the "
+             "mean's normal 95% interval (1.96 standard errors) and quantiles of type 7"},
             {"bootstrap_resamples", config.bootstrap_resamples},
             {"bootstrap_seed", config.bootstrap_seed}}},
           {"rows", rows},
-          {"paired", paired}};
+          {"paired", paired},
+          {"diagnostics", diagnostics}};
 }
+
+}  // namespace
+
+std::string study_json_text(const StudyConfig& config, const StudyResults& results) {
+  return study_json(config, results).dump(2) + "\n";
+}
+
+namespace {
 
 // Plan found and success given a plan per round, with Wilson intervals: does "ours" find
 // more plans round over round?
@@ -333,7 +457,9 @@ void write_rounds_figure(const StudyResults& r, const std::string& path) {
 }
 
 void write_study_files(const StudyConfig& config, const StudyResults& r, const std::string& out_dir) {
-  write_file_atomically((fs::path(out_dir) / "study.json").string(), study_json(config, r).dump(2) + "\n");
+  const std::string text = study_json_text(config, r);
+  write_file_atomically((fs::path(out_dir) / "study.json").string(), text);
+  write_file_atomically((fs::path(out_dir) / "study.md").string(), study_markdown(text));
   write_file_atomically((fs::path(out_dir) / "study.csv").string(), study_csv(r));
   json timing = json::array();
   for (const StudyRow& row : r.rows)
@@ -441,6 +567,164 @@ std::string format_study(const StudyResults& r) {
   std::stringstream lines(text);
   for (std::string l; std::getline(lines, l);) trimmed += l.substr(0, l.find_last_not_of(' ') + 1) + "\n";
   return trimmed;
+}
+
+// --- study.md ----------------------------------------------------------------------------
+
+namespace {
+
+std::string printed(const char* format, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  return text;
+}
+
+// A share in percent, "-" where undefined (JSON null).
+std::string percent(const json& v) { return v.is_number() ? printed("%.1f%%", 100 * v.get<double>()) : "-"; }
+// "(70.0-77.7)" in percent, or in percentage points with signs.
+std::string percent_interval(const json& i, bool points = false) {
+  if (!i.at(0).is_number() || !i.at(1).is_number()) return "";
+  const char* format = points ? "%+.1f" : "%.1f";
+  return "(" + printed(format, 100 * i.at(0).get<double>()) + (points ? " to " : "-") +
+         printed(format, 100 * i.at(1).get<double>()) + ")";
+}
+// A value and its interval, "value (low-high)", or the value alone.
+std::string with_interval(const std::string& value, const std::string& interval) {
+  return interval.empty() ? value : value + " " + interval;
+}
+std::string metres(const json& v) { return v.is_number() ? printed("%.3f", v.get<double>()) : "-"; }
+std::string count_of(const json& rate) {
+  return std::to_string(rate.at("count").get<int>()) + " / " + std::to_string(rate.at("total").get<int>());
+}
+std::string task_title(const std::string& task) {
+  return task == "box-at-location" ? "BoxAtLocation" : task == "water-in-box" ? "WaterInBox" : task;
+}
+std::string metric_title(const std::string& metric) {
+  if (metric == "plan_found") return "plan found";
+  if (metric == "success") return "success, all goals";
+  if (metric == "success_both_planned") return "success, goals both planned";
+  return metric;
+}
+std::string p_value(const json& p) {
+  if (!p.is_number()) return "-";
+  const double v = p.get<double>();
+  return v >= 0.001 ? printed("%.3f", v) : printed("%.1e", v);
+}
+// "0-9", "0, 2, 5-7".
+std::string seed_ranges(const std::vector<std::uint64_t>& seeds) {
+  std::string out;
+  for (std::size_t k = 0; k < seeds.size();) {
+    std::size_t last = k;
+    while (last + 1 < seeds.size() && seeds[last + 1] == seeds[last] + 1) ++last;
+    out += (out.empty() ? "" : ", ") + std::to_string(seeds[k]) + (last > k ? "-" + std::to_string(seeds[last]) : "");
+    k = last + 1;
+  }
+  return out;
+}
+
+std::string markdown_of(const json& study) {
+  std::ostringstream md;
+  const auto seeds = study.at("seeds").get<std::vector<std::uint64_t>>();
+  const json& settings = study.at("settings");
+  std::string preconditions;
+  for (const auto& [skill, s] : settings.at("skills").items())
+    preconditions += (preconditions.empty() ? "" : ", ") + skill + " β = " + printed("%g", s.at("beta").get<double>()) +
+                     ", d_max = " + printed("%g", s.at("d_max").get<double>());
+  md << "**" << seeds_text(seeds.size()) << "** (" << seed_ranges(seeds) << "), "
+     << settings.at("rounds").get<int>() << (settings.at("rounds").get<int>() == 1 ? " round" : " rounds")
+     << ", scene `" << settings.at("scene").get<std::string>() << "`: per seed N_f = "
+     << settings.at("collect_f").get<int>() << ", N_MDE = " << settings.at("collect_mde").get<int>() << " and "
+     << settings.at("test_goals").get<int>()
+     << " test goals per task, each planned by \"ours\" (model preconditions: " << preconditions
+     << ") and by \"control\" (none) on the same goal with the same sampler seed, every plan found executed in "
+        "the engine. Every number below is read from `study.json`.\n\n";
+
+  md << "**Rates pooled over seeds** (95% Wilson intervals over all goals of all seeds; the mean of per-seed "
+        "rates with a bootstrap over seeds is in `study.json`):\n\n"
+        "| round | task | planner | plan found (95% CI) | plans / goals | success given a plan (95% CI) | "
+        "successes / plans | mean spill |\n"
+        "|---:|---|---|---:|---:|---:|---:|---:|\n";
+  for (const json& row : study.at("rows")) {
+    const json &found = row.at("plan_found"), &given = row.at("success_given_plan");
+    md << "| " << row.at("round").get<int>() << " | " << task_title(row.at("task").get<std::string>()) << " | "
+       << row.at("planner").get<std::string>() << " | "
+       << with_interval(percent(found.at("pooled")), percent_interval(found.at("wilson"))) << " | "
+       << count_of(found) << " | "
+       << with_interval(percent(given.at("pooled")), percent_interval(given.at("wilson"))) << " | " << count_of(given) << " | "
+       << (row.at("mean_spill").is_number() ? printed("%.2f%%", 100 * row.at("mean_spill").get<double>()) : "-")
+       << " |\n";
+  }
+
+  md << "\n**Ours - control on the same goals** (pooled over seeds, in percentage points, with Newcombe's paired "
+        "95% interval, method 10, and the exact McNemar p on the discordant pairs):\n\n"
+        "| round | task | measure | pairs | only ours | only control | ours - control (95% CI) | McNemar p |\n"
+        "|---:|---|---|---:|---:|---:|---:|---:|\n";
+  for (const json& c : study.at("paired")) {
+    const json& d = c.at("difference");
+    md << "| " << c.at("round").get<int>() << " | " << task_title(c.at("task").get<std::string>()) << " | "
+       << metric_title(c.at("metric").get<std::string>()) << " | " << c.at("pairs").get<int>() << " | "
+       << c.at("ours_only").get<int>() << " | " << c.at("control_only").get<int>() << " | "
+       << with_interval(d.is_number() ? printed("%+.1f", 100 * d.get<double>()) : "-",
+                        percent_interval(c.at("newcombe"), true))
+       << " | " << p_value(c.at("mcnemar_p")) << " |\n";
+  }
+
+  md << "\n**Edges refused by the model preconditions** in the \"ours\" test searches, of the edges they checked "
+        "(pooled over seeds, and the mean of per-seed shares with a 95% bootstrap interval over seeds):\n\n"
+        "| round | task | skill | refused / checked | share refused | mean of seeds (95% CI) |\n"
+        "|---:|---|---|---:|---:|---:|\n";
+  for (const json& d : study.at("diagnostics"))
+    for (const json& e : d.at("refused_edges")) {
+      const json& r = e.at("refused");
+      md << "| " << d.at("round").get<int>() << " | " << task_title(e.at("task").get<std::string>()) << " | "
+         << e.at("skill").get<std::string>() << " | " << count_of(r) << " | " << percent(r.at("pooled")) << " | "
+         << with_interval(percent(r.at("seed_mean")), percent_interval(r.at("bootstrap"))) << " |\n";
+    }
+
+  md << "\n**MDE coverage** on the held-out D_MDE transitions (MDE `" << settings.at("mde_model").get<std::string>()
+     << "`): the share of held-out deviations d of the skill's effect model "
+        "below μ + βσ (95% Wilson intervals; a calibrated Gaussian gives 84.1% at β = 1 and 97.7% at β = 2):\n\n"
+        "| round | skill | effect model | held out | below μ + σ (95% CI) | below μ + 2σ (95% CI) |\n"
+        "|---:|---|---|---:|---:|---:|\n";
+  for (const json& d : study.at("diagnostics"))
+    for (const json& c : d.at("mde_coverage")) {
+      const json &one = c.at("below_mu_plus_sigma"), &two = c.at("below_mu_plus_2_sigma");
+      md << "| " << d.at("round").get<int>() << " | " << c.at("skill").get<std::string>() << " | "
+         << c.at("model").get<std::string>() << " | " << c.at("held_out").get<int>() << " | "
+         << with_interval(percent(one.at("pooled")), percent_interval(one.at("wilson"))) << " | "
+         << with_interval(percent(two.at("pooled")), percent_interval(two.at("wilson"))) << " |\n";
+    }
+
+  md << "\n**Plan shapes** of the test plans found, both tasks (the paper's Section V expects shorter moves and "
+        "lower pours with preconditions): the length of every planned move and the height of the pourer's floor "
+        "centre above the target's rim at every planned pour, in metres, the mean with a normal 95% interval:\n\n"
+        "| round | planner | plans | moves | move distance (95% CI) | median | pours | pour height (95% CI) | "
+        "median |\n"
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const json& d : study.at("diagnostics"))
+    for (const json& s : d.at("plan_shapes")) {
+      const json &move = s.at("move_distance"), &pour = s.at("pour_height");
+      const auto mean = [&](const json& v) {
+        const json& i = v.at("mean_ci95");
+        return metres(v.at("mean")) +
+               (i.at(0).is_number() ? " (" + metres(i.at(0)) + "-" + metres(i.at(1)) + ")" : std::string());
+      };
+      md << "| " << d.at("round").get<int>() << " | " << s.at("planner").get<std::string>() << " | "
+         << s.at("plans").get<int>() << " | " << move.at("n").get<int>() << " | " << mean(move) << " | "
+         << metres(move.at("median")) << " | " << pour.at("n").get<int>() << " | " << mean(pour) << " | "
+         << metres(pour.at("median")) << " |\n";
+    }
+  return md.str();
+}
+
+}  // namespace
+
+std::string study_markdown(const std::string& study_json) {
+  try {
+    return markdown_of(json::parse(study_json));
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(std::string("study.json: ") + e.what());
+  }
 }
 
 }  // namespace decant::planning

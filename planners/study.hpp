@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "planners/diagnostics.hpp"
 #include "planners/experiment.hpp"
 #include "planners/statistics.hpp"
 #include "planners/team.hpp"
@@ -67,10 +68,35 @@ struct PairedComparison {
   Interval bootstrap{};      // percentile bootstrap over seeds
 };
 
+// The scene diagnostics each seed writes (plan_shapes.json, mde_calibration.json), pooled
+// over seeds for one round.
+struct RefusedEdges {  // edges of the "ours" test searches the model preconditions refused
+  std::string task{}, skill{};
+  RateEstimate refused{};  // refused of checked: pooled, and the mean of per-seed shares
+};
+struct MdeCoverage {  // the share of held-out deviations d below mu + beta sigma
+  std::string skill{}, model{};
+  RateEstimate beta1{}, beta2{};  // of the held-out transitions of every seed
+};
+struct PlanShapeSummary {  // of the test plans found, both tasks together
+  std::string planner{};
+  int plans = 0;
+  Distribution move_distance{};  // the length of every planned move (m)
+  Distribution pour_height{};    // the height of every planned pour above the target's rim (m)
+};
+struct StudyDiagnostics {
+  int round = 1;
+  std::vector<RefusedEdges> refused_edges;
+  std::vector<MdeCoverage> mde_coverage;
+  std::vector<PlanShapeSummary> plan_shapes;  // "ours", then "control"
+};
+
 struct StudyResults {
   std::vector<std::uint64_t> seeds;
   std::vector<StudyRow> rows;
   std::vector<PairedComparison> comparisons;
+  std::vector<StudyDiagnostics> diagnostics;  // one per round
+
   std::vector<ExperimentResults> experiments;  // one per seed, in the order of `seeds`
   double seconds = 0;
 };
@@ -80,7 +106,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
                              int bootstrap_resamples, std::uint64_t bootstrap_seed);
 
 // Runs (or resumes) every seed's experiment in out_dir/seed_S/, then writes study.json,
-// study.csv, timing.json, figure4.png (the last round) and, with several rounds,
+// study.csv, study.md, timing.json, figure4.png (the last round) and, with several rounds,
 // rounds.png. Under a team of N members, N seeds run at a time (their goals spread over
 // all members); the files are the same for any N and any number of seeds at once.
 StudyResults run_study(const StudyConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
@@ -94,5 +120,16 @@ std::string seed_folder(const std::string& out_dir, std::uint64_t seed);
 
 // The study's table as text: rates with intervals, then the paired comparisons.
 std::string format_study(const StudyResults& results);
+
+// The text of study.json: the settings, the methods, every row, comparison and diagnostic.
+std::string study_json_text(const StudyConfig& config, const StudyResults& results);
+
+// study.md: the tables of study.json (its text, as run_study writes it) in Markdown, ready
+// for a README: the pooled rates with Wilson intervals, the paired differences with
+// Newcombe's interval and McNemar's p, and the pooled scene diagnostics. Every number is
+// read from the JSON, so the two never disagree. Throws std::invalid_argument naming a
+// missing field.
+std::string study_markdown(const std::string& study_json);
+
 
 }  // namespace decant::planning

@@ -83,7 +83,8 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   for (const char* name :
        {"config.json", "log.txt", "results.json", "results.csv", "timing.json", "mde_validation.json", "figure4.png",
         "models/manifest.json", "datasets/round_1_collect_f_pour.csv", "datasets/round_1_collect_mde_move_pourer.csv",
-        "datasets/round_1_mde_train_move_pourer.csv"})
+        "datasets/round_1_mde_train_move_pourer.csv", "plan_shapes.json", "mde_calibration.json",
+        "move_pourer_deviation.json"})
     EXPECT_TRUE(fs::exists(whole / name)) << name;
   ASSERT_EQ(results.summary.size(), 4u);  // 2 tasks x (ours, control)
   for (const SummaryRow& r : results.summary) EXPECT_EQ(r.goals, config.test_goals);
@@ -102,8 +103,9 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   EXPECT_FALSE(fs::exists(resumed / "results.json"));
   run_experiment(config, resumed.string(), registry());
   // Byte for byte: wall-clock figures live in timing.json only.
-  for (const char* file : {"results.json", "results.csv", "mde_validation.json",
-                           "datasets/round_1_collect_mde_move_pourer.csv", "datasets/round_1_collect_f_pour.csv"})
+  for (const char* file : {"results.json", "results.csv", "mde_validation.json", "plan_shapes.json",
+                           "move_pourer_deviation.csv", "datasets/round_1_collect_mde_move_pourer.csv",
+                           "datasets/round_1_collect_f_pour.csv"})
     EXPECT_EQ(file_text(resumed / file), file_text(whole / file)) << file;
   EXPECT_EQ(file_text(whole / "results.json").find("seconds"), std::string::npos);
   EXPECT_NE(file_text(whole / "timing.json").find("median_plan_seconds"), std::string::npos);

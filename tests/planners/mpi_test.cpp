@@ -51,9 +51,11 @@ std::string file_text(const fs::path& path) {
 
 // What must not depend on how many processes ran the study.
 void expect_same_study(const fs::path& a, const fs::path& b) {
-  for (const char* file : {"study.json", "study.csv", "seed_0/results.json", "seed_1/results.json",
+  for (const char* file : {"study.json", "study.csv", "study.md", "seed_0/results.json", "seed_1/results.json",
                            "seed_0/results.csv", "seed_1/mde_validation.json", "seed_1/models/manifest.json",
-                           "seed_0/datasets/round_1_collect_f_pour.csv", "figure4.png"})
+                           "seed_0/datasets/round_1_collect_f_pour.csv", "figure4.png", "seed_0/plan_shapes.json",
+                           "seed_1/mde_calibration.json", "seed_1/move_pourer_deviation.json",
+                           "seed_0/move_pourer_deviation.png"})
     EXPECT_EQ(file_text(a / file), file_text(b / file)) << file << " differs between " << a << " and " << b;
   EXPECT_EQ(fs::exists(a / "rounds.png"), fs::exists(b / "rounds.png"));
   if (fs::exists(a / "rounds.png")) {

@@ -143,6 +143,79 @@ TEST(Study, AggregatesTwoSeedsAsWorkedOutByHand) {
   EXPECT_NE(table.find(" 87.5 [ 52.9,  97.8]"), std::string::npos) << table;
 }
 
+TEST(Study, PoolsTheSceneDiagnosticsAndWritesTheTablesAsMarkdownFromStudyJson) {
+  std::vector<ExperimentResults> seeds = {
+      seed_records({1, 1, 0, -1}, {1, 0, 0, 1}, {1, -1}, {0, 1}),
+      seed_records({1, 1, 1, 0}, {1, 1, -1, 0}, {-1, -1}, {1, -1}),
+  };
+  // Refused edges of "ours" (seed 0: 4 of 10, seed 1: 6 of 6); control's are not counted.
+  seeds[0].records[0].plan.checked_by_skill = {{"move_pourer", 10}};
+  seeds[0].records[0].plan.refused_by_skill = {{"move_pourer", 4}};
+  seeds[0].records[1].plan.checked_by_skill = {{"move_pourer", 50}};  // control
+  seeds[1].records[0].plan.checked_by_skill = {{"move_pourer", 6}};
+  seeds[1].records[0].plan.refused_by_skill = {{"move_pourer", 6}};
+  // Plan shapes, from the start (x 0, z 0.1) and a rim at z 0.2: seed 0 moves 0.5 m and
+  // pours 0.3 m above the rim; seed 1 moves 0.6 m, then 0.2 m.
+  for (ExperimentResults& e : seeds) {
+    e.start = {0, 0.1, 0, 0.9, 0.1};
+    e.target_rim_z = 0.2;
+  }
+  seeds[0].records[0].plan.steps = {{"move_pourer", "", {0.3, 0.5}, {0.3, 0.5, 0, 0.9, 0.1}},
+                                    {"pour", "", {1.0}, {0.3, 0.5, 0, 0.6, 0.3}}};
+  seeds[1].records[0].plan.steps = {{"move_pourer", "", {0.6, 0.1}, {0.6, 0.1, 0, 0.9, 0.1}},
+                                    {"move_pourer", "", {0.6, 0.3}, {0.6, 0.3, 0, 0.9, 0.1}}};
+  // Held-out deviations of the move_pourer MDE: below mu + sigma 1 of 3, below mu + 2 sigma 2 of 3.
+  MdeValidation v;
+  v.skill = "move_pourer";
+  v.model = "kinematic_move_pourer";
+  v.held_out = {{0.1, 0.05, 0.04}, {0.01, 0.02, 0.01}};
+  seeds[0].validation.push_back(v);
+  v.held_out = {{0.5, 0.1, 0.1}};
+  seeds[1].validation.push_back(v);
+  v.round = 2;  // another round's: not pooled into round 1
+  seeds[1].validation.push_back(v);
+
+  const StudyResults r = aggregate_study({0, 1}, seeds, 2000, 7);
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  const StudyDiagnostics& d = r.diagnostics[0];
+  ASSERT_EQ(d.refused_edges.size(), 1u);
+  EXPECT_EQ(d.refused_edges[0].refused.count, 10);
+  EXPECT_EQ(d.refused_edges[0].refused.total, 16);
+  EXPECT_DOUBLE_EQ(d.refused_edges[0].refused.seed_mean, 0.7);  // (0.4 + 1) / 2
+  ASSERT_EQ(d.mde_coverage.size(), 1u);
+  EXPECT_EQ(d.mde_coverage[0].beta1.count, 1);
+  EXPECT_EQ(d.mde_coverage[0].beta2.count, 2);
+  EXPECT_EQ(d.mde_coverage[0].beta1.total, 3);
+  EXPECT_NEAR(d.mde_coverage[0].beta1.wilson.low, 0.061491944720, 1e-11);
+  ASSERT_EQ(d.plan_shapes.size(), 2u);
+  EXPECT_EQ(d.plan_shapes[0].planner, "ours");
+  EXPECT_EQ(d.plan_shapes[0].plans, 8);
+  EXPECT_EQ(d.plan_shapes[0].move_distance.n, 3);
+  EXPECT_NEAR(d.plan_shapes[0].move_distance.mean, 1.3 / 3, 1e-12);
+  EXPECT_NEAR(d.plan_shapes[0].move_distance.median, 0.5, 1e-12);
+  EXPECT_NEAR(d.plan_shapes[0].pour_height.mean, 0.3, 1e-12);
+  EXPECT_EQ(d.plan_shapes[1].plans, 10);
+  EXPECT_EQ(d.plan_shapes[1].move_distance.n, 0);
+
+  StudyConfig config;
+  config.experiment = default_experiment_config();
+  config.seeds = {0, 1};
+  const std::string md = study_markdown(study_json_text(config, r));
+  for (const char* line : {
+           "**2 seeds** (0-1), 1 round",
+           "| 1 | BoxAtLocation | ours | 87.5% (52.9-97.8) | 7 / 8 | 71.4% (35.9-91.8) | 5 / 7 | 0.00% |",
+           "| 1 | WaterInBox | ours | 25.0% (4.6-69.9) | 1 / 4 | 100.0% (20.7-100.0) | 1 / 1 | 0.00% |",
+           "| 1 | BoxAtLocation | success, all goals | 8 | 2 | 1 | +12.5 (-30.3 to +49.6) | 1.000 |",
+           "| 1 | WaterInBox | plan found | 4 | 0 | 2 | -50.0 (-78.9 to +13.5) | 0.500 |",
+           "| 1 | BoxAtLocation | move_pourer | 10 / 16 | 62.5% | 70.0% (40.0-100.0) |",
+           "| 1 | move_pourer | kinematic_move_pourer | 3 | 33.3% (6.1-79.2) | 66.7% (20.8-93.9) |",
+           "| 1 | ours | 8 | 3 | 0.433 (0.198-0.669) | 0.500 | 1 | 0.300 (0.300-0.300) | 0.300 |",
+           "| 1 | control | 10 | 0 | - | - | 0 | - | - |",
+       })
+    EXPECT_NE(md.find(line), std::string::npos) << line << "\nnot in\n" << md;
+  EXPECT_THROW(study_markdown("{\"seeds\": [0]}"), std::invalid_argument);
+}
+
 TEST(Study, SeedListsTakeRangesAndLists) {
   EXPECT_EQ(parse_seed_list("0-3"), (std::vector<std::uint64_t>{0, 1, 2, 3}));
   EXPECT_EQ(parse_seed_list("5,1,2-3,2"), (std::vector<std::uint64_t>{1, 2, 3, 5}));
@@ -188,12 +261,15 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
   EXPECT_EQ(stages, 3);  // collect_f, collect_mde, test: both seeds in each
   ASSERT_EQ(a.rows.size(), 4u);
   EXPECT_EQ(a.rows[0].goals, 4);
-  for (const char* file : {"study.json", "study.csv", "seed_0/results.json", "seed_1/results.json",
-                           "seed_1/datasets/round_1_collect_mde_move_pourer.csv", "seed_0/models/manifest.json"})
+  for (const char* file : {"study.json", "study.csv", "study.md", "seed_0/results.json", "seed_1/results.json",
+                           "seed_1/datasets/round_1_collect_mde_move_pourer.csv", "seed_0/models/manifest.json",
+                           "seed_0/plan_shapes.json", "seed_1/mde_calibration.json", "seed_1/move_pourer_deviation.csv"})
     EXPECT_EQ(file_text(one / file), file_text(two / file)) << file;
-  for (const char* file :
-       {"figure4.png", "timing.json", "seed_0/config.json", "seed_1/progress/round_1_collect_f.json"})
+  for (const char* file : {"figure4.png", "timing.json", "seed_0/config.json", "seed_1/progress/round_1_collect_f.json",
+                           "seed_0/plan_shapes.png", "seed_1/move_pourer_deviation.png"})
     EXPECT_TRUE(fs::exists(two / file)) << file;
+  // study.md holds study.json's numbers.
+  EXPECT_EQ(file_text(two / "study.md"), study_markdown(file_text(two / "study.json")));
   EXPECT_FALSE(fs::exists(two / "rounds.png"));  // one round
   EXPECT_EQ(file_text(one / "study.json").find("plan_seconds"), std::string::npos);  // wall-clock: timing.json
 

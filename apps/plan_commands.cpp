@@ -1,5 +1,9 @@
 // `decant plan` plans one goal (with or without model preconditions), executes the plan
-// in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
+// in the engine and prints the outcome; `decant experiment` runs the paper's protocol,
+// `decant study` runs it for many seeds and pools them, `decant trade-off` re-plans their
+// test goals over a grid of beta and d_max. The last three also run under mpirun.
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +19,7 @@
 #include "apps/commands.hpp"
 #include "apps/experiment_figures.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/mpi_team.hpp"
 #include "apps/plugin_options.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
@@ -26,6 +31,8 @@
 #include "planners/execution.hpp"
 #include "planners/model_set.hpp"
 #include "planners/simulator_model.hpp"
+#include "planners/study.hpp"
+#include "planners/trade_off.hpp"
 
 namespace decant::cli {
 
@@ -139,6 +146,45 @@ void fit_simulator_mdes(const std::filesystem::path& dir, planning::ModelSet& mo
   write_file_atomically(manifest.string(), root.dump(2) + "\n");
 }
 
+// Progress bars and log lines on stderr for a long run.
+struct ConsoleObserver {
+  ConsoleObserver() {
+    observer.begin_phase = [this](const std::string& phase, int total) {
+      progress = std::make_unique<Progress>(phase, total, true);
+    };
+    observer.advance = [this](int done, const std::string& detail) { progress->update(done, detail); };
+    observer.end_phase = [this] {
+      progress->finish();
+      progress.reset();
+    };
+    observer.message = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  ConsoleObserver(const ConsoleObserver&) = delete;
+  ConsoleObserver& operator=(const ConsoleObserver&) = delete;
+  std::unique_ptr<Progress> progress;
+  planning::ExperimentObserver observer;
+};
+
+// The experiment's configuration with the command line's overrides.
+planning::ExperimentConfig experiment_config(const ArgParser& args, const std::string& config_path, int rounds,
+                                             int threads) {
+  planning::ExperimentConfig config =
+      config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
+  if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
+  if (args.given("threads") && threads < 1) throw UsageError("--threads must be at least 1");
+  if (rounds > 0) config.rounds = rounds;
+  if (threads > 0) config.threads = threads;
+  return config;
+}
+
+// Under MPI every rank uses `threads` threads in all (engine steps and model fits), so N
+// ranks on one node ask for N x threads cores; a plain run keeps TBB's default.
+std::unique_ptr<tbb::global_control> limit_threads(planning::Team& team, int threads) {
+  if (team.size() == 1) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(std::max(1, threads)));
+}
+
 }  // namespace
 
 int plan_command(int argc, char** argv) {
@@ -250,7 +296,8 @@ int plan_command(int argc, char** argv) {
 }
 
 int experiment_command(int argc, char** argv) {
-  return run_guarded("experiment", [&] {
+  std::unique_ptr<CommandTeam> processes;  // outlives the command's body: MPI ends after it
+  const int code = run_guarded("experiment", [&] {
     std::string config_path, out_dir = "experiment";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0;
@@ -269,32 +316,25 @@ int experiment_command(int argc, char** argv) {
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
-                "files), mde_validation.json, results.json, results.csv, figure4.png and\n"
-                "figure5_accurate.png / figure5_inaccurate.png. Interrupt at any time: re-running\n"
-                "with the same DIR and settings continues after the last finished goal.");
+                "files), mde_validation.json, results.json and results.csv (byte-identical for the same\n"
+                "settings), timing.json (wall-clock), figure4.png and figure5_accurate.png /\n"
+                "figure5_inaccurate.png. Interrupt at any time: re-running with the same DIR and\n"
+                "settings continues after the last finished goal. Under 'mpirun -n N decant\n"
+                "experiment ...' the goals are spread over N ranks; --threads is per rank.");
     if (!args.parse(argc, argv)) return kExitOk;
-    planning::ExperimentConfig config =
-        config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
-    if (rounds > 0) config.rounds = rounds;
-    if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
+    planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads);
+    if (args.given("seed") && seed < 0) throw UsageError("--seed must not be negative");
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
-    if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
 
-    std::unique_ptr<Progress> progress;
-    planning::ExperimentObserver observer;
-    observer.begin_phase = [&](const std::string& phase, int total) {
-      progress = std::make_unique<Progress>(phase, total, true);
-    };
-    observer.advance = [&](int done, const std::string& detail) { progress->update(done, detail); };
-    observer.end_phase = [&] {
-      progress->finish();
-      progress.reset();
-    };
-    observer.message = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-
-    const planning::ExperimentResults results = planning::run_experiment(config, out_dir, registry, observer);
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), config.threads);
+    ConsoleObserver console;
+    const planning::ExperimentResults results = planning::run_experiment(
+        config, out_dir, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;  // rank 0 reports
     std::printf("\nFigure 4: planning with model preconditions (ours) and without (control)\n%s",
                 planning::format_summary(results.summary).c_str());
     for (const planning::MdeValidation& v : results.validation)
@@ -305,6 +345,116 @@ int experiment_command(int argc, char** argv) {
     std::printf("experiment took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
   }, is_bad_input);
+  return processes ? processes->finish(code) : code;
+}
+
+int study_command(int argc, char** argv) {
+  std::unique_ptr<CommandTeam> processes;
+  const int code = run_guarded("study", [&] {
+    std::string config_path, out_dir = "study", seeds_text = "0-9";
+    std::vector<std::string> plugins;
+    int rounds = 0, threads = 0, resamples = 10000;
+    ArgParser args("study",
+                   "Runs the paper's experiment for several seeds, each in OUT/seed_S/ exactly as 'decant\n"
+                   "experiment' leaves it (resumable, inspectable), then pools them: per round, task and\n"
+                   "planner the plan-found rate and success given a plan with 95% Wilson intervals and the\n"
+                   "mean of per-seed rates with a bootstrap over seeds; and ours - control on the same goals\n"
+                   "with Newcombe's paired 95% interval and an exact McNemar p-value.");
+    args.option("seeds", "LIST", "seeds to run: ranges and lists, e.g. 0-9 or 0,3,5-7 (default 0-9)", &seeds_text)
+        .option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
+        .option("out", "DIR", "output folder (default: study); re-running with it resumes", &out_dir)
+        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
+        .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
+        .epilog("Outputs in DIR: seed_S/ (one experiment per seed, with its diagnostics), study.json\n"
+                "and study.csv (every estimate with its interval, and the seeds' diagnostics pooled;\n"
+                "byte-identical for the same settings), study.md (study.json's tables in Markdown,\n"
+                "for a README), timing.json, figure4.png (the last round, with error bars) and\n"
+                "rounds.png (with --rounds > 1).\n"
+                "Under 'mpirun -n N decant study ...' the goals are spread over the N ranks and the\n"
+                "files are the same as a serial run's. Interrupt at any time: re-running with the same\n"
+                "DIR and settings continues after the last finished goal of every seed.");
+    if (!args.parse(argc, argv)) return kExitOk;
+    if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
+    planning::StudyConfig study;
+    study.experiment = experiment_config(args, config_path, rounds, threads);
+    study.seeds = planning::parse_seed_list(seeds_text);
+    study.bootstrap_resamples = resamples;
+    plugins.insert(plugins.begin(), study.experiment.plugins.begin(), study.experiment.plugins.end());
+    const plugin::PluginRegistry registry = load_registry(plugins);
+
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), study.experiment.threads);
+    ConsoleObserver console;
+    const planning::StudyResults results = planning::run_study(
+        study, out_dir, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;
+    std::printf("\nFigure 4 over %s (pooled goals; intervals are 95%%)\n%s",
+                planning::seeds_text(results.seeds.size()).c_str(), planning::format_study(results).c_str());
+    std::printf("study took %.0f s; outputs in %s (tables for a README: %s)\n", results.seconds, out_dir.c_str(),
+                (std::filesystem::path(out_dir) / "study.md").string().c_str());
+    return kExitOk;
+  }, is_bad_input);
+  return processes ? processes->finish(code) : code;
+}
+
+int trade_off_command(int argc, char** argv) {
+  std::unique_ptr<CommandTeam> processes;
+  const int code = run_guarded("trade-off", [&] {
+    std::string dir, betas_text = "0,0.5,1,2,3", scales_text = "0.5,1,2", seeds_text;
+    std::vector<std::string> plugins;
+    int threads = 0, resamples = 10000;
+    ArgParser args("trade-off",
+                   "Plans the test goals of finished experiments again with their fitted models (no\n"
+                   "refitting, no new data) for a grid of beta and of d_max scales, executes every plan\n"
+                   "found and draws plan found against success given a plan per task; control (no model\n"
+                   "preconditions) is the experiments' own.");
+    args.positional("DIR", "a study's folder (seed_S/ inside) or one experiment's folder", &dir)
+        .option("betas", "LIST", "values of beta (default 0,0.5,1,2,3)", &betas_text)
+        .option("d-max-scales", "LIST", "factors on each skill's d_max (default 0.5,1,2)", &scales_text)
+        .option("seeds", "LIST", "only these seeds of a study (default: every finished one)", &seeds_text)
+        .option("threads", "T", "engine threads (per MPI rank; default: the experiments')", &threads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
+        .epilog("Writes DIR/trade_off.json, trade_off.csv and trade_off.png; each point's goals are\n"
+                "kept in <experiment>/trade_off/, so an interrupted run continues. Under 'mpirun -n N'\n"
+                "the goals are spread over the ranks (every rank reads DIR's models).\n"
+                "Example: decant trade-off study --betas 0,1,3 --d-max-scales 1");
+    if (!args.parse(argc, argv)) return kExitOk;
+    planning::TradeOffConfig config;
+    config.betas.clear();
+    for (const std::string& b : split_names(betas_text)) {
+      config.betas.push_back(parse_number("--betas", b));
+      if (config.betas.back() < 0) throw UsageError("--betas: beta must not be negative");
+    }
+    config.d_max_scales.clear();
+    for (const std::string& d : split_names(scales_text)) {
+      config.d_max_scales.push_back(parse_number("--d-max-scales", d));
+      if (config.d_max_scales.back() <= 0) throw UsageError("--d-max-scales: a scale must be positive");
+    }
+    if (!seeds_text.empty()) config.seeds = planning::parse_seed_list(seeds_text);
+    if (args.given("threads") && threads < 1) throw UsageError("--threads must be at least 1");
+    if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
+    config.threads = threads;
+    config.bootstrap_resamples = resamples;
+    const plugin::PluginRegistry registry = load_registry(plugins);
+
+    processes = std::make_unique<CommandTeam>();
+    const auto threads_per_rank = limit_threads(processes->team(), threads > 0 ? threads : 2);
+    ConsoleObserver console;
+    const planning::TradeOffResults results = planning::run_trade_off(
+        dir, config, registry, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+        processes->team());
+    if (!processes->is_root()) return kExitOk;
+    std::printf("\nTrade-off over %s, round %d (pooled goals; 95%% Wilson intervals)\n%s",
+                planning::seeds_text(results.seeds.size()).c_str(), results.round,
+                planning::format_trade_off(results).c_str());
+    std::printf("trade-off took %.0f s; outputs in %s\n", results.seconds, dir.c_str());
+    return kExitOk;
+  }, is_bad_input);
+  return processes ? processes->finish(code) : code;
 }
 
 }  // namespace decant::cli

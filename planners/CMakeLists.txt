@@ -6,12 +6,19 @@ add_library(decant_planners STATIC
   execution.cpp
   experiment.cpp
   figure.cpp
+  goal_pool.cpp
+  goal_runner.cpp
+  goal_seeds.cpp
   model_set.cpp
   planner.cpp
   plot.cpp
   records.cpp
   simulator_model.cpp
   state_reconstruction.cpp
+  statistics.cpp
+  study.cpp
   task.cpp
+  team.cpp
+  trade_off.cpp
 )
 target_link_libraries(decant_planners PUBLIC decant_engine decant_plugin_host PRIVATE PNG::PNG)

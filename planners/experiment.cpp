@@ -15,12 +15,12 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
-#include "engine/plugin/scene_info.hpp"
-#include "engine/simulation.hpp"
 #include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
+#include "planners/goal_pool.hpp"
+#include "planners/goal_runner.hpp"
+#include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
-#include "planners/records.hpp"
 
 namespace decant::planning {
 
@@ -258,10 +258,11 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.task = std::get<1>(key);
     row.planner = std::get<2>(key);
     std::vector<double> times;
-    double spill = 0;
+    double spill = 0, expansions = 0;
     for (const GoalRecord* r : group) {
       ++row.goals;
       times.push_back(r->plan.seconds);
+      expansions += r->plan.expansions;
       if (!r->plan.found) continue;
       ++row.plans_found;
       row.successes += r->execution.success;
@@ -270,6 +271,7 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.plan_found_rate = row.goals ? static_cast<double>(row.plans_found) / row.goals : 0;
     row.success_given_plan = row.plans_found ? static_cast<double>(row.successes) / row.plans_found : 0;
     row.mean_spill = row.plans_found ? spill / row.plans_found : 0;
+    row.mean_expansions = row.goals ? expansions / row.goals : 0;
     row.median_plan_seconds = median(times);
     row.mean_plan_seconds = times.empty() ? 0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
     rows.push_back(row);
@@ -298,74 +300,55 @@ std::string format_summary(const std::vector<SummaryRow>& rows) {
 
 namespace {
 
-std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
-  std::uint64_t z = seed;
-  for (std::uint64_t p : parts) {
-    z += 0x9e3779b97f4a7c15ull * (p + 1);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
+std::string describe(const HighLevelState& s) {
+  char text[160];
+  std::snprintf(text, sizeof text, "x %.3f z %.3f theta %.3f w_cc %.3f w_tc %.3f", s.x, s.z, s.theta, s.w_cc, s.w_tc);
+  return text;
+}
+
+// One phase of one seed's experiment: the goals one progress file holds.
+struct Phase {
+  int round = 1;
+  std::string name;     // "collect_f", "collect_mde", "test"
+  std::string planner;  // "prior-models", "ours", "control"
+  TaskKind task = TaskKind::BoxAtLocation;  // of a test phase (collection phases choose per goal)
+  bool preconditions = false;
+  int count = 0;
+
+  std::string file() const {
+    const std::string r = "round_" + std::to_string(round) + "_";
+    return name == "test" ? r + "test_" + task_kind_name(task) + "_" + planner : r + name;
   }
-  return z;
-}
+  std::string label() const {
+    const std::string r = "round " + std::to_string(round) + " ";
+    return name == "test" ? r + "test " + task_kind_name(task) + " (" + planner + ")" : r + name;
+  }
+  GoalSeeds goal(std::uint64_t seed, int k) const {
+    return name == "test" ? test_goal(seed, task, k) : collection_goal(seed, round, name, k);
+  }
+};
 
-std::uint64_t phase_code(const std::string& phase) {
-  return phase == "collect_f" ? 1 : phase == "collect_mde" ? 2 : 3;
-}
-
-class Runner {
+// One seed's experiment: its settings, its folder, its models and its goals so far. Only
+// the member that writes (the team's root) touches the folder.
+class SeedExperiment {
  public:
-  Runner(const ExperimentConfig& config, const std::string& out_dir, const plugin::PluginRegistry& registry,
-         const ExperimentObserver& observer)
+  SeedExperiment(const ExperimentConfig& config, fs::path dir, const plugin::PluginRegistry& registry, bool writes,
+                 const ExperimentObserver& observer, std::string tag)
       : config_(config),
-        dir_(out_dir),
+        dir_(std::move(dir)),
         registry_(registry),
+        writes_(writes),
         observer_(observer),
-        sim_(load_scene_file(config.scene), config.threads),
-        scene_(plugin::make_scene_info(sim_.model())),
-        models_(config, registry) {}
+        tag_(std::move(tag)),
+        models_(config_, registry) {}
 
-  ExperimentResults run() {
-    const auto t0 = std::chrono::steady_clock::now();
-    prepare_directory();
-    // Every goal starts from the same settled state: water at rest in the pourer.
-    for (int k = 0; k < 100; ++k) sim_.step();
-    start_state_ = sim_.state();
-    start_ = sim_.high_level_state();
-    log("start state: " + describe(start_));
+  const ExperimentConfig& config() const { return config_; }
+  const fs::path& dir() const { return dir_; }
+  const std::string& tag() const { return tag_; }
+  bool writes() const { return writes_; }
+  const ModelSet& models() const { return models_; }
+  ExperimentResults& results() { return results_; }
 
-    ExperimentResults results;
-    for (int round = 1; round <= config_.rounds; ++round) {
-      log("round " + std::to_string(round));
-      if (round == 1) {
-        models_.use_initial_models();
-        append(results.records, collect(round, "collect_f", config_.collect_f, false));
-        models_.fit_effect_models(learning_data(results.records), config_.seed + round, dir_ / "models", round);
-      }
-      // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
-      auto mde_records = collect(round, "collect_mde", config_.collect_mde, round > 1);
-      append(results.records, mde_records);
-      if (round > 1)
-        models_.fit_effect_models(learning_data(results.records), config_.seed + round, dir_ / "models", round);
-      fit_mdes(round, results);
-      for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
-        append(results.records, evaluate(round, task, "ours", true));
-        append(results.records, evaluate(round, task, "control", false));
-      }
-      results.summary = summarise(results.records);
-      write_results(results);
-      write_figure4(results.summary, round, (dir_ / "figure4.png").string());
-      write_diagnostics({round, &results.records, &results.validation, &scene_, start_,
-                         [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer"),
-                         config_.regions},
-                        dir_);
-    }
-    results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    log("done in " + std::to_string(results.seconds) + " s");
-    return results;
-  }
-
- private:
   void prepare_directory() {
     fs::create_directories(dir_ / "datasets");
     fs::create_directories(dir_ / "models");
@@ -386,154 +369,153 @@ class Runner {
     log_.open(dir_ / "log.txt", std::ios::app);
   }
 
+  // A line in log.txt and, through the observer, on the console (prefixed by the seed's
+  // tag when several seeds run together).
   void log(const std::string& line) {
+    if (!writes_) return;
     if (log_) log_ << line << "\n" << std::flush;
-    if (observer_.message) observer_.message(line);
+    if (observer_.message) observer_.message(tag_.empty() ? line : tag_ + ": " + line);
   }
 
+  void use_initial_models() { models_.use_initial_models(); }
+
+  // Wall-clock seconds of a step of this seed's run, for timing.json.
+  void record_time(int round, const std::string& step, double seconds) {
+    steps_.push_back({{"round", round}, {"step", step}, {"seconds", seconds}});
+  }
+  template <class Step>
+  void timed(int round, const std::string& step, Step&& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    record_time(round, step, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  }
+
+  void fit_effect_models(int round) {
+    models_.fit_effect_models(learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels),
+                              model_dir(), round);
+  }
+
+  void fit_mdes(int round) {
+    // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
+    std::map<std::string, std::vector<Transition>> by_skill;
+    for (const GoalRecord& r : results_.records)
+      if (r.phase == "collect_mde")
+        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    for (auto& [skill, transitions] : by_skill) {
+      std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
+      std::shuffle(transitions.begin(), transitions.end(), rng);
+      const std::size_t held_out = static_cast<std::size_t>(std::ceil(config_.validation_fraction * transitions.size()));
+      std::vector<Transition> validation(transitions.begin(), transitions.begin() + held_out);
+      std::vector<Transition> train(transitions.begin() + held_out, transitions.end());
+      MdeValidation v =
+          models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(), round);
+      v.round = round;
+      log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
+          std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
+          ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
+          std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
+      results_.validation.push_back(v);
+      if (!writes_) continue;
+      write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
+                            skill, train, &models_);
+      write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_validation_" + skill + ".csv"),
+                            skill, validation, &models_);
+    }
+    if (writes_) models_.write_manifest(dir_ / "models" / "manifest.json", round);
+  }
+
+  // The transitions of a finished collection phase, one CSV per skill.
+  void write_dataset(const Phase& phase, const std::vector<GoalRecord>& records) {
+    if (!writes_) return;
+    std::map<std::string, std::vector<Transition>> by_skill;
+    for (const GoalRecord& r : records)
+      for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    for (const auto& [skill, transitions] : by_skill)
+      write_transitions_csv(dir_ / "datasets" / (phase.file() + "_" + skill + ".csv"), skill, transitions, nullptr);
+  }
+
+  void write_results(int round, const GoalRunner& runner, double seconds) {
+    const HighLevelState& start = runner.start();
+    results_.summary = summarise(results_.records);
+    if (!writes_) return;
+    // Only what the seeds determine: wall-clock figures go to timing.json, so that a re-run
+    // (resumed, or spread over MPI ranks) writes a byte-identical results.json.
+    const std::vector<std::string> columns{"round",      "task",       "planner",
+                                           "goals",      "plans_found", "plan_found_rate",
+                                           "successes",  "success_given_plan", "mean_spill",
+                                           "mean_expansions"};
+    json rows = json::array();
+    std::ostringstream text;  // results.csv: the same rows, one line each
+    for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
+    text << "\n";
+    for (const SummaryRow& r : results_.summary) {
+      const json row = {{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"goals", r.goals},
+                        {"plans_found", r.plans_found},
+                        {"plan_found_rate", r.plan_found_rate},
+                        {"successes", r.successes},
+                        {"success_given_plan", r.success_given_plan},
+                        {"mean_spill", r.mean_spill},
+                        {"mean_expansions", r.mean_expansions}};
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const json& v = row.at(columns[c]);
+        text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
+      }
+      text << "\n";
+      rows.push_back(row);
+    }
+    json validation = json::array();
+    for (const MdeValidation& v : results_.validation)
+      validation.push_back({{"round", v.round},
+                            {"skill", v.skill},
+                            {"model", v.model},
+                            {"train", v.train},
+                            {"validation", v.validation},
+                            {"mean_absolute_error", v.mean_absolute_error},
+                            {"within_one_sigma", v.within_one_sigma},
+                            {"coverage_beta1", v.coverage_beta1},
+                            {"coverage_beta2", v.coverage_beta2},
+                            {"mean_deviation", v.mean_deviation}});
+    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start.as_array()}};
+    write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
+    write_file_atomically((dir_ / "results.csv").string(), text.str());
+    write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
+    json timing = json::array();
+    for (const SummaryRow& r : results_.summary)
+      timing.push_back({{"round", r.round},
+                        {"task", r.task},
+                        {"planner", r.planner},
+                        {"median_plan_seconds", r.median_plan_seconds},
+                        {"mean_plan_seconds", r.mean_plan_seconds}});
+    write_file_atomically((dir_ / "timing.json").string(),
+                          json{{"seconds_this_run", seconds}, {"planning", timing}, {"steps", steps_}}.dump(2) + "\n");
+    write_figure4(results_.summary, round, (dir_ / "figure4.png").string());
+    write_diagnostics({round, &results_.records, &results_.validation, &runner.scene(), start,
+                       [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer"),
+                       config_.regions},
+                      dir_);
+  }
+
+ private:
+  fs::path model_dir() const { return writes_ ? dir_ / "models" : fs::path(); }
+
+  // The skill's configured d_max (0 when the configuration has no such skill).
   double skill_d_max(const std::string& skill) const {
     for (const SkillConfig& s : config_.skills)
       if (s.name == skill) return s.d_max;
     return 0;
   }
 
-  static std::string describe(const HighLevelState& s) {
-    char text[160];
-    std::snprintf(text, sizeof text, "x %.3f z %.3f theta %.3f w_cc %.3f w_tc %.3f", s.x, s.z, s.theta, s.w_cc,
-                  s.w_tc);
-    return text;
-  }
-
-  static void append(std::vector<GoalRecord>& to, const std::vector<GoalRecord>& from) {
-    to.insert(to.end(), from.begin(), from.end());
-  }
-
-  std::unique_ptr<Task> task_for(TaskKind kind, std::uint64_t seed) const {
-    std::mt19937_64 rng(seed);
-    return sample_task(kind, config_.regions, config_.pour_point,
-                       kind == TaskKind::BoxAtLocation ? config_.box_limits : config_.water_limits, rng);
-  }
-
-  // Plans one goal and, if a plan was found, executes it from the settled start state.
-  GoalRecord run_goal(int round, const std::string& phase, const std::string& planner_name, int index,
-                      TaskKind kind, std::uint64_t goal_seed, std::uint64_t plan_seed, bool preconditions) {
-    const std::unique_ptr<Task> task = task_for(kind, goal_seed);
-    GoalRecord record;
-    record.round = round;
-    record.phase = phase;
-    record.planner = planner_name;
-    record.index = index;
-    record.task = kind;
-    for (int k = 0; k < task->goal_size(); ++k) record.goal.push_back(task->goal_value(k));
-    PlannerSettings settings = config_.planner;
-    settings.use_preconditions = preconditions;
-    settings.seed = plan_seed;
-    record.plan = plan(*task, start_, models_.entries(preconditions), scene_, settings);
-    if (record.plan.found) {
-      sim_.set_state(start_state_);
-      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config_.execution);
-      record.executed = true;
-    }
-    return record;
-  }
-
-  // Runs the goals of one phase, keeping each finished goal on disk (resumable).
-  template <class Goal>
-  std::vector<GoalRecord> run_phase(const std::string& label, const fs::path& progress_file, int count, Goal&& goal) {
-    std::vector<GoalRecord> records = load_records(progress_file);
-    if (static_cast<int>(records.size()) > count)
-      throw std::runtime_error(progress_file.string() + ": holds more goals than the configuration asks for");
-    if (!records.empty()) log(label + ": resuming after " + std::to_string(records.size()) + " goals");
-    if (observer_.begin_phase) observer_.begin_phase(label, count);
-    for (int k = static_cast<int>(records.size()); k < count; ++k) {
-      records.push_back(goal(k));
-      save_records(progress_file, records);
-      if (observer_.advance) observer_.advance(k + 1, summary_of(records));
-    }
-    if (observer_.end_phase) observer_.end_phase();
-    log(label + ": " + summary_of(records));
-    return records;
-  }
-
-  static std::string summary_of(const std::vector<GoalRecord>& records) {
-    int found = 0, success = 0;
-    for (const GoalRecord& r : records) {
-      found += r.plan.found;
-      success += r.executed && r.execution.success;
-    }
-    return std::to_string(found) + "/" + std::to_string(records.size()) + " plans, " + std::to_string(success) +
-           " succeeded";
-  }
-
-  std::vector<GoalRecord> collect(int round, const std::string& phase, int count, bool preconditions) {
-    const fs::path progress = dir_ / "progress" / ("round_" + std::to_string(round) + "_" + phase + ".json");
-    auto records = run_phase("round " + std::to_string(round) + " " + phase, progress, count, [&](int k) {
-      // D_f teaches the Pour model: WaterInBox goals. D_MDE alternates the two tasks.
-      const TaskKind kind = phase == "collect_f" || k % 2 ? TaskKind::WaterInBox : TaskKind::BoxAtLocation;
-      const std::uint64_t seed = derive_seed(config_.seed, {static_cast<std::uint64_t>(round), phase_code(phase),
-                                                            static_cast<std::uint64_t>(k)});
-      return run_goal(round, phase, preconditions ? "ours" : "prior-models", k, kind, seed, seed + 1, preconditions);
-    });
-    write_dataset(dir_ / "datasets" / ("round_" + std::to_string(round) + "_" + phase), records);
-    return records;
-  }
-
-  std::vector<GoalRecord> evaluate(int round, TaskKind task, const std::string& planner, bool preconditions) {
-    const std::string name = "round_" + std::to_string(round) + "_test_" + task_kind_name(task) + "_" + planner;
-    const std::uint64_t task_code = task == TaskKind::BoxAtLocation ? 1 : 2;
-    return run_phase("round " + std::to_string(round) + " test " + task_kind_name(task) + " (" + planner + ")",
-                     dir_ / "progress" / (name + ".json"), config_.test_goals, [&](int k) {
-                       // The same goals and planner seeds for "ours" and "control", every round.
-                       const std::uint64_t seed =
-                           derive_seed(config_.seed, {phase_code("test"), task_code, static_cast<std::uint64_t>(k)});
-                       return run_goal(round, "test", planner, k, task, seed, seed + 1, preconditions);
-                     });
-  }
-
-  // Every executed transition so far, by skill.
-  std::map<std::string, std::vector<Transition>> learning_data(const std::vector<GoalRecord>& records) const {
+  // Every executed transition so far outside the test phases, by skill.
+  std::map<std::string, std::vector<Transition>> learning_data() const {
     std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : records)
+    for (const GoalRecord& r : results_.records)
       if (r.phase != "test")
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
     return by_skill;
-  }
-
-  void fit_mdes(int round, ExperimentResults& results) {
-    // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : results.records)
-      if (r.phase == "collect_mde")
-        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
-    for (auto& [skill, transitions] : by_skill) {
-      std::mt19937_64 rng(derive_seed(config_.seed, {static_cast<std::uint64_t>(round), 7}));
-      std::shuffle(transitions.begin(), transitions.end(), rng);
-      const std::size_t held_out = static_cast<std::size_t>(std::ceil(config_.validation_fraction * transitions.size()));
-      std::vector<Transition> validation(transitions.begin(), transitions.begin() + held_out);
-      std::vector<Transition> train(transitions.begin() + held_out, transitions.end());
-      MdeValidation v = models_.fit_mde(skill, train, validation, derive_seed(config_.seed, {static_cast<std::uint64_t>(round), 8}),
-                                        dir_ / "models", round);
-      v.round = round;
-      log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
-          std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
-          ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
-          std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
-      results.validation.push_back(v);
-      write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
-                            skill, train, &models_);
-      write_transitions_csv(
-          dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_validation_" + skill + ".csv"), skill,
-          validation, &models_);
-    }
-    models_.write_manifest(dir_ / "models" / "manifest.json", round);
-  }
-
-  void write_dataset(const fs::path& stem, const std::vector<GoalRecord>& records) {
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : records)
-      for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
-    for (const auto& [skill, transitions] : by_skill)
-      write_transitions_csv(stem.string() + "_" + skill + ".csv", skill, transitions, nullptr);
   }
 
   void write_transitions_csv(const fs::path& path, const std::string& skill, const std::vector<Transition>& rows,
@@ -556,70 +538,157 @@ class Runner {
     write_csv(path.string(), table);
   }
 
-  void write_results(const ExperimentResults& results) {
-    const std::vector<std::string> columns{"round",      "task",      "planner",
-                                           "goals",      "plans_found", "plan_found_rate",
-                                           "successes",  "success_given_plan", "mean_spill",
-                                           "median_plan_seconds", "mean_plan_seconds"};
-    json rows = json::array();
-    std::ostringstream text;  // results.csv: the same rows, one line each
-    for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
-    text << "\n";
-    for (const SummaryRow& r : results.summary) {
-      const json row = {{"round", r.round},
-                        {"task", r.task},
-                        {"planner", r.planner},
-                        {"goals", r.goals},
-                        {"plans_found", r.plans_found},
-                        {"plan_found_rate", r.plan_found_rate},
-                        {"successes", r.successes},
-                        {"success_given_plan", r.success_given_plan},
-                        {"mean_spill", r.mean_spill},
-                        {"median_plan_seconds", r.median_plan_seconds},
-                        {"mean_plan_seconds", r.mean_plan_seconds}};
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        const json& v = row.at(columns[c]);
-        text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
-      }
-      text << "\n";
-      rows.push_back(row);
+  ExperimentConfig config_;
+  fs::path dir_;
+  const plugin::PluginRegistry& registry_;
+  bool writes_;
+  const ExperimentObserver& observer_;
+  std::string tag_;
+  ModelSet models_;
+  ExperimentResults results_;
+  json steps_ = json::array();  // this run's stages and fits, with their seconds
+  std::ofstream log_;
+};
+
+// The protocol for several seeds at once: each phase's goals of every seed form one pool
+// of jobs spread over the team; between the pools every member fits every seed's models.
+class Protocol {
+ public:
+  Protocol(const ExperimentConfig& config, const std::vector<SeedFolder>& seeds, const plugin::PluginRegistry& registry,
+           const ExperimentObserver& observer, Team& team)
+      : config_(config), registry_(registry), observer_(observer), team_(team) {
+    for (const SeedFolder& s : seeds) {
+      ExperimentConfig c = config;
+      c.seed = s.seed;
+      seeds_.push_back(std::make_unique<SeedExperiment>(c, s.dir, registry, team.is_root(), observer,
+                                                        seeds.size() > 1 ? "seed " + std::to_string(s.seed) : ""));
     }
-    json validation = json::array();
-    for (const MdeValidation& v : results.validation)
-      validation.push_back({{"round", v.round},
-                            {"skill", v.skill},
-                            {"model", v.model},
-                            {"train", v.train},
-                            {"validation", v.validation},
-                            {"mean_absolute_error", v.mean_absolute_error},
-                            {"within_one_sigma", v.within_one_sigma},
-                            {"coverage_beta1", v.coverage_beta1},
-                            {"coverage_beta2", v.coverage_beta2},
-                            {"mean_deviation", v.mean_deviation}});
-    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start_.as_array()}};
-    write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
-    write_file_atomically((dir_ / "results.csv").string(), text.str());
-    write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
+    if (seeds.size() == 1) label_ = "";
+    else if (seeds.size() > 1) label_ = "seeds " + tag_list(seeds) + ": ";
+  }
+
+  std::vector<ExperimentResults> run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (team_.is_root())
+      for (auto& s : seeds_) s->prepare_directory();
+    GoalRunner runner(config_, registry_);
+    for (auto& s : seeds_) s->log("start state: " + describe(runner.start()));
+    for (int round = 1; round <= config_.rounds; ++round) {
+      for (auto& s : seeds_) s->log("round " + std::to_string(round));
+      if (round == 1) {
+        for (auto& s : seeds_) s->use_initial_models();
+        stage(runner, round, "collect_f", {{"collect_f", "prior-models", TaskKind::WaterInBox, false}});
+        for (auto& s : seeds_) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
+      }
+      // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
+      const bool later = round > 1;
+      stage(runner, round, "collect_mde",
+            {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
+      for (auto& s : seeds_) {
+        if (later) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
+        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round); });
+      }
+      // The same test goals and planner seeds for "ours" and "control".
+      stage(runner, round, "test",
+            {{"test", "ours", TaskKind::BoxAtLocation, true},
+             {"test", "control", TaskKind::BoxAtLocation, false},
+             {"test", "ours", TaskKind::WaterInBox, true},
+             {"test", "control", TaskKind::WaterInBox, false}});
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (auto& s : seeds_) s->write_results(round, runner, seconds);
+    }
+    std::vector<ExperimentResults> out;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& s : seeds_) {
+      s->results().start = runner.start();
+      s->results().target_rim_z = target_rim(runner.scene());
+      s->results().seconds = seconds;
+      s->log("done in " + std::to_string(seconds) + " s");
+      out.push_back(s->results());
+    }
+    return out;
+  }
+
+ private:
+  struct PhaseSpec {
+    std::string name, planner;
+    TaskKind task;
+    bool preconditions;
+  };
+  static std::string tag_list(const std::vector<SeedFolder>& seeds) {
+    std::string out;
+    for (std::size_t k = 0; k < seeds.size(); ++k) out += (k ? ", " : "") + std::to_string(seeds[k].seed);
+    return out;
+  }
+
+  // A stage, its wall-clock time in every seed's timing.json (the seeds shared it).
+  void stage(GoalRunner& runner, int round, const std::string& name, const std::vector<PhaseSpec>& specs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run_stage(runner, round, name, specs);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& s : seeds_) s->record_time(round, name + " goals", seconds);
+  }
+
+  // Runs the phases of one stage for every seed: resumes from the progress files, shares
+  // the missing goals over the team, saves each finished goal (root) and collects all.
+  void run_stage(GoalRunner& runner, int round, const std::string& stage, const std::vector<PhaseSpec>& specs) {
+    std::vector<SeedExperiment*> owner;
+    std::vector<Phase> phases;
+    std::vector<GoalSet> sets;
+    for (auto& s : seeds_)
+      for (const PhaseSpec& spec : specs) {
+        Phase p{round, spec.name, spec.planner, spec.task, spec.preconditions, 0};
+        p.count = spec.name == "collect_f" ? s->config().collect_f
+                  : spec.name == "collect_mde" ? s->config().collect_mde
+                                               : s->config().test_goals;
+        owner.push_back(s.get());
+        phases.push_back(p);
+        sets.push_back({s->dir() / "progress" / (p.file() + ".json"), p.count, round, p.name, p.planner, {}});
+      }
+    load_goal_sets(sets, team_);
+    for (std::size_t i = 0; i < sets.size(); ++i)
+      if (!sets[i].records.empty())
+        owner[i]->log(phases[i].label() + ": resuming after " + std::to_string(sets[i].records.size()) + " goals");
+    run_goal_pool(
+        sets, label_ + "round " + std::to_string(round) + " " + stage,
+        [&](std::size_t i, int k) {
+          const SeedExperiment& seed = *owner[i];
+          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions),
+                            phases[i].goal(seed.config().seed, k), phases[i].preconditions);
+        },
+        team_, observer_,
+        [&](std::size_t i) {  // name the phase and seed when the stage holds several
+          std::string detail = specs.size() > 1 ? phases[i].label() + ": " : "";
+          return owner[i]->tag().empty() ? detail : owner[i]->tag() + " " + detail;
+        });
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      owner[i]->log(phases[i].label() + ": " + summary_of(sets[i].records));
+      auto& all = owner[i]->results().records;
+      all.insert(all.end(), sets[i].records.begin(), sets[i].records.end());
+      if (phases[i].name != "test") owner[i]->write_dataset(phases[i], sets[i].records);
+    }
   }
 
   const ExperimentConfig& config_;
-  fs::path dir_;
   const plugin::PluginRegistry& registry_;
   const ExperimentObserver& observer_;
-  Simulation sim_;
-  decant_scene_info scene_;
-  ModelSet models_;
-  State start_state_;
-  HighLevelState start_;
-  std::ofstream log_;
+  Team& team_;
+  std::vector<std::unique_ptr<SeedExperiment>> seeds_;
+  std::string label_;
 };
 
 }  // namespace
 
+std::vector<ExperimentResults> run_experiments(const ExperimentConfig& config, const std::vector<SeedFolder>& seeds,
+                                               const plugin::PluginRegistry& registry,
+                                               const ExperimentObserver& observer, Team& team) {
+  return Protocol(config, seeds, registry, observer, team).run();
+}
+
 ExperimentResults run_experiment(const ExperimentConfig& config, const std::string& out_dir,
-                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer) {
-  Runner runner(config, out_dir, registry, observer);
-  return runner.run();
+                                 const plugin::PluginRegistry& registry, const ExperimentObserver& observer,
+                                 Team& team) {
+  return run_experiments(config, {{config.seed, out_dir}}, registry, observer, team).front();
 }
 
 }  // namespace decant::planning

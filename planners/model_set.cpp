@@ -65,9 +65,11 @@ void ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transit
     for (const Transition& t : it->second) rows.add(t.s, t.params, t.s_next);
     auto model = std::make_shared<plugin::ModelInstance>(create(s.config.model, s.config.name, s.config.model_options));
     model->fit(rows, seed);
-    fs::create_directories(dir / ("round_" + std::to_string(round)));
     s.effect_file = "round_" + std::to_string(round) + "/" + s.config.name + "." + s.config.model + ".model";
-    model->save((dir / s.effect_file).string());
+    if (!dir.empty()) {
+      fs::create_directories(dir / ("round_" + std::to_string(round)));
+      model->save((dir / s.effect_file).string());
+    }
     s.effect = model;
   }
 }
@@ -138,9 +140,11 @@ MdeValidation ModelSet::fit_deviation_estimator(const std::string& skill, const 
   for (std::size_t k = 0; k < train.size(); ++k) rows.add(train[k].s, train[k].params, train[k].s_next, train_d[k]);
   auto mde = std::make_shared<plugin::ModelInstance>(create(config_.mde_model, skill, config_.mde_options));
   mde->fit(rows, seed);
-  fs::create_directories(dir / ("round_" + std::to_string(round)));
   file = "round_" + std::to_string(round) + "/" + skill + "." + model_name + "." + config_.mde_model + ".model";
-  mde->save((dir / file).string());
+  if (!dir.empty()) {  // an empty folder: fitted in memory only
+    fs::create_directories(dir / ("round_" + std::to_string(round)));
+    mde->save((dir / file).string());
+  }
   out = mde;
   int inside = 0;
   for (std::size_t k = 0; k < validation.size(); ++k) {

@@ -79,7 +79,7 @@ class MeanDeviation:
 
 
 SMALL = {
-    "scene": "tests/planners/small_pour.json", "collect_f": 2, "collect_mde": 4, "test_goals": 2,
+    "scene": "tests/planners/small_pour.json", "collect_f": 2, "collect_mde": 8, "test_goals": 2,
     "mde_model": "mean_deviation_mde",
     "skills": {"pour": {"model_options": {"trees": 10, "max_depth": 8}}},
     "planner": {"samples_per_skill": 20, "max_expansions": 20}, "execution": {"settle_steps": 10},
@@ -91,7 +91,9 @@ def test_an_experiment_with_a_python_mde_reports_progress_and_its_files_plan_aga
     results = decant.experiment(tmp_path / "run", config=SMALL, threads=2,
                                 progress=lambda *p: progress.append(p), log=lines.append)
     assert [p for p in progress if "collect_f" in p[0]][0][1:3] == (0, 2), "a phase starts at 0 of its goals"
-    assert sum(1 for p in progress if p[1] == p[2] and p[2] > 0) >= 6, "each phase reported its last goal"
+    last = {p[0]: p[1:3] for p in progress}
+    assert last == {"round 1 collect_f": (2, 2), "round 1 collect_mde": (8, 8), "round 1 test": (8, 8)}, \
+        "each phase reported its last goal; the test phase runs 2 tasks x 2 planners x 2 goals"
     assert any("start state" in line for line in lines)
     rows = results["summary"]
     assert {(r["task"], r["planner"]) for r in rows} == {(t, p) for t in ("box-at-location", "water-in-box")
@@ -99,7 +101,10 @@ def test_an_experiment_with_a_python_mde_reports_progress_and_its_files_plan_aga
     assert all(r["goals"] == 2 for r in rows) and "success|plan" in results["table"]
     # The Python MDE was fitted on the move_pourer transitions, then consulted by "ours".
     (train, mu), = MeanDeviation.fitted
-    assert train >= 2 and 0 < mu < 0.08 and MeanDeviation.predicted
+    deviations = np.loadtxt(tmp_path / "run" / "datasets" / "round_1_mde_train_move_pourer.csv", delimiter=",",
+                            skiprows=1, usecols=-1, ndmin=1)
+    assert train == len(deviations) >= 2 and mu == pytest.approx(deviations.mean(), rel=1e-12)
+    assert MeanDeviation.predicted
     # Its file, read back when a plan is made from the experiment's models.
     plan = decant.plan("box-at-location", (0.0, 0.3), models=tmp_path / "run", config=SMALL, preconditions=False)
     assert plan.found and MeanDeviation.loaded == [mu]

@@ -70,21 +70,31 @@ int plan_command(int argc, char** argv) {
                            "the engine and prints the outcome (judged on the measured state).");
     args.option("task", "NAME", "box-at-location or water-in-box", &task_name)
         .option("goal", "VALUES", "x,z for box-at-location (m); the share V for water-in-box (e.g. 0.3)", &goal_text)
-        .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs", &models_dir)
+        .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs and\n"
+                                 "its configuration DIR/config.json", &models_dir)
         .flag("no-preconditions", "plan without model preconditions (the paper's control)", &no_preconditions)
-        .option("config", "FILE", "experiment configuration (scene, skills, planner settings)", &config_path)
+        .option("config", "FILE", "experiment configuration (scene, skills, planner settings); default:\n"
+                                  "DIR/config.json with --models, else the built-in defaults", &config_path)
         .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
         .option("threads", "T", "engine threads (default: the configuration's)", &threads)
         .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
-        .epilog("Without --models the prior models are used (the kinematic MovePourer model and the\n"
-                "round-1 Pour model); they have no MDEs, so add --no-preconditions.\n"
+        .epilog("Without --models each configured skill plans with its initial model (by default the\n"
+                "kinematic MovePourer model and the Pour prior); they have no MDEs, so add\n"
+                "--no-preconditions. A warning names every skill the search never sampled or whose\n"
+                "samples never passed its own precondition.\n"
                 "Example: decant plan --task water-in-box --goal 0.3 --models results/");
     if (!args.parse(argc, argv)) return kExitOk;
     if (task_name.empty() || goal_text.empty()) throw UsageError("--task and --goal are required");
     if (seed < 0) throw UsageError("--seed must not be negative");
+    const std::filesystem::path models_path(models_dir);
+    if (config_path.empty() && !models_dir.empty()) config_path = (models_path / "config.json").string();
     planning::ExperimentConfig config =
         config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
+    if (!config_path.empty() && !std::filesystem::exists(config.scene))
+      throw std::invalid_argument(config_path + ": scene: '" + config.scene + "' does not exist (a relative path is "
+                                  "taken from the current folder: run where the configuration was written, or "
+                                  "pass --config with a scene path that exists here)");
     if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
@@ -94,14 +104,18 @@ int plan_command(int argc, char** argv) {
                                                                                     : config.water_limits);
     planning::ModelSet models(config, registry);
     models.use_initial_models();
-    if (!models_dir.empty()) models.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
+    const std::filesystem::path manifest = models_path / "models" / "manifest.json";
+    if (!models_dir.empty()) models.load_manifest(manifest);
     const bool preconditions = !no_preconditions;
     const auto entries = models.entries(preconditions);
     if (preconditions)
       for (const planning::SkillEntry& e : entries)
         if (!e.models.front().deviation)
-          throw std::invalid_argument("skill '" + e.skill.name() + "' has no fitted MDE, so its model precondition "
-                                      "is unknown: pass --models DIR (an experiment's output) or --no-preconditions");
+          throw std::invalid_argument(
+              "skill '" + e.skill.name() + "' has no fitted MDE, so its model precondition is unknown: " +
+              (models_dir.empty() ? std::string("pass --models DIR (an experiment's output) or --no-preconditions")
+                                  : manifest.string() + " lists none for it (the experiment fitted none: see " +
+                                        (models_path / "log.txt").string() + "); pass --no-preconditions"));
 
     Simulation sim(load_scene_file(config.scene), config.threads);
     for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
@@ -113,6 +127,8 @@ int plan_command(int argc, char** argv) {
     settings.seed = static_cast<std::uint64_t>(seed);
     const planning::PlanResult result = planning::plan(*task, start, entries, scene, settings);
     print_plan(result);
+    for (const std::string& warning : planning::skill_warnings(result, entries))
+      std::fprintf(stderr, "%s\n", warning.c_str());
     if (!result.found) return kExitFailure;
 
     std::optional<FrameExporter> exporter;

@@ -125,89 +125,158 @@ int plugins_command(int argc, char** argv) {
   }, is_bad_input);
 }
 
+namespace {
+
+// The --skill groups of a run-skill command line, in order: each --skill NAME with the
+// --param pairs that follow it (before the next --skill).
+struct SkillGroup {
+  std::string skill;
+  std::vector<std::string> params;
+};
+
+std::vector<SkillGroup> skill_groups(int argc, char** argv) {
+  std::vector<SkillGroup> groups;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    for (const char* name : {"--skill", "--param"}) {
+      const std::string option = name;
+      std::string value;
+      if (arg == option && i + 1 < argc) value = argv[++i];
+      else if (arg.rfind(option + "=", 0) == 0) value = arg.substr(option.size() + 1);
+      else continue;
+      if (option == "--skill") groups.push_back({value, {}});
+      else if (groups.empty()) throw UsageError("--param " + value + " comes before any --skill");
+      else groups.back().params.push_back(value);
+    }
+  }
+  return groups;
+}
+
+}  // namespace
+
 int run_skill_command(int argc, char** argv) {
   return run_guarded("run-skill", [&] {
-    std::string scene_path, skill_name, export_dir, from_state, save_state;
-    std::vector<std::string> extra, param_pairs;
+    std::string scene_path, export_dir, from_state, save_state;
+    std::vector<std::string> extra, skill_names, param_pairs;
     long long seed = 0;
     int threads = 0, export_every = 10;
+    double settle_seconds = 0;
     bool ignore_precondition = false, quiet = false;
-    ArgParser args("run-skill", "Runs one skill closed-loop from SCENE's initial state (or --from-state) to its\n"
-                                "termination (or step limit) and prints s, the parameters and s' as one JSON object.");
+    ArgParser args("run-skill", "Runs skills closed-loop from SCENE's initial state (or --from-state), one after\n"
+                                "the other, each to its termination (or step limit), and prints s, the parameters\n"
+                                "and s' as one JSON object.");
     args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
-        .option("skill", "NAME", "the skill to run (see 'decant plugins')", &skill_name)
-        .repeated("param", "NAME=VALUE", "a parameter of the skill; those not given are sampled",
+        .repeated("skill", "NAME", "a skill to run (see 'decant plugins'); repeat for a chain, run in order",
+                  &skill_names)
+        .repeated("param", "NAME=VALUE", "a parameter of the --skill before it; those not given are sampled",
                   &param_pairs)
-        .option("seed", "S", "seed of the skill's sampler for parameters not given (default 0)", &seed)
+        .option("seed", "S", "seed of the skills' samplers for parameters not given (default 0)", &seed)
         .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("settle", "SECONDS", "first let the water settle this long, the pourer held still (default 0)",
+                &settle_seconds)
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv, as 'decant simulate' does",
                 &export_dir)
         .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
         .option("from-state", "FILE", "start from a snapshot of SCENE ('decant simulate --save-state FILE')",
                 &from_state)
-        .option("save-state", "FILE", "write the state after the skill to FILE: an exact snapshot", &save_state)
+        .option("save-state", "FILE", "write the state after the last skill to FILE: an exact snapshot",
+                &save_state)
         .repeated("plugin", "PATH", kPluginOptionHelp, &extra)
-        .flag("ignore-precondition", "run even when the skill's precondition does not hold", &ignore_precondition)
+        .flag("ignore-precondition", "run even when a skill's precondition does not hold", &ignore_precondition)
         .flag("quiet", "no progress bar", &quiet)
         .epilog(std::string(kPluginSearchEpilog) +
-                "Missing parameters take the first of 100 seeded samples whose precondition holds.\n"
-                "Increments beyond the scene's speed limits (solver.max_speed, solver.max_angular_speed)\n"
-                "are scaled down to them.\n"
+                "Missing parameters take the first of 100 seeded samples whose precondition holds in the\n"
+                "state the skill starts from. Increments beyond the scene's speed limits (solver.max_speed,\n"
+                "solver.max_angular_speed) are scaled down to them. --settle runs after --from-state.\n"
+                "With one --skill the output is that skill's transition; with several it has \"chain\",\n"
+                "one transition per skill, and s (before the first) and s_next (after the last).\n"
+                "Example: decant run-skill scenes/pour_water.json --settle 1 --skill move_pourer \\\n"
+                "           --param x_d=0.3 --param z_d=0.4 --skill pour --param theta_d=2\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
     if (!args.parse(argc, argv)) return kExitOk;
-    if (skill_name.empty()) throw UsageError("--skill is required");
+    if (skill_names.empty()) throw UsageError("--skill is required");
     if (seed < 0) throw UsageError("--seed must not be negative");
     if (threads < 0) throw UsageError("--threads must be positive");
     if (export_every < 1) throw UsageError("--export-every must be at least 1");
+    if (!std::isfinite(settle_seconds) || settle_seconds < 0 || settle_seconds > 3600)
+      throw UsageError("--settle must be in [0, 3600] seconds");
+    const std::vector<SkillGroup> groups = skill_groups(argc, argv);
 
     const PluginRegistry registry = load_registry(extra);
-    const Skill& skill = registry.skill(skill_name);
-    const std::vector<std::optional<double>> given = parse_params(skill, param_pairs);
+    std::vector<const Skill*> skills;
+    std::vector<std::vector<std::optional<double>>> given;
+    for (const SkillGroup& g : groups) {  // every name and parameter is checked before anything runs
+      skills.push_back(&registry.skill(g.skill));
+      given.push_back(parse_params(*skills.back(), g.params));
+    }
     Simulation sim(load_scene_file(scene_path), threads);
     if (!from_state.empty()) sim.set_state(load_snapshot(from_state, sim.model()));
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
-    const HighLevelState s0 = sim.high_level_state();
-    const std::vector<double> params =
-        plugin::complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
-    skill.check_params(params);
-    const bool holds = skill.precondition(scene, s0, params);
-    if (!holds && !ignore_precondition)
-      throw std::invalid_argument("the precondition of skill '" + skill.name() + "' does not hold in s = " +
-                                  state_json(s0).dump() + " with these parameters (--ignore-precondition runs anyway)");
 
     std::optional<FrameExporter> exporter;
     if (!export_dir.empty()) {
       exporter.emplace(export_dir, sim.model(), export_every);
       exporter->maybe_export(sim.state());
     }
-    Progress progress("run-skill " + skill.name(), skill.max_steps(), false);
-    const plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, params, [&](const Simulation& s, const plugin::SkillStep& step) {
-      if (exporter) exporter->maybe_export(s.state());
-      if (!quiet) progress.update(step.index + 1);
-    });
+    const long settle_steps = std::lround(settle_seconds / sim.model().scene().solver.time_step);
+    for (long k = 0; k < settle_steps; ++k) {
+      sim.step();
+      if (exporter) exporter->maybe_export(sim.state());
+    }
+
+    json chain = json::array();
+    HighLevelState first_s{}, last_s{};
+    for (std::size_t g = 0; g < skills.size(); ++g) {
+      const Skill& skill = *skills[g];
+      const std::string which = skills.size() > 1 ? "skill " + std::to_string(g + 1) + " of " +
+                                                        std::to_string(skills.size()) + " ('" + skill.name() + "')"
+                                                  : "skill '" + skill.name() + "'";
+      const HighLevelState s0 = sim.high_level_state();
+      const std::vector<double> params =
+          plugin::complete_params(skill, given[g], scene, s0, static_cast<std::uint64_t>(seed));
+      skill.check_params(params);
+      const bool holds = skill.precondition(scene, s0, params);
+      if (!holds && !ignore_precondition)
+        throw std::invalid_argument("the precondition of " + which + " does not hold in s = " +
+                                    state_json(s0).dump() + " with these parameters (--ignore-precondition runs "
+                                    "anyway)");
+      Progress progress("run-skill " + skill.name(), skill.max_steps(), false);
+      const plugin::SkillOutcome outcome =
+          plugin::run_skill(sim, skill, params, [&](const Simulation& s, const plugin::SkillStep& step) {
+            if (exporter) exporter->maybe_export(s.state());
+            if (!quiet) progress.update(step.index + 1);
+          });
+      if (!quiet) progress.finish();
+      if (g == 0) first_s = outcome.s;
+      last_s = outcome.s_next;
+
+      json named_params = json::object();
+      for (std::size_t i = 0; i < params.size(); ++i) named_params[skill.params()[i].name] = params[i];
+      json sampled = json::array();
+      for (std::size_t i = 0; i < given[g].size(); ++i)
+        if (!given[g][i]) sampled.push_back(skill.params()[i].name);
+      chain.push_back({{"skill", skill.name()},
+                       {"version", skill.version()},
+                       {"library", skill.library()},
+                       {"s", state_json(outcome.s)},
+                       {"params", named_params},
+                       {"s_next", state_json(outcome.s_next)},
+                       {"steps", outcome.steps},
+                       {"terminated", outcome.terminated},
+                       {"spilled", outcome.spilled},
+                       {"rejected_moves", outcome.rejected_moves},
+                       {"precondition", holds},
+                       {"sampled_params", sampled}});
+    }
     if (exporter && sim.state().step % export_every != 0) exporter->export_frame(sim.state());  // the final state
-    if (!quiet) progress.finish();
     if (!save_state.empty()) save_snapshot(save_state, sim.model(), sim.state());
 
-    json named_params = json::object();
-    for (std::size_t i = 0; i < params.size(); ++i) named_params[skill.params()[i].name] = params[i];
-    json sampled = json::array();
-    for (std::size_t i = 0; i < given.size(); ++i)
-      if (!given[i]) sampled.push_back(skill.params()[i].name);
-    json out = {{"skill", skill.name()},
-                {"version", skill.version()},
-                {"library", skill.library()},
-                {"scene", scene_path},
-                {"s", state_json(outcome.s)},
-                {"params", named_params},
-                {"s_next", state_json(outcome.s_next)},
-                {"steps", outcome.steps},
-                {"terminated", outcome.terminated},
-                {"spilled", outcome.spilled},
-                {"rejected_moves", outcome.rejected_moves},
-                {"precondition", holds},
-                {"sampled_params", sampled},
-                {"seed", seed}};
+    json out = chain.size() == 1 ? chain[0] : json{{"chain", chain}, {"s", state_json(first_s)},
+                                                   {"s_next", state_json(last_s)}};
+    out["scene"] = scene_path;
+    out["seed"] = seed;
+    out["settle_seconds"] = settle_seconds;
+    out["settle_steps"] = settle_steps;
     if (exporter) out["exported_frames"] = exporter->frames_written();
     if (!from_state.empty()) out["from_state"] = from_state;
     if (!save_state.empty()) out["saved_state"] = save_state;

@@ -27,10 +27,12 @@ int SceneDef::controllable_index() const {
 }
 
 int SceneDef::target_index() const {
-  const int c = controllable_index();
   for (std::size_t i = 0; i < containers.size(); ++i)
-    if (static_cast<int>(i) != c) return static_cast<int>(i);
-  return -1;
+    if (containers[i].role == "target") return static_cast<int>(i);
+  // The fallback for scenes without roles: two containers leave no doubt.
+  const int c = controllable_index();
+  if (c < 0 || containers.size() != 2) return -1;
+  return c == 0 ? 1 : 0;
 }
 
 namespace {
@@ -57,6 +59,7 @@ class ObjectReader {
     read(key, out);
   }
   void known(const char* key) { seen_.insert(key); }
+  bool has(const char* key) const { return object_.contains(key); }
   void finish() const {
     for (auto it = object_.begin(); it != object_.end(); ++it)
       if (!seen_.count(it.key())) fail(field(it.key().c_str()), "unknown key");
@@ -200,6 +203,12 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.read("position", c.position);
     r.read("angle", c.angle);
     r.read("controllable", c.controllable);
+    r.read("role", c.role);
+    if (c.role == "pourer") {
+      if (r.has("controllable") && !c.controllable)
+        r.fail(r.field("controllable"), "must not be false for the container whose role is \"pourer\"");
+      c.controllable = true;
+    }
     r.finish();
     scene.containers.push_back(c);
   }
@@ -261,7 +270,7 @@ void validate_scene(const SceneDef& scene) {
   if (cells > 64e6) throw SceneError(f, "bounds", "too large for the neighbour grid (over 64 million cells)");
 
   std::set<std::string> names;
-  int controllable = 0;
+  int controllable = 0, targets = 0;
   for (std::size_t i = 0; i < scene.containers.size(); ++i) {
     const ContainerDef& c = scene.containers[i];
     const std::string at = "containers[" + std::to_string(i) + "]";
@@ -276,6 +285,14 @@ void validate_scene(const SceneDef& scene) {
     if (c.wall_thickness < s.particle_spacing * 0.5f)
       throw SceneError(f, at + ".wall_thickness", "must be at least half the particle spacing");
     if (c.controllable) ++controllable;
+    if (c.role != "" && c.role != "pourer" && c.role != "target")
+      throw SceneError(f, at + ".role", "must be \"pourer\" or \"target\", not \"" + c.role + "\"");
+    if (c.role == "pourer" && !c.controllable)
+      throw SceneError(f, at + ".role", "the \"pourer\" must be controllable");
+    if (c.role == "target") {
+      if (c.controllable) throw SceneError(f, at + ".role", "the \"target\" cannot be controllable");
+      if (++targets > 1) throw SceneError(f, at + ".role", "a second container with role \"target\"");
+    }
     const Box box = outer_world_box(c);
     if (box.min.x < b.min.x || box.max.x > b.max.x || box.min.y < b.min.y || box.max.y > b.max.y ||
         box.max.z > b.max.z)
@@ -287,6 +304,10 @@ void validate_scene(const SceneDef& scene) {
                          "container '" + c.name + "' overlaps container '" + scene.containers[j].name + "'");
   }
   if (controllable > 1) throw SceneError(f, "containers", "at most one container may be controllable");
+  if (controllable == 1 && targets == 0 && scene.containers.size() > 2)
+    throw SceneError(f, "containers",
+                     std::to_string(scene.containers.size()) + " containers and none has \"role\": \"target\": "
+                     "name the container the pourer pours into");
 
   for (std::size_t i = 0; i < scene.fluid_blocks.size(); ++i) {
     const FluidBlockDef& blk = scene.fluid_blocks[i];
@@ -339,13 +360,16 @@ std::string scene_to_json(const SceneDef& scene) {
                     {"seed", s.seed}};
   root["bounds"] = {{"min", vec(scene.bounds.min)}, {"max", vec(scene.bounds.max)}};
   root["containers"] = json::array();
-  for (const ContainerDef& c : scene.containers)
-    root["containers"].push_back({{"name", c.name},
-                                  {"inner_size", vec(c.inner_size)},
-                                  {"wall_thickness", c.wall_thickness},
-                                  {"position", vec(c.position)},
-                                  {"angle", c.angle},
-                                  {"controllable", c.controllable}});
+  for (const ContainerDef& c : scene.containers) {
+    json container = {{"name", c.name},
+                      {"inner_size", vec(c.inner_size)},
+                      {"wall_thickness", c.wall_thickness},
+                      {"position", vec(c.position)},
+                      {"angle", c.angle},
+                      {"controllable", c.controllable}};
+    if (!c.role.empty()) container["role"] = c.role;
+    root["containers"].push_back(container);
+  }
   root["fluid_blocks"] = json::array();
   for (const FluidBlockDef& b : scene.fluid_blocks)
     root["fluid_blocks"].push_back({{"min", vec(b.min)}, {"max", vec(b.max)}});

@@ -49,6 +49,9 @@ struct ContainerDef {
   Vec3 position{0.0f, 0.0f, 0.0f};     // centre of the inner floor surface
   float angle = 0.0f;                  // rotation about y through position
   bool controllable = false;
+  // "pourer" (the controllable container skills move), "target" (the one they pour into)
+  // or "" (no role). See scenes/README.md for the rule when no role is given.
+  std::string role;
 };
 
 struct FluidBlockDef {
@@ -67,7 +70,8 @@ struct SceneDef {
 
   // Index of the controllable container, or -1.
   int controllable_index() const;
-  // Index of the container the controllable one pours into: the first other one, or -1.
+  // Index of the container the controllable one pours into: the one whose role is
+  // "target"; without roles, in a scene of exactly two containers, the other one; else -1.
   int target_index() const;
 };
 

@@ -76,6 +76,7 @@ std::uint64_t scene_fingerprint(const SceneDef& scene) {
   SceneDef dynamics = scene;
   dynamics.solver.threads = 1;
   dynamics.camera.clear();
+  for (ContainerDef& c : dynamics.containers) c.role.clear();  // roles name containers, not dynamics
   return fnv1a64(scene_to_json(dynamics));
 }
 

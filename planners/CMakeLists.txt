@@ -10,6 +10,7 @@ add_library(decant_planners STATIC
   planner.cpp
   plot.cpp
   records.cpp
+  skill_selection.cpp
   task.cpp
 )
 target_link_libraries(decant_planners PUBLIC decant_engine decant_plugin_host PRIVATE PNG::PNG)

@@ -21,6 +21,7 @@
 #include "planners/figure.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
+#include "planners/skill_selection.hpp"
 
 namespace decant::planning {
 
@@ -138,6 +139,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
         found = c.skills.end() - 1;
       }
       ConfigReader sr(*it, "skills." + it.key(), source);
+      if (const json* e = sr.find("enabled"); e && !skill_enabled(*e, source, "skills." + it.key() + ".enabled")) {
+        c.skills.erase(found);  // "enabled": false drops a default skill
+        continue;
+      }
       sr.text("model", found->model);
       sr.text("initial_model", found->initial_model);
       sr.object_text("model_options", found->model_options);
@@ -147,6 +152,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
       if (found->model.empty()) r.fail("skills." + it.key() + ".model", "is required");
     }
   }
+  if (const json* only = r.find("skills_only")) keep_only_skills(*only, c.skills, source);
+  if (c.skills.empty()) r.fail("skills", "no skill is left to plan with");
   if (const json* p = r.find("planner")) {
     ConfigReader pr(*p, "planner", source);
     PlannerSettings& s = c.planner;
@@ -203,6 +210,7 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
                       {"model_options", json::parse(s.model_options)},
                       {"beta", s.beta},
                       {"d_max", s.d_max}};
+  mark_dropped_defaults(skills, c.skills);
   const json root = {
       {"scene", c.scene},
       {"rounds", c.rounds},

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <queue>
+#include <string>
 
 namespace decant::planning {
 namespace {
@@ -30,6 +32,12 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return z ^ (z >> 31);
 }
 
+std::uint64_t name_hash(const std::string& name) {  // FNV-1a
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
 std::vector<PlanStep> backtrack(const std::vector<Node>& nodes, int index) {
   std::vector<PlanStep> steps;
   for (int k = index; nodes[k].parent >= 0; k = nodes[k].parent) steps.push_back(nodes[k].edge);
@@ -42,17 +50,20 @@ std::vector<PlanStep> backtrack(const std::vector<Node>& nodes, int index) {
 // cheapest model at all when preconditions are off).
 std::vector<PlanStep> successors(const SkillEntry& entry, const std::vector<const SkillModel*>& models,
                                  const HighLevelState& s, const decant_scene_info& scene,
-                                 const PlannerSettings& settings, std::uint64_t seed, int& refused) {
+                                 const PlannerSettings& settings, std::uint64_t seed, int& refused, int& passed) {
   const plugin::Skill& skill = entry.skill;
   const std::size_t p = skill.num_params();
   const std::vector<double> samples =
       skill.sample(scene, s, seed, static_cast<std::uint32_t>(settings.samples_per_skill));
   std::vector<double> kept;
+  std::size_t n = 0;  // samples kept (counted apart: a skill may have no parameters)
   for (int k = 0; k < settings.samples_per_skill; ++k) {
     const std::span<const double> params(samples.data() + k * p, p);
-    if (skill.precondition(scene, s, params)) kept.insert(kept.end(), params.begin(), params.end());
+    if (!skill.precondition(scene, s, params)) continue;
+    kept.insert(kept.end(), params.begin(), params.end());
+    ++n;
   }
-  const std::size_t n = p ? kept.size() / p : 0;
+  passed += static_cast<int>(n);
   std::vector<PlanStep> out;
   if (n == 0 || models.empty()) return out;
   const std::vector<HighLevelState> starts(n, s);
@@ -134,34 +145,66 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     closed.push_back(index);
     ++result.expansions;
     if (nodes[index].depth >= settings.max_depth) continue;
+    std::vector<PlanStep> children;
     for (std::size_t k = 0; k < skills.size(); ++k) {
-      const std::uint64_t seed = mix(mix(settings.seed, static_cast<std::uint64_t>(index)), k);
+      const std::string& name = skills[k].skill.name();
+      // Seeded by the skill's name, not its position: the order of registration changes nothing.
+      const std::uint64_t seed = mix(mix(settings.seed, static_cast<std::uint64_t>(index)), name_hash(name));
       const int refused_before = result.refused_by_preconditions;
-      std::vector<PlanStep> edges =
-          successors(skills[k], models[k], s, scene, settings, seed, result.refused_by_preconditions);
+      std::vector<PlanStep> edges = successors(skills[k], models[k], s, scene, settings, seed,
+                                               result.refused_by_preconditions, result.passed_by_skill[name]);
       const int refused = result.refused_by_preconditions - refused_before;
-      result.refused_by_skill[skills[k].skill.name()] += refused;
-      result.checked_by_skill[skills[k].skill.name()] += refused + static_cast<int>(edges.size());
-      for (PlanStep& edge : edges) {
-        ++result.generated;
-        Node child{edge.predicted, index, nodes[index].depth + 1, nodes[index].g + 1.0, 0.0, std::move(edge)};
-        child.f = child.g + settings.weight * task.heuristic(child.s);
-        const bool goal = task.is_goal(child.s);
-        nodes.push_back(std::move(child));
-        const int child_index = static_cast<int>(nodes.size()) - 1;
-        if (goal) {  // the first goal node found ends the search
-          result.found = true;
-          result.steps = backtrack(nodes, child_index);
-          result.seconds = elapsed();
-          return result;
-        }
-        open.push({nodes[child_index].f, child_index});
-      }
+      result.sampled_by_skill[name] += settings.samples_per_skill;
+      result.refused_by_skill[name] += refused;
+      result.checked_by_skill[name] += refused + static_cast<int>(edges.size());
+      std::move(edges.begin(), edges.end(), std::back_inserter(children));
+    }
+    // Children in a canonical order (skill name, parameters), so that node numbers, and
+    // with them the seeds of later expansions and the ties in `open`, ignore skill order.
+    std::stable_sort(children.begin(), children.end(), [](const PlanStep& a, const PlanStep& b) {
+      return a.skill != b.skill ? a.skill < b.skill : a.params < b.params;
+    });
+    int best_goal = -1;
+    for (PlanStep& edge : children) {
+      ++result.generated;
+      Node child{edge.predicted, index, nodes[index].depth + 1, nodes[index].g + 1.0, 0.0, std::move(edge)};
+      child.f = child.g + settings.weight * task.heuristic(child.s);
+      const bool goal = task.is_goal(child.s);
+      nodes.push_back(std::move(child));
+      const int child_index = static_cast<int>(nodes.size()) - 1;
+      if (goal && (best_goal < 0 || nodes[child_index].f < nodes[best_goal].f)) best_goal = child_index;
+      open.push({nodes[child_index].f, child_index});
+    }
+    if (best_goal >= 0) {  // the goal node of least f among this expansion's children ends the search
+      result.found = true;
+      result.steps = backtrack(nodes, best_goal);
+      result.seconds = elapsed();
+      return result;
     }
   }
   if (result.reason.empty()) result.reason = "search exhausted";
   result.seconds = elapsed();
   return result;
+}
+
+std::vector<std::string> skill_warnings(const PlanResult& result, const std::vector<SkillEntry>& skills) {
+  std::vector<std::string> out;
+  if (result.found && result.steps.empty()) return out;  // the start was a goal: nothing to sample
+  for (const SkillEntry& e : skills) {
+    const std::string& name = e.skill.name();
+    const auto count = [&](const std::map<std::string, int>& m) {
+      const auto it = m.find(name);
+      return it == m.end() ? 0 : it->second;
+    };
+    const int sampled = count(result.sampled_by_skill), passed = count(result.passed_by_skill);
+    if (sampled == 0)
+      out.push_back("warning: skill '" + name + "' was never sampled (the search expanded " +
+                    std::to_string(result.expansions) + " nodes)");
+    else if (passed == 0)
+      out.push_back("warning: skill '" + name + "': none of its " + std::to_string(sampled) +
+                    " sampled parameter vectors passed its own precondition");
+  }
+  return out;
 }
 
 }  // namespace decant::planning

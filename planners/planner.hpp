@@ -59,13 +59,23 @@ struct PlanResult {
   // Per skill: edges that passed the skill's precondition (and, with preconditions on,
   // were checked against the model preconditions), and those of them refused.
   std::map<std::string, int> checked_by_skill, refused_by_skill;
+  // Per skill: parameter vectors sampled, and those that passed the skill's precondition.
+  std::map<std::string, int> sampled_by_skill, passed_by_skill;
   double seconds = 0;
   bool timed_out = false;
   std::string reason;  // why no plan: "expansion limit", "time-out", "search exhausted"
 };
 
+// Best-first on f = g + weight * h. Each expansion samples every skill (seeded by the
+// node and the skill's name) and generates all its children; if some of them are goals,
+// the one of least f ends the search (ties: skill name, then parameters). So neither the
+// plan nor the samples depend on the order of `skills`.
 PlanResult plan(const Task& task, const HighLevelState& start, const std::vector<SkillEntry>& skills,
                 const decant_scene_info& scene, const PlannerSettings& settings);
+
+// One line per skill of `skills` that was never sampled or whose samples never passed its
+// own precondition in this search ("warning: skill 'x' ..."); empty when all took part.
+std::vector<std::string> skill_warnings(const PlanResult& result, const std::vector<SkillEntry>& skills);
 
 // Whether (s, params) lies in the model's precondition: mu + beta * sigma < d_max.
 inline bool inside_precondition(const plugin::Deviation& d, double beta, double d_max) {

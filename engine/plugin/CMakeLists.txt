@@ -3,8 +3,10 @@ add_library(decant_plugin_sdk INTERFACE)
 target_include_directories(decant_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/decant>)
-# Installed plugins are compiled with hidden visibility, like the in-tree ones.
-target_compile_options(decant_plugin_sdk INTERFACE $<INSTALL_INTERFACE:-fvisibility=hidden -fvisibility-inlines-hidden>)
+# Installed plugins are compiled with hidden visibility, like the in-tree ones (the inline
+# flag is C++ only: a C plugin gets just -fvisibility=hidden).
+target_compile_options(decant_plugin_sdk INTERFACE
+  $<INSTALL_INTERFACE:-fvisibility=hidden;$<$<COMPILE_LANGUAGE:CXX>:-fvisibility-inlines-hidden>>)
 target_compile_features(decant_plugin_sdk INTERFACE cxx_std_20)
 set_target_properties(decant_plugin_sdk PROPERTIES EXPORT_NAME plugin)
 

@@ -11,9 +11,17 @@ extern "C" {
 #endif
 
 /* Bumped on any incompatible change of a struct below. The host refuses a plugin whose
- * decant_plugin_abi_version() differs, and any struct whose struct_size is smaller than
- * the host's sizeof (fields are only ever appended). */
+ * decant_plugin_abi_version() differs. Within one ABI version fields are only ever
+ * appended: each struct starts with struct_size, the host accepts any struct_size from the
+ * size of the struct's first release up (a smaller struct from an older plugin has its
+ * missing tail read as zero / NULL; a larger one from a newer plugin has its unknown tail
+ * ignored), and refuses a struct smaller than its first release. */
 #define DECANT_PLUGIN_ABI_VERSION 1u
+
+/* The version of decant_observation (below): what a skill may read at each control step
+ * besides s. It grows by appending fields; check struct_size before reading a field that
+ * a later version added. */
+#define DECANT_OBSERVATION_VERSION 1u
 
 #if defined(_WIN32)
 #define DECANT_PLUGIN_EXPORT __declspec(dllexport)
@@ -55,6 +63,40 @@ typedef struct decant_scene_info {
   double bounds_min[3], bounds_max[3];
 } decant_scene_info;
 
+/* Observation v1: what the host measured at one control step, beyond s. Host-owned and
+ * read-only; every pointer is valid only during the call that receives it. */
+typedef enum decant_container_role {
+  DECANT_ROLE_NONE = 0,
+  DECANT_ROLE_POURER = 1, /* the controllable container ("role": "pourer" in the scene) */
+  DECANT_ROLE_TARGET = 2  /* the container the pourer pours into ("role": "target") */
+} decant_container_role;
+
+typedef struct decant_container_observation {
+  const char* name;          /* as in the scene */
+  int32_t role;              /* a decant_container_role */
+  double position[3];        /* centre of the inner floor now (metres, world frame) */
+  double angle;              /* rotation about y now (radians) */
+  double water_fraction;     /* share of all water inside it now */
+  double inner_size[3];
+  double wall_thickness;
+} decant_container_observation;
+
+typedef struct decant_observation {
+  uint32_t struct_size;      /* sizeof(decant_observation) of the host */
+  uint32_t version;          /* DECANT_OBSERVATION_VERSION of the host */
+  decant_state s;            /* the same s as controller_step receives */
+  double time;               /* simulated seconds since the scene start */
+  double spilled;            /* share of all water inside no container */
+  uint32_t num_containers;   /* every container of the scene, in scene order */
+  const decant_container_observation* containers;
+  uint64_t num_particles;
+  /* Particle positions (metres) and velocities (m/s), structure of arrays, num_particles
+   * each, in the engine's current order (it reorders particles for locality: do not
+   * identify a particle by its index across steps). */
+  const float *x, *y, *z;
+  const float *vx, *vy, *vz;
+} decant_observation;
+
 /* One named, bounded parameter of a skill (e.g. "x_d" in [-0.3, 0.6]). */
 typedef struct decant_param_spec {
   const char* name;
@@ -93,7 +135,14 @@ typedef struct decant_skill {
   decant_status (*controller_step)(void* controller, const decant_state* s, uint32_t step_index,
                                    double out_increment[3], int* out_done, decant_error* error);
   void (*controller_destroy)(void* controller);
+
+  /* Appended with observation v1 (absent, i.e. NULL, in older plugins). May be NULL. When
+   * set, the host calls it at every control step just before controller_step, with the
+   * same step_index. */
+  decant_status (*controller_observe)(void* controller, const decant_observation* observation,
+                                      uint32_t step_index, decant_error* error);
 } decant_skill;
+
 
 typedef enum decant_model_kind {
   DECANT_MODEL_EFFECT = 1,    /* skill effect model: (s, params) -> s' */
@@ -155,6 +204,12 @@ typedef struct decant_registrar {
   decant_status (*register_skill)(void* host, const decant_skill* skill, decant_error* error);
   decant_status (*register_model)(void* host, const decant_model_type* model, decant_error* error);
 } decant_registrar;
+
+/* The size of each struct's first release: the smallest struct_size the host accepts.
+ * When a field is appended to a struct, its entry here becomes offsetof(struct, field). */
+#define DECANT_SKILL_V1_SIZE offsetof(decant_skill, controller_observe)
+#define DECANT_MODEL_TYPE_V1_SIZE sizeof(decant_model_type)
+#define DECANT_REGISTRAR_V1_SIZE sizeof(decant_registrar)
 
 /* The two symbols every plugin library exports. The host calls the first, checks it, and
  * only then calls the second, which registers the library's skills and models. */

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <type_traits>
 
 #include "decant_plugin.hpp"
 
@@ -38,6 +39,11 @@ struct SkillInfo {
 //     (default: always holds)
 //   static void sample(const decant_scene_info&, const decant_state& s, Random& random, std::span<double> out);
 //     (default: each parameter uniform within its bounds)
+//   void observe(const decant_observation& observation, uint32_t step_index);
+//     (called at every control step just before step(): every container's pose and water
+//     share, the particles' positions and velocities; its pointers die with the call)
+// When `info.params` is a constant expression (the usual static constexpr array), make_skill
+// checks at compile time that every parameter has a name and finite bounds lower <= upper.
 template <class S>
 concept SkillClass = requires(const decant_scene_info& scene, const decant_state& s, Params p, uint32_t k) {
   { S::info } -> std::convertible_to<SkillInfo>;
@@ -45,6 +51,20 @@ concept SkillClass = requires(const decant_scene_info& scene, const decant_state
 };
 
 namespace detail {
+
+constexpr bool valid_param_specs(std::span<const decant_param_spec> params) {
+  for (const decant_param_spec& p : params) {
+    if (!p.name || !*p.name) return false;
+    const bool finite = p.lower - p.lower == 0 && p.upper - p.upper == 0;  // false for inf and NaN
+    if (!finite || !(p.lower <= p.upper)) return false;
+  }
+  return true;
+}
+template <class S>
+concept ConstantParams = requires { typename std::bool_constant<valid_param_specs(S::info.params)>; };
+
+template <class S>
+concept HasObserve = requires(S& controller, const decant_observation& o, uint32_t k) { controller.observe(o, k); };
 
 template <class S>
 concept HasPrecondition = requires(const decant_scene_info& scene, const decant_state& s, Params p) {
@@ -113,6 +133,16 @@ decant_status controller_step(void* controller, const decant_state* s, uint32_t 
 }
 
 template <SkillClass S>
+decant_status controller_observe(void* controller, const decant_observation* observation, uint32_t step_index,
+                                 decant_error* error) {
+  return guarded(error, [&] {
+    if (!observation || observation->struct_size < sizeof(decant_observation))
+      throw InvalidArgument("the host's decant_observation is older than this plugin's SDK");
+    static_cast<S*>(controller)->observe(*observation, step_index);
+  });
+}
+
+template <SkillClass S>
 void controller_destroy(void* controller) {
   delete static_cast<S*>(controller);
 }
@@ -122,6 +152,9 @@ void controller_destroy(void* controller) {
 // The decant_skill of S, ready for Registrar::add.
 template <SkillClass S>
 decant_skill make_skill() {
+  if constexpr (detail::ConstantParams<S>)
+    static_assert(detail::valid_param_specs(S::info.params),
+                  "SkillInfo::params: every parameter needs a name and finite bounds with lower <= upper");
   decant_skill skill{};
   skill.abi_version = DECANT_PLUGIN_ABI_VERSION;
   skill.struct_size = sizeof(decant_skill);
@@ -137,6 +170,7 @@ decant_skill make_skill() {
   skill.controller_create = &detail::controller_create<S>;
   skill.controller_step = &detail::controller_step<S>;
   skill.controller_destroy = &detail::controller_destroy<S>;
+  if constexpr (detail::HasObserve<S>) skill.controller_observe = &detail::controller_observe<S>;
   return skill;
 }
 

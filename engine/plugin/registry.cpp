@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -47,20 +48,31 @@ std::string quoted(const char* name) {
   return text;
 }
 
-// The ABI version and struct size every registered struct starts with.
+// The ABI version and struct size every registered struct starts with. Any struct_size
+// from the struct's first release (min_size) up is accepted.
 template <class Struct>
-std::string header_problem(const Struct& s, const char* struct_name) {
+std::string header_problem(const Struct& s, const char* struct_name, std::size_t min_size) {
   if (s.abi_version != DECANT_PLUGIN_ABI_VERSION)
     return std::string(struct_name) + " has ABI version " + std::to_string(s.abi_version) + ", this host speaks " +
            std::to_string(DECANT_PLUGIN_ABI_VERSION) + " (rebuild the plugin against this SDK)";
-  if (s.struct_size < sizeof(Struct))
-    return std::string(struct_name) + " has struct_size " + std::to_string(s.struct_size) + ", smaller than this host's " +
-           std::to_string(sizeof(Struct)) + " bytes (rebuild the plugin against this SDK)";
+  if (s.struct_size < min_size)
+    return std::string(struct_name) + " has struct_size " + std::to_string(s.struct_size) +
+           ", smaller than the first release of the struct (" + std::to_string(min_size) +
+           " bytes): not a struct of this ABI";
   return {};
 }
 
+// The plugin's struct as this host knows it: the fields an older plugin lacks are zero
+// (NULL), those a newer plugin appended are ignored. Only struct_size bytes are read.
+template <class Struct>
+Struct copy_known_prefix(const Struct* s) {
+  Struct out{};
+  std::memcpy(&out, s, std::min<std::size_t>(s->struct_size, sizeof(Struct)));
+  out.struct_size = sizeof(Struct);
+  return out;
+}
+
 std::string skill_problem(const decant_skill& s) {
-  if (std::string why = header_problem(s, "decant_skill"); !why.empty()) return why;
   if (!valid_name(s.name)) return "skill name " + quoted(s.name) + " is empty or has characters other than A-Z a-z 0-9 _ - .";
   const std::string skill = "skill " + quoted(s.name) + ": ";
   if (!s.version) return skill + "no version";
@@ -80,7 +92,6 @@ std::string skill_problem(const decant_skill& s) {
 }
 
 std::string model_problem(const decant_model_type& m) {
-  if (std::string why = header_problem(m, "decant_model_type"); !why.empty()) return why;
   if (!valid_name(m.name)) return "model name " + quoted(m.name) + " is empty or has characters other than A-Z a-z 0-9 _ - .";
   const std::string model = "model " + quoted(m.name) + ": ";
   if (!m.version) return model + "no version";
@@ -100,13 +111,16 @@ decant_status register_skill(void* host, const decant_skill* skill, decant_error
   auto& pending = *static_cast<PendingLibrary*>(host);
   try {
     if (!skill) return pending.refuse("register_skill was given NULL", error);
-    if (std::string why = skill_problem(*skill); !why.empty()) return pending.refuse(why, error);
-    const std::string name = skill->name;
+    if (std::string why = header_problem(*skill, "decant_skill", DECANT_SKILL_V1_SIZE); !why.empty())
+      return pending.refuse(why, error);
+    const decant_skill known = copy_known_prefix(skill);
+    if (std::string why = skill_problem(known); !why.empty()) return pending.refuse(why, error);
+    const std::string name = known.name;
     if (const Skill* other = pending.registry.find_skill(name))
       return pending.refuse("skill '" + name + "' is already registered by " + other->library(), error);
     for (const Skill& other : pending.skills)
       if (other.name() == name) return pending.refuse("skill '" + name + "' is registered twice by this library", error);
-    pending.skills.emplace_back(*skill, pending.library);
+    pending.skills.emplace_back(known, pending.library);
     return DECANT_OK;
   } catch (const std::exception& e) {
     return pending.refuse(std::string("cannot register a skill: ") + e.what(), error);
@@ -117,13 +131,16 @@ decant_status register_model(void* host, const decant_model_type* model, decant_
   auto& pending = *static_cast<PendingLibrary*>(host);
   try {
     if (!model) return pending.refuse("register_model was given NULL", error);
-    if (std::string why = model_problem(*model); !why.empty()) return pending.refuse(why, error);
-    const std::string name = model->name;
+    if (std::string why = header_problem(*model, "decant_model_type", DECANT_MODEL_TYPE_V1_SIZE); !why.empty())
+      return pending.refuse(why, error);
+    const decant_model_type known = copy_known_prefix(model);
+    if (std::string why = model_problem(known); !why.empty()) return pending.refuse(why, error);
+    const std::string name = known.name;
     if (const ModelType* other = pending.registry.find_model_type(name))
       return pending.refuse("model '" + name + "' is already registered by " + other->library(), error);
     for (const ModelType& other : pending.models)
       if (other.name() == name) return pending.refuse("model '" + name + "' is registered twice by this library", error);
-    pending.models.emplace_back(*model, pending.library);
+    pending.models.emplace_back(known, pending.library);
     return DECANT_OK;
   } catch (const std::exception& e) {
     return pending.refuse(std::string("cannot register a model: ") + e.what(), error);

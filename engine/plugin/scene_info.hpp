@@ -6,6 +6,8 @@
 #include "engine/model.hpp"
 #include "engine/plugin/decant_plugin.h"
 
+#include <vector>
+
 namespace decant::plugin {
 
 // Throws std::invalid_argument naming the scene when it has no controllable container
@@ -13,6 +15,19 @@ namespace decant::plugin {
 decant_scene_info make_scene_info(const Model& model);
 
 decant_state to_c_state(const HighLevelState& s);
+
+// The storage behind one decant_observation: refilled from the engine at each step; the
+// particle pointers point into `state`, which must outlive the observation's use.
+class ObservationBuffer {
+ public:
+  explicit ObservationBuffer(const Model& model);
+  const decant_observation& update(const State& state, const Measurement& m, const HighLevelState& s);
+
+ private:
+  const Model& model_;
+  std::vector<decant_container_observation> containers_;
+  decant_observation observation_{};
+};
 HighLevelState from_c_state(const decant_state& s);
 
 }  // namespace decant::plugin

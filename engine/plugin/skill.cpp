@@ -119,6 +119,15 @@ SkillController::~SkillController() {
   if (controller_) skill_->c.controller_destroy(controller_);
 }
 
+bool SkillController::observes() const { return skill_->c.controller_observe != nullptr; }
+
+void SkillController::observe(const decant_observation& observation, std::uint32_t step_index) {
+  if (!observes()) return;
+  detail::call_plugin(skill_->library, skill_->subject, "controller_observe", [&](decant_error* e) {
+    return skill_->c.controller_observe(controller_, &observation, step_index, e);
+  });
+}
+
 ControlCommand SkillController::step(const HighLevelState& s, std::uint32_t step_index) {
   const decant_state cs = to_c_state(s);
   double increment[3] = {0, 0, 0};

@@ -40,6 +40,10 @@ class SkillController {
 
   // Throws PluginError when the controller fails or returns a non-finite increment.
   ControlCommand step(const HighLevelState& s, std::uint32_t step_index);
+  // Whether the skill reads observations (it set controller_observe).
+  bool observes() const;
+  // Hands the full observation of this step to the controller (before step()).
+  void observe(const decant_observation& observation, std::uint32_t step_index);
 
  private:
   std::shared_ptr<const SkillData> skill_;

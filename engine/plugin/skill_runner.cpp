@@ -40,8 +40,15 @@ SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const doub
   outcome.s = sim.high_level_state();
   outcome.params.assign(params.begin(), params.end());
   SkillController controller = skill.start(scene, outcome.s, params);
+  ObservationBuffer observation(sim.model());
   for (std::uint32_t k = 0; k < skill.max_steps() && !outcome.terminated; ++k) {
-    const ControlCommand command = controller.step(k == 0 ? outcome.s : sim.high_level_state(), k);
+    HighLevelState s = outcome.s;
+    if (k > 0 || controller.observes()) {
+      const Measurement m = sim.measure();
+      if (k > 0) s = high_level_state(sim.model(), m);
+      controller.observe(observation.update(sim.state(), m, s), k);
+    }
+    const ControlCommand command = controller.step(s, k);
     SkillStep step{k, clamp_to_speed_limits(command, sim.model()), true};
     step.accepted = sim.step(step.increment);
     if (!step.accepted) ++outcome.rejected_moves;

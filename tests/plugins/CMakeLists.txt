@@ -15,12 +15,24 @@ decant_add_broken_plugin(duplicate_a broken/duplicate_skill.cpp)
 decant_add_broken_plugin(duplicate_b broken/duplicate_skill.cpp)
 decant_add_broken_plugin(register_throws broken/register_throws.cpp)
 decant_add_broken_plugin(misbehaving broken/misbehaving.cpp)
+# A C plugin of the first ABI-1 struct layout (the host must still load and run it).
+decant_add_broken_plugin(old_layout old_layout/old_layout.c)
 set(decant_builtin_plugins decant_move_pourer decant_pour decant_kinematic)
 
-decant_add_test(test_plugin_host test_handshake.cpp test_model_instance.cpp)
+decant_add_test(test_plugin_host test_handshake.cpp test_model_instance.cpp test_abi_growth.cpp
+                test_container_roles.cpp)
 target_link_libraries(test_plugin_host PRIVATE decant_plugin_host)
 add_dependencies(test_plugin_host old_abi_version no_entry_point small_struct duplicate_a duplicate_b
-                 register_throws misbehaving ${decant_builtin_plugins})
+                 register_throws misbehaving old_layout ${decant_builtin_plugins})
+
+# The SDK's compile-time check of constant parameter bounds: bad bounds must not compile
+# (with the SDK's message), good ones must.
+set(decant_sdk_compile ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+    -I${PROJECT_SOURCE_DIR}/engine/plugin ${CMAKE_CURRENT_SOURCE_DIR}/compile_checks/param_bounds.cpp)
+add_test(NAME SdkCompileCheck.BadConstantBoundsDoNotCompile COMMAND ${decant_sdk_compile} -DDECANT_BAD_BOUNDS)
+set_tests_properties(SdkCompileCheck.BadConstantBoundsDoNotCompile PROPERTIES
+                     PASS_REGULAR_EXPRESSION "finite bounds with lower <= upper")
+add_test(NAME SdkCompileCheck.GoodConstantBoundsCompile COMMAND ${decant_sdk_compile})
 
 decant_add_test(test_skill_plugins test_move_pourer.cpp test_pour.cpp test_kinematic_model.cpp)
 target_link_libraries(test_skill_plugins PRIVATE decant_plugin_host)
@@ -37,3 +49,7 @@ target_link_libraries(test_sdk_out_of_tree PRIVATE decant_engine)
 target_compile_definitions(test_sdk_out_of_tree PRIVATE DECANT_CMAKE_COMMAND="${CMAKE_COMMAND}"
                            DECANT_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 add_dependencies(test_sdk_out_of_tree decant ${decant_builtin_plugins})
+
+decant_add_test(test_planner_skills test_planner_skills.cpp)
+target_link_libraries(test_planner_skills PRIVATE decant_planners)
+add_dependencies(test_planner_skills ${decant_builtin_plugins})

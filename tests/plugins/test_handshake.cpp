@@ -48,12 +48,13 @@ TEST(Handshake, OldAbiVersionIsRefused) {
   EXPECT_NE(e.reason.find("speaks version " + std::to_string(DECANT_PLUGIN_ABI_VERSION)), std::string::npos);
 }
 
-TEST(Handshake, StructSmallerThanTheHostsIsRefused) {
+TEST(Handshake, StructSmallerThanItsFirstReleaseIsRefused) {
   const LoadError e = refused(broken_plugin("small_struct"));
   EXPECT_NE(e.library.find("small_struct.so"), std::string::npos);
-  EXPECT_NE(e.reason.find("struct_size " + std::to_string(sizeof(decant_skill) - sizeof(void*))), std::string::npos)
+  EXPECT_NE(e.reason.find("struct_size " + std::to_string(offsetof(decant_skill, controller_destroy))),
+            std::string::npos)
       << e.reason;
-  EXPECT_NE(e.reason.find(std::to_string(sizeof(decant_skill)) + " bytes"), std::string::npos) << e.reason;
+  EXPECT_NE(e.reason.find(std::to_string(DECANT_SKILL_V1_SIZE) + " bytes"), std::string::npos) << e.reason;
 }
 
 TEST(Handshake, LibraryWithoutEntryPointIsRefused) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -93,6 +96,104 @@ TEST(RunSkillCommand, BadInputExitsTwoWithAMessage) {
   const test::CommandResult refused = run_command(run + "--skill pour --param theta_d=1.5");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("precondition of skill 'pour' does not hold"), std::string::npos) << refused.err;
+}
+
+// A temporary folder for snapshots, removed with the test.
+struct TempFolder {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("decant_cli_test_" + std::to_string(::getpid()));
+  TempFolder() { std::filesystem::create_directories(path); }
+  ~TempFolder() { std::filesystem::remove_all(path); }
+  std::string operator/(const std::string& name) const { return test::quote((path / name).string()); }
+};
+
+nlohmann::json run_json(const std::string& arguments) {
+  const test::CommandResult r = run_command(decant() + " " + arguments + " --quiet");
+  EXPECT_EQ(r.exit_code, 0) << arguments << "\n" << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
+TEST(RunSkillCommand, AChainRunsEachSkillFromWhereTheLastOneEnded) {
+  const nlohmann::json out = run_json(
+      "run-skill scenes/pour_water.json --skill move_pourer --param x_d=0.05 --param z_d=0.08 "
+      "--skill move_pourer --param x_d=0.15 --param z_d=0.12");
+  ASSERT_EQ(out["chain"].size(), 2u) << out.dump();
+  EXPECT_EQ(out["chain"][1]["s"], out["chain"][0]["s_next"]);
+  EXPECT_EQ(out["s"], out["chain"][0]["s"]);
+  EXPECT_EQ(out["s_next"], out["chain"][1]["s_next"]);
+  EXPECT_DOUBLE_EQ(out["chain"][1]["params"]["x_d"].get<double>(), 0.15);
+  EXPECT_LT(std::hypot(out["s_next"]["x"].get<double>() - 0.15, out["s_next"]["z"].get<double>() - 0.12), 0.005);
+
+  const test::CommandResult early =
+      run_command(decant() + " run-skill scenes/pour_water.json --param x_d=0.1 --skill move_pourer --quiet");
+  EXPECT_EQ(early.exit_code, 2);
+  EXPECT_NE(early.err.find("--param x_d=0.1 comes before any --skill"), std::string::npos) << early.err;
+}
+
+TEST(RunSkillCommand, SettleAndChainsAgreeWithSnapshotsBitForBit) {
+  const TempFolder dir;
+  const std::string move1 = " --skill move_pourer --param x_d=0.05 --param z_d=0.08";
+  const std::string move2 = " --skill move_pourer --param x_d=0.15 --param z_d=0.12";
+  // --settle 0.3 is 30 engine steps with the pourer held still, as `simulate --steps 30`.
+  const test::CommandResult sim = run_command(decant() + " simulate scenes/pour_water.json --steps 30 --quiet "
+                                              "--save-state " + dir / "settled.snap");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const nlohmann::json chained = run_json("run-skill scenes/pour_water.json --settle 0.3" + move1 + move2 +
+                                          " --save-state " + dir / "chained.snap");
+  EXPECT_EQ(chained["settle_steps"], 30);
+  const nlohmann::json first =
+      run_json("run-skill scenes/pour_water.json --from-state " + dir / "settled.snap" + move1 +
+               " --save-state " + dir / "middle.snap");
+  const nlohmann::json second = run_json("run-skill scenes/pour_water.json --from-state " + dir / "middle.snap" +
+                                         move2 + " --save-state " + dir / "split.snap");
+  EXPECT_EQ(chained["chain"][0]["s"], first["s"]);
+  EXPECT_EQ(chained["chain"][0]["s_next"], first["s_next"]);
+  EXPECT_EQ(chained["s_next"], second["s_next"]);
+  // The engine states are identical, byte for byte (positions, velocities, step count).
+  const auto bytes = [&](const std::string& name) {
+    std::ifstream in(dir.path / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  ASSERT_FALSE(bytes("chained.snap").empty());
+  EXPECT_EQ(bytes("chained.snap"), bytes("split.snap"));
+  run_json("run-skill scenes/pour_water.json" + move1 + move2 + " --save-state " + dir / "unsettled.snap");
+  EXPECT_NE(bytes("unsettled.snap"), bytes("chained.snap"));  // without --settle: 30 steps fewer
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+TEST(PlanCommand, ModelsDirSuppliesTheExperimentsOwnConfiguration) {
+  const TempFolder dir;
+  write_text(dir.path / "config.json", R"({"scene": "no/such/scene.json"})");
+  const test::CommandResult r =
+      run_command(decant() + " plan --task box-at-location --goal 0.1,0.4 --no-preconditions --models " +
+                  test::quote(dir.path.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find((dir.path / "config.json").string() + ": scene: 'no/such/scene.json' does not exist"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(PlanCommand, AdviceAboutAMissingMdeFitsWhatWasGiven) {
+  const TempFolder dir;
+  write_text(dir.path / "config.json", "{}");
+  write_text(dir.path / "models/manifest.json",
+             R"({"round": 1, "skills": {"move_pourer": {"model": "kinematic_move_pourer", "model_file": "",
+                 "model_options": {}, "deviation_estimator": "", "deviation_file": "", "beta": 1, "d_max": 0.08}}})");
+  const std::string plan = decant() + " plan --task box-at-location --goal 0.1,0.4";
+  const test::CommandResult with_models = run_command(plan + " --models " + test::quote(dir.path.string()));
+  EXPECT_EQ(with_models.exit_code, 2);
+  EXPECT_NE(with_models.err.find("skill 'move_pourer' has no fitted MDE"), std::string::npos) << with_models.err;
+  EXPECT_NE(with_models.err.find((dir.path / "models/manifest.json").string() + " lists none for it"),
+            std::string::npos)
+      << with_models.err;
+  EXPECT_EQ(with_models.err.find("pass --models"), std::string::npos) << with_models.err;
+  const test::CommandResult without = run_command(plan);
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_NE(without.err.find("pass --models DIR"), std::string::npos) << without.err;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // Broken plugin for the handshake tests: registers a skill whose struct_size is smaller
-// than the host's decant_skill (as if built against an older header).
+// than the first release of decant_skill (a field of ABI 1 is missing).
+#include <cstddef>
+
 #include "decant_skill.hpp"
 
 namespace {
@@ -12,6 +14,6 @@ struct Small {
 
 DECANT_PLUGIN(registrar) {
   decant_skill skill = decant::sdk::make_skill<Small>();
-  skill.struct_size = sizeof(decant_skill) - sizeof(void*);
+  skill.struct_size = offsetof(decant_skill, controller_destroy);
   registrar.add(skill);
 }

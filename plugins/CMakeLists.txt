@@ -1,3 +1,3 @@
-# Skill plugins, one folder each (the SDK example in examples/ is built out of tree).
+# Skill plugins, one folder each (the SDK examples in examples/ are built out of tree).
 add_subdirectory(move_pourer)
 add_subdirectory(pour)

@@ -42,8 +42,8 @@ decant_add_test(test_plugin_cli test_plugin_cli.cpp)
 target_link_libraries(test_plugin_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_plugin_cli decant ${decant_builtin_plugins})
 
-# Installs the build into a temporary prefix and builds plugins/examples/shake against it as
-# a separate CMake project (tests named SdkOutOfTree.*; about 30 s).
+# Installs the build into a temporary prefix and builds plugins/examples/shake, glide and a C
+# plugin against it as separate CMake projects (tests named SdkOutOfTree.*; about 40 s).
 decant_add_test(test_sdk_out_of_tree test_sdk_out_of_tree.cpp)
 target_link_libraries(test_sdk_out_of_tree PRIVATE decant_engine)
 target_compile_definitions(test_sdk_out_of_tree PRIVATE DECANT_CMAKE_COMMAND="${CMAKE_COMMAND}"

@@ -1,6 +1,7 @@
 // The SDK as an author outside the repository uses it: `cmake --install` this build into
-// a temporary prefix, build plugins/examples/shake (the code of PLUGINS.md) as a separate
-// CMake project against it, then load and run the new skill with the installed decant.
+// a temporary prefix, build the examples of PLUGINS.md (plugins/examples/shake, glide) and
+// a C plugin as separate CMake projects against it, then run them with the installed
+// decant: shake with run-skill, glide with `decant plan` and no built-in skill.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,44 +38,62 @@ std::string block_in_guide(const std::string& guide, const std::string& path) {
   return guide.substr(begin, guide.find("\n```", begin) + 1 - begin);
 }
 
+// One installed prefix per test process (ctest runs each test in its own), made on first use.
 class SdkOutOfTree : public ::testing::Test {
  protected:
-  void SetUp() override {
+  static void SetUpTestSuite() {
     root_ = fs::temp_directory_path() / ("decant_sdk_test_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
-  void TearDown() override { fs::remove_all(root_); }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
 
   // Runs a build step, failing the test with its output when it fails.
-  void step(const std::string& command) {
-    const test::CommandResult r = run_command(command + " >" + quote((root_ / "step.log").string()));
-    ASSERT_EQ(r.exit_code, 0) << command << "\n" << read_text(root_ / "step.log") << r.err;
+  static void step(const std::string& command, const std::string& log = "step.log") {
+    const test::CommandResult r = run_command(command + " >" + quote((root_ / log).string()) + " 2>&1");
+    ASSERT_EQ(r.exit_code, 0) << command << "\n" << read_text(root_ / log) << r.err;
+  }
+  // `cmake --install` of this build into root/prefix, unless already there.
+  static void install() {
+    if (fs::exists(prefix() / "include/decant/decant_skill.hpp")) return;
+    ASSERT_NO_FATAL_FAILURE(step(quote(DECANT_CMAKE_COMMAND) + " --install " + quote(test::build_dir()) +
+                                 " --prefix " + quote(prefix().string())));
+    ASSERT_TRUE(fs::exists(prefix() / "include/decant/decant_skill.hpp"));
+  }
+  // Configures and builds the CMake project in `source` against the installed SDK.
+  static void build_project(const std::string& source, const fs::path& build, const std::string& extra = "") {
+    const std::string cmake = quote(DECANT_CMAKE_COMMAND);
+    ASSERT_NO_FATAL_FAILURE(step(cmake + " -S " + quote(source) + " -B " + quote(build.string()) +
+                                 " -DCMAKE_PREFIX_PATH=" + quote(prefix().string()) + " -DCMAKE_CXX_COMPILER=" +
+                                 quote(DECANT_CXX_COMPILER) + " -DCMAKE_BUILD_TYPE=Release " + extra));
+    ASSERT_NO_FATAL_FAILURE(step(cmake + " --build " + quote(build.string()), build.filename().string() + ".log"));
+  }
+  static fs::path prefix() { return root_ / "prefix"; }
+  static std::string installed_decant() {
+    return "env -u DECANT_PLUGIN_PATH " + quote((prefix() / "bin/decant").string());
   }
 
-  fs::path root_;
+  static inline fs::path root_;
 };
 
-TEST_F(SdkOutOfTree, GuideShowsExactlyTheExampleThatIsBuilt) {
+TEST_F(SdkOutOfTree, GuideShowsExactlyTheExamplesThatAreBuilt) {
   const std::string guide = read_text("PLUGINS.md");
-  for (const char* file : {"plugins/examples/shake/CMakeLists.txt", "plugins/examples/shake/shake.cpp"})
+  for (const char* file : {"plugins/examples/shake/CMakeLists.txt", "plugins/examples/shake/shake.cpp",
+                           "plugins/examples/glide/CMakeLists.txt", "plugins/examples/glide/glide.cpp",
+                           "plugins/examples/glide/glide.json"})
     EXPECT_EQ(block_in_guide(guide, file), read_text(file)) << file;
 }
 
 TEST_F(SdkOutOfTree, ExamplePluginBuildsAgainstTheInstalledSdkAndRuns) {
-  const fs::path prefix = root_ / "prefix", build = root_ / "shake-build";
-  const std::string cmake = quote(DECANT_CMAKE_COMMAND);
-  ASSERT_NO_FATAL_FAILURE(step(cmake + " --install " + quote(test::build_dir()) + " --prefix " + quote(prefix.string())));
-  ASSERT_TRUE(fs::exists(prefix / "include/decant/decant_skill.hpp"));
-  ASSERT_NO_FATAL_FAILURE(step(cmake + " -S plugins/examples/shake -B " + quote(build.string()) +
-                               " -DCMAKE_PREFIX_PATH=" + quote(prefix.string()) +
-                               " -DCMAKE_CXX_COMPILER=" + quote(DECANT_CXX_COMPILER) + " -DCMAKE_BUILD_TYPE=Release"));
-  ASSERT_NO_FATAL_FAILURE(step(cmake + " --build " + quote(build.string())));
+  ASSERT_NO_FATAL_FAILURE(install());
+  const fs::path build = root_ / "shake-build";
+  ASSERT_NO_FATAL_FAILURE(build_project("plugins/examples/shake", build));
   const std::string plugin = (build / "shake.so").string();
   ASSERT_TRUE(fs::exists(plugin));
+  const fs::path prefix = SdkOutOfTree::prefix();
 
   // The installed binary finds its built-in plugins next to itself and loads the new one.
-  const std::string decant = "env -u DECANT_PLUGIN_PATH " + quote((prefix / "bin/decant").string());
+  const std::string decant = installed_decant();
   const test::CommandResult listing = run_command(decant + " plugins --json --plugin " + quote(plugin));
   ASSERT_EQ(listing.exit_code, 0) << listing.err;
   const nlohmann::json list = nlohmann::json::parse(listing.out);
@@ -107,6 +126,35 @@ TEST_F(SdkOutOfTree, ExamplePluginBuildsAgainstTheInstalledSdkAndRuns) {
   EXPECT_EQ(poses.rows.size(), 21u);
   EXPECT_NEAR(highest - x0, 0.02 * std::sin(0.4 * std::numbers::pi), 5e-4);
   EXPECT_NEAR(x0 - lowest, 0.02 * std::sin(0.4 * std::numbers::pi), 5e-4);
+}
+
+// The second walkthrough of PLUGINS.md: a skill and its model, planned with by `decant plan`
+// with no built-in skill, the plan executed in the engine.
+TEST_F(SdkOutOfTree, PlannerWalkthroughPlansAndExecutesWithTheNewSkillOnly) {
+  ASSERT_NO_FATAL_FAILURE(install());
+  const fs::path build = root_ / "glide-build";
+  ASSERT_NO_FATAL_FAILURE(build_project("plugins/examples/glide", build));
+  const std::string plugin = quote((build / "glide.so").string());
+  const test::CommandResult r =
+      run_command(installed_decant() + " plan --config plugins/examples/glide/glide.json --plugin " + plugin +
+                  " --task box-at-location --goal 0.2,0.3 --no-preconditions");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("1. glide("), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("move_pourer"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("pour("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("outcome: SUCCESS"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+// A C plugin links Decant::plugin without C++-only flags, and builds with -Werror.
+TEST_F(SdkOutOfTree, CPluginBuildsWithoutWarnings) {
+  ASSERT_NO_FATAL_FAILURE(install());
+  const fs::path build = root_ / "c-build";
+  ASSERT_NO_FATAL_FAILURE(build_project("tests/plugins/c_plugin", build, "-DCMAKE_C_FLAGS=-Werror"));
+  EXPECT_TRUE(fs::exists(build / "old_layout.so"));
+  const std::string log = read_text(root_ / "c-build.log");
+  EXPECT_EQ(log.find("visibility-inlines-hidden"), std::string::npos) << log;
+  EXPECT_EQ(log.find("warning"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -1,0 +1,65 @@
+// A skill and its effect model for the planner, built outside the Decant tree: "glide"
+// carries the pourer upright along a straight line to (x_d, z_d) with a smooth speed
+// profile; "glide_kinematic" predicts that it arrives there and no water moves.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "decant_model.hpp"
+#include "decant_skill.hpp"
+
+namespace {
+constexpr decant_param_spec kParams[] = {{"x_d", 0.0, 0.5, "m"}, {"z_d", 0.03, 0.63, "m"}};
+
+class Glide {  // the controller: one object per execution
+ public:
+  static constexpr decant::sdk::SkillInfo info{"glide", "1.0.0", "glides the pourer to (x_d, z_d)", kParams, 400};
+
+  // The straight path must pass above the target's rim wherever the two glasses could touch.
+  static bool precondition(const decant_scene_info& scene, const decant_state& s, decant::sdk::Params p) {
+    const double reach = scene.target_inner_size[0] / 2 + scene.target_wall_thickness +
+                         scene.pourer_inner_size[0] / 2 + scene.pourer_wall_thickness;
+    const double rim = scene.target_position[2] + scene.target_inner_size[2] + scene.pourer_wall_thickness + 0.01;
+    for (int i = 0; i <= 20; ++i) {
+      const double x = s.x + (p[0] - s.x) * i / 20, z = s.z + (p[1] - s.z) * i / 20;
+      if (std::abs(x - scene.target_position[0]) < reach && z < rim) return false;
+    }
+    return std::abs(s.theta) < 0.1;  // start upright
+  }
+
+  Glide(const decant_scene_info& scene, const decant_state& s0, decant::sdk::Params p)
+      : x0_(s0.x), z0_(s0.z), x1_(p[0]), z1_(p[1]), time_step_(scene.time_step) {
+    const double seconds = std::max(1.0, std::hypot(x1_ - x0_, z1_ - z0_) / 0.2);  // 0.2 m/s on average
+    steps_ = std::lround(seconds / time_step_);
+  }
+
+  decant::sdk::Command step(const decant_state& s, uint32_t k) {  // every control step
+    const double u = std::min(1.0, (k + 1.0) / steps_);                // share of the time elapsed
+    const double a = (1 - std::cos(std::numbers::pi * u)) / 2;         // share of the way: smooth start and stop
+    return {x0_ + a * (x1_ - x0_) - s.x, z0_ + a * (z1_ - z0_) - s.z, -s.theta, k + 1 >= steps_};
+  }
+
+ private:
+  double x0_, z0_, x1_, z1_, time_step_;
+  long steps_;
+};
+
+class GlideKinematic {  // the effect model: (s, x_d, z_d) -> s'
+ public:
+  static constexpr decant::sdk::ModelInfo info{"glide_kinematic", "1.0.0", "arrives at (x_d, z_d), no water moves",
+                                               DECANT_MODEL_EFFECT, "glide", 0.01};
+
+  GlideKinematic(const std::string& skill, uint32_t num_params, const std::string&) {
+    if (skill != "glide" || num_params != 2) throw decant::sdk::InvalidArgument("glide_kinematic models glide");
+  }
+
+  void predict(uint32_t n, const decant_state* s, const double* params, decant_state* out) const {
+    for (uint32_t i = 0; i < n; ++i) out[i] = {params[2 * i], params[2 * i + 1], 0.0, s[i].w_cc, s[i].w_tc};
+  }
+};
+}  // namespace
+
+DECANT_PLUGIN(registrar) {
+  registrar.add(decant::sdk::make_skill<Glide>());
+  registrar.add(decant::sdk::make_model_type<GlideKinematic>());
+}

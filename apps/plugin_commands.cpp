@@ -191,7 +191,7 @@ int run_skill_command(int argc, char** argv) {
                 "With one --skill the output is that skill's transition; with several it has \"chain\",\n"
                 "one transition per skill, and s (before the first) and s_next (after the last).\n"
                 "Example: decant run-skill scenes/pour_water.json --settle 1 --skill move_pourer \\\n"
-                "           --param x_d=0.3 --param z_d=0.4 --skill pour --param theta_d=2\n"
+                "           --param x_d=0.29 --param z_d=0.405 --skill pour --param theta_d=1.2\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
     if (!args.parse(argc, argv)) return kExitOk;
     if (skill_names.empty()) throw UsageError("--skill is required");

@@ -199,7 +199,8 @@ int plan_command(int argc, char** argv) {
                            "the engine and prints the outcome (judged on the measured state).");
     args.option("task", "NAME", "box-at-location or water-in-box", &task_name)
         .option("goal", "VALUES", "x,z for box-at-location (m); the share V for water-in-box (e.g. 0.3)", &goal_text)
-        .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs", &models_dir)
+        .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs and\n"
+                                 "its configuration DIR/config.json", &models_dir)
         .flag("no-preconditions", "plan without model preconditions (the paper's control)", &no_preconditions)
         .flag("simulator", "add the engine itself as every skill's slow, accurate model, for edges no cheap\n"
                            "model is trusted with (simulated lazily, when the search pops them)", &use_simulator)
@@ -210,17 +211,20 @@ int plan_command(int argc, char** argv) {
                 "with --simulator: engine steps one search may simulate (0: no limit; default 5000)", &budget_steps)
         .option("simulation-budget-seconds", "S",
                 "with --simulator: seconds one search may simulate (0: no limit, the default)", &budget_seconds)
-        .option("config", "FILE", "experiment configuration (scene, skills, planner settings)", &config_path)
+        .option("config", "FILE", "experiment configuration (scene, skills, planner settings); default:\n"
+                                  "DIR/config.json with --models, else the built-in defaults", &config_path)
         .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
         .option("threads", "T", "engine threads (default: the configuration's)", &threads)
         .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
-        .epilog("Without --models the prior models are used (the kinematic MovePourer model and the\n"
-                "round-1 Pour model); they have no MDEs, so add --no-preconditions, or --simulator to plan\n"
-                "every edge with the engine. With --simulator an edge whose cheap model is outside its\n"
-                "precondition is simulated from the engine state the plan reached by simulating (exact),\n"
-                "or from a state rebuilt from the high-level state where the folder of --models has a\n"
-                "simulator MDE (else it is refused there).\n"
+        .epilog("Without --models each configured skill plans with its initial model (by default the\n"
+                "kinematic MovePourer model and the Pour prior); they have no MDEs, so add\n"
+                "--no-preconditions, or --simulator to plan every edge with the engine. With --simulator\n"
+                "an edge whose cheap model is outside its precondition is simulated from the engine state\n"
+                "the plan reached by simulating (exact), or from a state rebuilt from the high-level state\n"
+                "where the folder of --models has a simulator MDE (else it is refused there). A warning\n"
+                "names every skill the search never sampled or whose samples never passed its own\n"
+                "precondition.\n"
                 "Example: decant plan --task water-in-box --goal 0.3 --models results/ --simulator");
     if (!args.parse(argc, argv)) return kExitOk;
     if (task_name.empty() || goal_text.empty()) throw UsageError("--task and --goal are required");
@@ -235,8 +239,14 @@ int plan_command(int argc, char** argv) {
       throw UsageError("--simulation-budget-steps must not be negative");
     if (args.given("simulation-budget-seconds") && !(budget_seconds >= 0))
       throw UsageError("--simulation-budget-seconds must not be negative");
+    const std::filesystem::path models_path(models_dir);
+    if (config_path.empty() && !models_dir.empty()) config_path = (models_path / "config.json").string();
     planning::ExperimentConfig config =
         config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
+    if (!config_path.empty() && !std::filesystem::exists(config.scene))
+      throw std::invalid_argument(config_path + ": scene: '" + config.scene + "' does not exist (a relative path is "
+                                  "taken from the current folder: run where the configuration was written, or "
+                                  "pass --config with a scene path that exists here)");
     if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
@@ -246,7 +256,8 @@ int plan_command(int argc, char** argv) {
                                                                                     : config.water_limits);
     planning::ModelSet models(config, registry);
     models.use_initial_models();
-    if (!models_dir.empty()) models.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
+    const std::filesystem::path manifest = models_path / "models" / "manifest.json";
+    if (!models_dir.empty()) models.load_manifest(manifest);
     const bool preconditions = !no_preconditions;
     const SceneDef scene_def = load_scene_file(config.scene);
     std::shared_ptr<planning::SimulatorModel> simulator;
@@ -256,9 +267,13 @@ int plan_command(int argc, char** argv) {
     if (preconditions && !simulator)
       for (const planning::SkillEntry& e : entries)
         if (!e.models.front().deviation)
-          throw std::invalid_argument("skill '" + e.skill.name() + "' has no fitted MDE, so its model precondition "
-                                      "is unknown: pass --models DIR (an experiment's output), --no-preconditions "
-                                      "or --simulator");
+          throw std::invalid_argument(
+              "skill '" + e.skill.name() + "' has no fitted MDE, so its model precondition is unknown: " +
+              (models_dir.empty() ? std::string("pass --models DIR (an experiment's output), --no-preconditions "
+                                                "or --simulator")
+                                  : manifest.string() + " lists none for it (the experiment fitted none: see " +
+                                        (models_path / "log.txt").string() + "); pass --no-preconditions or "
+                                        "--simulator"));
 
     Simulation sim(scene_def, config.threads);
     for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
@@ -275,6 +290,8 @@ int plan_command(int argc, char** argv) {
                                                        simulator ? std::make_shared<const State>(sim.state()) : nullptr);
     print_plan(result);
     print_simulation(result.simulation);
+    for (const std::string& warning : planning::skill_warnings(result, entries))
+      std::fprintf(stderr, "%s\n", warning.c_str());
     if (!result.found) return kExitFailure;
 
     std::optional<FrameExporter> exporter;

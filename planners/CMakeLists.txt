@@ -14,6 +14,7 @@ add_library(decant_planners STATIC
   plot.cpp
   records.cpp
   simulator_model.cpp
+  skill_selection.cpp
   state_reconstruction.cpp
   statistics.cpp
   study.cpp

@@ -2,6 +2,7 @@
 add_library(decant_plugin_sdk INTERFACE)
 target_include_directories(decant_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>  # engine/atomic_file.hpp
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/decant>)
 # Installed plugins are compiled with hidden visibility, like the in-tree ones.
 target_compile_options(decant_plugin_sdk INTERFACE $<INSTALL_INTERFACE:-fvisibility=hidden -fvisibility-inlines-hidden>)

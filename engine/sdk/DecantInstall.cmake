@@ -11,6 +11,8 @@ install(FILES
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_model.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_files.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/decant)
+# The SDK's one engine header (self-contained), at the path it is included by.
+install(FILES ${PROJECT_SOURCE_DIR}/engine/atomic_file.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/decant/engine)
 install(TARGETS decant_plugin_sdk EXPORT DecantTargets)
 install(EXPORT DecantTargets NAMESPACE Decant:: DESTINATION ${DECANT_PACKAGE_DIR})
 

@@ -7,6 +7,7 @@ add_library(decant_engine
   measure.cpp
   model.cpp
   scene.cpp
+  scene_builders.cpp
   simulation.cpp
   solver.cpp
 )

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "benchmarks/scene_builders.hpp"
+#include "engine/scene_builders.hpp"
 #include "engine/simulation.hpp"
 
 namespace {

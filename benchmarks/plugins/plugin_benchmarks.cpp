@@ -3,7 +3,7 @@
 // steps without the host (run from the repository root: it reads scenes/pour_water.json).
 #include <benchmark/benchmark.h>
 
-#include "benchmarks/scene_builders.hpp"
+#include "engine/scene_builders.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/plugin/skill_runner.hpp"

@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "benchmarks/scene_builders.hpp"
+#include "engine/scene_builders.hpp"
 #include "engine/simulation.hpp"
 #include "render/renderer.hpp"
 #include "render/visible_particles.hpp"

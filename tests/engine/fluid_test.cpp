@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "benchmarks/scene_builders.hpp"
+#include "engine/scene_builders.hpp"
 #include "engine/solver.hpp"
 #include "tests/engine/test_support.hpp"
 

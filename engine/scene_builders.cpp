@@ -1,17 +1,11 @@
-// Benchmarks and tests: scene builders shared by both (DESIGN.md): the dam break used for
-// fluid throughput at any particle count, and the shipped PourWater scene.
-#pragma once
+#include "engine/scene_builders.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <string>
-
-#include "engine/scene.hpp"
 
 namespace decant::scenes {
 
-// The settings every throughput figure is measured with: one 5 ms step is one PBF solve
-// with 4 iterations, XSPH viscosity and vorticity confinement (no substeps).
-inline SolverSettings throughput_solver() {
+SolverSettings throughput_solver() {
   SolverSettings s = default_solver_settings();
   s.time_step = 0.005f;
   s.substeps = 1;
@@ -22,13 +16,11 @@ inline SolverSettings throughput_solver() {
   return s;
 }
 
-// A column of water (k x k x 2k particles, about `particles` in all) standing in one end of
-// an open tank three columns long: a dam break.
-inline SceneDef dam_break(int particles, SolverSettings solver = throughput_solver()) {
+SceneDef dam_break(int particles, const SolverSettings& solver) {
   const int k = std::max(2, static_cast<int>(std::lround(std::cbrt(particles / 2.0))));
   const float d = solver.particle_spacing;
   const float column_x = k * d, column_y = k * d, column_z = 2 * k * d;
-  const float wall = 0.02f;
+  const float wall = std::max(0.02f, d);  // scenes need walls of at least half a spacing
   SceneDef scene;
   scene.solver = solver;
   scene.source = "dam_break(" + std::to_string(particles) + ")";
@@ -47,7 +39,6 @@ inline SceneDef dam_break(int particles, SolverSettings solver = throughput_solv
   return scene;
 }
 
-// The shipped PourWater scene (path relative to the repository root).
-inline SceneDef pour_water(const std::string& root = ".") { return load_scene_file(root + "/scenes/pour_water.json"); }
+SceneDef pour_water(const std::string& root) { return load_scene_file(root + "/scenes/pour_water.json"); }
 
 }  // namespace decant::scenes

@@ -42,6 +42,10 @@ if(DECANT_SANITIZE)
   target_link_options(decant_options INTERFACE -fsanitize=address,undefined)
 endif()
 target_include_directories(decant_options INTERFACE ${PROJECT_SOURCE_DIR})
+# DECANT_ASSERT (engine/assert.hpp) checks invariants in Debug, RelWithDebInfo and
+# sanitizer builds; Release compiles it out.
+target_compile_definitions(decant_options INTERFACE
+  $<$<OR:$<CONFIG:Debug,RelWithDebInfo>,$<BOOL:${DECANT_SANITIZE}>>:DECANT_ENABLE_ASSERTS>)
 
 # A plugin: a MODULE library named after its target, built into the plugin folder next
 # to the decant binary and installed into the plugin folder of the prefix.

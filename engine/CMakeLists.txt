@@ -1,13 +1,19 @@
 add_library(decant_engine
   actions.cpp
+  boundary_samples.cpp
+  cell_grid.cpp
   container.cpp
+  container_collision.cpp
   csv.cpp
   embree_mesh.cpp
   frames.cpp
   measure.cpp
   model.cpp
+  neighbour_search.cpp
+  pbf_kernels.cpp
   scene.cpp
   scene_builders.cpp
+  simd_path.cpp
   simulation.cpp
   solver.cpp
 )
@@ -18,9 +24,10 @@ target_link_libraries(decant_engine
 
 add_subdirectory(plugin)
 
-# The neighbour loops vectorise through `#pragma omp simd` reductions (no OpenMP runtime).
-# -ffast-math, for this file only, lets max() if-convert (no FP traps) and turns sqrt and
-# division into reciprocal-square-root estimates with a Newton step: 25% faster steps
-# (fluid_benchmarks). Results stay bitwise reproducible for a given binary and any thread
-# count; no NaN or infinity is ever computed here (the sentinels are far, not infinite).
-set_source_files_properties(solver.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-ffast-math")
+# The neighbour loops vectorise through `#pragma omp simd` (no OpenMP runtime). The PBF
+# kernels, and only they, are compiled with -ffast-math: it lets max() if-convert (no FP
+# traps) and turns sqrt and division into reciprocal-square-root estimates with a Newton
+# step (fluid_benchmarks: 25% faster steps). No NaN or infinity is ever computed there (the
+# sentinels are far, not infinite). Embree's collision geometry keeps IEEE arithmetic.
+set_source_files_properties(pbf_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-ffast-math")
+set_source_files_properties(container_collision.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")

@@ -5,9 +5,9 @@
 #include <set>
 #include <tuple>
 
+#include "engine/cell_grid.hpp"
 #include "engine/embree_mesh.hpp"
 #include "engine/kernels.hpp"
-#include "engine/local_grid.hpp"
 
 namespace decant {
 namespace {
@@ -34,14 +34,13 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
                                      float smoothing_radius)
     : name_(def.name),
       controllable_(def.controllable),
-      inner_size_(def.inner_size),
-      wall_thickness_(def.wall_thickness) {
-  const float a = def.inner_size.x / 2, b = def.inner_size.y / 2, H = def.inner_size.z;
-  const float t = def.wall_thickness, A = a + t, B = b + t;
-  inner_ = {{-a, -b, 0}, {a, b, H}};
-  outer_ = {{-A, -B, -t}, {A, B, H}};
-  walls_ = {Box{{-A, -B, -t}, {A, B, 0}}, Box{{-A, -B, 0}, {-a, B, H}}, Box{{a, -B, 0}, {A, B, H}},
-            Box{{-a, -B, 0}, {a, -b, H}}, Box{{-a, b, 0}, {a, B, H}}};
+      shape_(def.shape()),
+      inner_(shape_.cavity()),
+      outer_(shape_.outer_box()),
+      walls_(shape_.walls()) {
+  // Corner coordinates: a, b the cavity's half sizes, A, B the outer ones, H the height.
+  const float a = inner_.max.x, b = inner_.max.y, H = inner_.max.z;
+  const float t = shape_.wall_thickness, A = outer_.max.x, B = outer_.max.y;
 
   vertices_ = {{-A, -B, -t}, {A, -B, -t}, {A, B, -t}, {-A, B, -t},  // outer bottom 0-3
                {-A, -B, H},  {A, -B, H},  {A, B, H},  {-A, B, H},   // outer top 4-7
@@ -63,16 +62,17 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
       {{15, 14, 10, 11}, {0, -1, 0}}, // inner +y wall
       {{12, 13, 14, 15}, {0, 0, 1}},  // inner floor
   }};
+  std::vector<Vec3> normals;
   for (const Quad& q : quads) {
     for (const auto& tri : {Triangle{{q.v[0], q.v[1], q.v[2]}}, Triangle{{q.v[0], q.v[2], q.v[3]}}}) {
       Triangle oriented = tri;
       const Vec3 n = cross(vertices_[tri.v[1]] - vertices_[tri.v[0]], vertices_[tri.v[2]] - vertices_[tri.v[0]]);
       if (dot(n, q.normal) < 0) std::swap(oriented.v[1], oriented.v[2]);
       triangles_.push_back(oriented);
-      triangle_normals_.push_back(q.normal);
+      normals.push_back(q.normal);
     }
   }
-  embree_ = std::make_unique<EmbreeMesh>(vertices_, triangles_, triangle_normals_);
+  embree_ = std::make_unique<EmbreeMesh>(vertices_, triangles_, normals);
 
   // Boundary samples: every face of the solid, rim as four strips; shared edges once.
   std::vector<Vec3> raw;
@@ -99,28 +99,36 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
     if (seen.insert(key).second) samples_.push_back(p);
   }
 
-  // Order samples by grid cell, then give each its volume 1 / sum_k W(x_b - x_k).
-  LocalGrid grid(outer_.expanded(smoothing_radius), smoothing_radius);
-  grid.build(samples_);
-  samples_ = grid.reorder(samples_);
-  grid.build(samples_);
+  // Store the samples in grid-cell order (padded for vector loads), then give each its
+  // volume 1 / sum_k W(x_b - x_k).
+  grid_ = std::make_unique<CellGrid>();
+  grid_->fit(outer_.expanded(smoothing_radius), smoothing_radius);
+  auto split_coordinates = [&] {
+    sample_x_.clear();
+    sample_y_.clear();
+    sample_z_.clear();
+    for (const Vec3& p : samples_) {
+      sample_x_.push_back(p.x);
+      sample_y_.push_back(p.y);
+      sample_z_.push_back(p.z);
+    }
+    for (int k = 0; k < kSamplePadding; ++k)
+      for (auto* v : {&sample_x_, &sample_y_, &sample_z_}) v->push_back(1e10f);
+  };
+  split_coordinates();
+  grid_->sort(sample_x_.data(), sample_y_.data(), sample_z_.data(), samples_.size());
+  samples_ = grid_->sorted(samples_);
+  split_coordinates();
+  grid_->sort(sample_x_.data(), sample_y_.data(), sample_z_.data(), samples_.size());
   const Kernels kernels(smoothing_radius);
   volumes_.resize(samples_.size());
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     float sum = 0;
-    grid.for_each_near(samples_[i], [&](std::uint32_t k) {
+    grid_->for_each_near(samples_[i], [&](std::uint32_t k) {
       sum += kernels.poly6(length_squared(samples_[i] - samples_[k]));
     });
     volumes_[i] = 1.0f / sum;
   }
-  grid_ = std::make_unique<LocalGrid>(std::move(grid));
-  for (const Vec3& p : samples_) {
-    sample_x_.push_back(p.x);
-    sample_y_.push_back(p.y);
-    sample_z_.push_back(p.z);
-  }
-  for (int k = 0; k < kSamplePadding; ++k)
-    for (auto* v : {&sample_x_, &sample_y_, &sample_z_}) v->push_back(1e10f);
 }
 
 ContainerGeometry::~ContainerGeometry() = default;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/container_shape.hpp"
 #include "engine/scene.hpp"
 #include "engine/vec3.hpp"
 
@@ -30,13 +31,10 @@ struct ClosestPoint {
   float distance = 0;
 };
 
+class CellGrid;    // engine/cell_grid.hpp
 class EmbreeMesh;  // engine/embree_mesh.hpp
-class LocalGrid;   // engine/local_grid.hpp
 
-// Local frame: origin at the centre of the inner floor surface, z up. The inner volume is
-// [-sx/2, sx/2] x [-sy/2, sy/2] x [0, sz]; walls of thickness t grow outwards and the floor
-// downwards, so the solid is the outer box [-sx/2-t, sx/2+t] x ... x [-t, sz] minus the
-// inner volume.
+// In the frame of engine/container_shape.hpp: the solid is the outer box minus the cavity.
 class ContainerGeometry {
  public:
   ContainerGeometry(const ContainerDef& def, float sample_spacing, float smoothing_radius);
@@ -46,12 +44,11 @@ class ContainerGeometry {
 
   const std::string& name() const { return name_; }
   bool controllable() const { return controllable_; }
-  Vec3 inner_size() const { return inner_size_; }
-  float wall_thickness() const { return wall_thickness_; }
-  const Box& inner_box() const { return inner_; }
+  const ContainerShape& shape() const { return shape_; }
+  Vec3 inner_size() const { return shape_.inner_size; }
+  float wall_thickness() const { return shape_.wall_thickness; }
+  const Box& inner_box() const { return inner_; }  // the cavity
   const Box& outer_box() const { return outer_; }
-  // The five wall solids (floor, -x, +x, -y, +y); they do not overlap and their union is
-  // the container's solid.
   const std::array<Box, 5>& walls() const { return walls_; }
 
   bool inside_inner_volume(const Vec3& local) const { return inner_.contains(local); }
@@ -60,7 +57,6 @@ class ContainerGeometry {
   // Closed, consistently oriented (outward) surface mesh of the solid.
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const std::vector<Triangle>& triangles() const { return triangles_; }
-  const std::vector<Vec3>& triangle_normals() const { return triangle_normals_; }
 
   // Embree queries in the local frame (thread-safe).
   std::optional<SurfaceHit> first_hit(const Vec3& from, const Vec3& to) const;
@@ -70,7 +66,8 @@ class ContainerGeometry {
   // V_b = 1 / sum_k W(x_b - x_k); a sample acts on the fluid with mass rho0 * V_b.
   const std::vector<Vec3>& boundary_samples() const { return samples_; }
   const std::vector<float>& boundary_volumes() const { return volumes_; }
-  const LocalGrid& boundary_grid() const { return *grid_; }
+  // The samples' grid (cell size h): the samples are stored in its cell order.
+  const CellGrid& boundary_grid() const { return *grid_; }
   // The samples as separate coordinate arrays, followed by `kSamplePadding` far-away
   // entries so that vector loads may run past the last sample.
   static constexpr int kSamplePadding = 8;
@@ -81,18 +78,16 @@ class ContainerGeometry {
  private:
   std::string name_;
   bool controllable_ = false;
-  Vec3 inner_size_;
-  float wall_thickness_ = 0;
+  ContainerShape shape_;
   Box inner_, outer_;
   std::array<Box, 5> walls_{};
   std::vector<Vec3> vertices_;
   std::vector<Triangle> triangles_;
-  std::vector<Vec3> triangle_normals_;
   std::vector<Vec3> samples_;
   std::vector<float> volumes_;
   std::vector<float> sample_x_, sample_y_, sample_z_;
   std::unique_ptr<EmbreeMesh> embree_;
-  std::unique_ptr<LocalGrid> grid_;
+  std::unique_ptr<CellGrid> grid_;
 };
 
 }  // namespace decant

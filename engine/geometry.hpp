@@ -1,5 +1,5 @@
 // Engine: small planar geometry for containers that only rotate about y: the xz outline of
-// a box at a pose and a separating-axis overlap test between two such outlines.
+// a box at a pose, its world bounds, and a separating-axis overlap test of two outlines.
 #pragma once
 
 #include <algorithm>
@@ -15,6 +15,18 @@ using OutlineXZ = std::array<Vec3, 4>;
 inline OutlineXZ box_outline_xz(const Box& local, const Pose& pose) {
   return {pose.to_world({local.min.x, 0, local.min.z}), pose.to_world({local.max.x, 0, local.min.z}),
           pose.to_world({local.max.x, 0, local.max.z}), pose.to_world({local.min.x, 0, local.max.z})};
+}
+
+// The world-space axis-aligned bounds of the local box at `pose`.
+inline Box world_bounds(const Box& local, const Pose& pose) {
+  Box out{{1e30f, pose.y + local.min.y, 1e30f}, {-1e30f, pose.y + local.max.y, -1e30f}};
+  for (const Vec3& p : box_outline_xz(local, pose)) {
+    out.min.x = std::min(out.min.x, p.x);
+    out.max.x = std::max(out.max.x, p.x);
+    out.min.z = std::min(out.min.z, p.z);
+    out.max.z = std::max(out.max.z, p.z);
+  }
+  return out;
 }
 
 // Whether two convex quadrilaterals overlap with positive area (touching is not overlap).

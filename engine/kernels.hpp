@@ -1,5 +1,6 @@
 // Engine: SPH smoothing kernels of support h (Mueller et al. 2003): poly6 for density,
-// spiky for gradients, Akinci's spline for cohesion. Inline: they sit in every hot loop.
+// spiky for gradients, and the constant of Akinci's cohesion spline. For set-up work (rest
+// density, sample volumes); the solver's loops inline their own forms (pbf_kernels_simd.inl).
 #pragma once
 
 #include <cmath>
@@ -32,21 +33,6 @@ struct Kernels {
     const float r = std::sqrt(r2);
     const float d = h - r;
     return spiky_gradient_coefficient * d * d / r;
-  }
-  // The scalar s with grad W_poly6(r) = s * r.
-  float poly6_gradient_scale(float r2) const {
-    if (r2 >= h2) return 0.0f;
-    const float d = h2 - r2;
-    return -6.0f * poly6_coefficient * d * d;
-  }
-  // Akinci et al. 2013 cohesion spline C(r).
-  float cohesion(float r2) const {
-    if (r2 >= h2 || r2 <= 0.0f) return 0.0f;
-    const float r = std::sqrt(r2);
-    const float a = (h - r) * (h - r) * (h - r) * r * r * r;
-    if (2.0f * r > h) return cohesion_coefficient * a;
-    const float h6 = h2 * h2 * h2;
-    return cohesion_coefficient * (2.0f * a - h6 / 64.0f);
   }
 };
 

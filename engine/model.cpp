@@ -56,12 +56,6 @@ Model::Model(const SceneDef& scene) : scene_(scene), kernels_(scene.solver.smoot
   tensile_w_dq_ = kernels_.poly6(dq * dq);
 }
 
-int Model::container_index(const std::string& name) const {
-  for (std::size_t i = 0; i < containers_.size(); ++i)
-    if (containers_[i].name() == name) return static_cast<int>(i);
-  return -1;
-}
-
 State make_initial_state(const Model& model) {
   State state;
   const SolverSettings& s = model.solver();
@@ -93,8 +87,7 @@ State make_initial_state(const Model& model) {
   state.vz.assign(n, 0.0f);
   state.id.resize(n);
   std::iota(state.id.begin(), state.id.end(), 0u);
-  for (const ContainerDef& c : model.scene().containers)
-    state.container_poses.push_back({c.position.x, c.position.y, c.position.z, c.angle});
+  for (const ContainerDef& c : model.scene().containers) state.container_poses.push_back(c.pose());
   return state;
 }
 

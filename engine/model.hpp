@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <vector>
 
 #include "engine/container.hpp"
@@ -24,8 +23,6 @@ class Model {
   const std::vector<ContainerGeometry>& containers() const { return containers_; }
   int controllable_index() const { return controllable_; }
   int target_index() const { return target_; }
-  // Index of the container with this name, or -1.
-  int container_index(const std::string& name) const;
 
   float particle_mass() const { return mass_; }
   // Kernel sum of a particle inside the seeding lattice: the density the solver holds.

@@ -106,38 +106,11 @@ void require_positive(const std::string& file, const std::string& field, double 
   if (!(value > 0)) throw SceneError(file, field, "must be positive");
 }
 
-Pose pose_of(const ContainerDef& c) { return {c.position.x, c.position.y, c.position.z, c.angle}; }
-
-Box outer_local_box(const ContainerDef& c) {
-  const float a = c.inner_size.x / 2 + c.wall_thickness, b = c.inner_size.y / 2 + c.wall_thickness;
-  return {{-a, -b, -c.wall_thickness}, {a, b, c.inner_size.z}};
-}
-
-// World-space axis-aligned bounds of a container's outer box at its scene pose.
-Box outer_world_box(const ContainerDef& c) {
-  Box out{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
-  const Box local = outer_local_box(c);
-  const Pose pose = pose_of(c);
-  for (const Vec3& p : box_outline_xz(local, pose)) {
-    out.min.x = std::min(out.min.x, p.x);
-    out.max.x = std::max(out.max.x, p.x);
-    out.min.z = std::min(out.min.z, p.z);
-    out.max.z = std::max(out.max.z, p.z);
-  }
-  out.min.y = pose.y + local.min.y;
-  out.max.y = pose.y + local.max.y;
-  return out;
-}
-
 // Whether the axis-aligned world box intersects any wall solid of container c.
 bool block_hits_walls(const FluidBlockDef& block, const ContainerDef& c) {
-  const float a = c.inner_size.x / 2, b = c.inner_size.y / 2, H = c.inner_size.z;
-  const float t = c.wall_thickness, A = a + t, B = b + t;
-  const Box walls[5] = {{{-A, -B, -t}, {A, B, 0}}, {{-A, -B, 0}, {-a, B, H}}, {{a, -B, 0}, {A, B, H}},
-                        {{-a, -B, 0}, {a, -b, H}}, {{-a, b, 0}, {a, B, H}}};
   const Box world_block{block.min, block.max};
-  for (const Box& w : walls)
-    if (posed_boxes_overlap(world_block, Pose{}, w, pose_of(c))) return true;
+  for (const Box& w : c.shape().walls())
+    if (posed_boxes_overlap(world_block, Pose{}, w, c.pose())) return true;
   return false;
 }
 
@@ -272,13 +245,13 @@ void validate_scene(const SceneDef& scene) {
     if (c.wall_thickness < s.particle_spacing * 0.5f)
       throw SceneError(f, at + ".wall_thickness", "must be at least half the particle spacing");
     if (c.controllable) ++controllable;
-    const Box box = outer_world_box(c);
+    const Box box = world_bounds(c.shape().outer_box(), c.pose());
     if (box.min.x < b.min.x || box.max.x > b.max.x || box.min.y < b.min.y || box.max.y > b.max.y ||
         box.max.z > b.max.z)
       throw SceneError(f, at + ".position", "container reaches outside the bounds");
     for (std::size_t j = 0; j < i; ++j)
-      if (posed_boxes_overlap(outer_local_box(c), pose_of(c), outer_local_box(scene.containers[j]),
-                              pose_of(scene.containers[j])))
+      if (posed_boxes_overlap(c.shape().outer_box(), c.pose(), scene.containers[j].shape().outer_box(),
+                              scene.containers[j].pose()))
         throw SceneError(f, at + ".position",
                          "container '" + c.name + "' overlaps container '" + scene.containers[j].name + "'");
   }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/container_shape.hpp"
 #include "engine/vec3.hpp"
 
 namespace decant {
@@ -47,6 +48,9 @@ struct ContainerDef {
   Vec3 position{0.0f, 0.0f, 0.0f};     // centre of the inner floor surface
   float angle = 0.0f;                  // rotation about y through position
   bool controllable = false;
+
+  ContainerShape shape() const { return {inner_size, wall_thickness}; }
+  Pose pose() const { return {position.x, position.y, position.z, angle}; }
 };
 
 struct FluidBlockDef {

@@ -13,10 +13,10 @@ struct Simulation::Arena {
   explicit Arena(int threads) : arena(threads) {}
 };
 
-Simulation::Simulation(const SceneDef& scene, int threads)
+Simulation::Simulation(const SceneDef& scene, int threads, SimdPath simd)
     : model_(std::make_unique<Model>(scene)),
       state_(make_initial_state(*model_)),
-      workspace_(make_workspace(*model_)),
+      workspace_(make_workspace(*model_, simd)),
       threads_(threads > 0 ? threads : scene.solver.threads),
       arena_(std::make_unique<Arena>(threads_)) {}
 

@@ -13,8 +13,9 @@ namespace decant {
 
 class Simulation {
  public:
-  // threads <= 0 takes the scene's solver.threads.
-  explicit Simulation(const SceneDef& scene, int threads = 0);
+  // threads <= 0 takes the scene's solver.threads. Throws std::invalid_argument if this
+  // build or CPU lacks the SIMD path.
+  explicit Simulation(const SceneDef& scene, int threads = 0, SimdPath simd = best_simd_path());
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -24,6 +25,7 @@ class Simulation {
   void set_state(const State& state) { state_ = state; }
   void reset() { state_ = make_initial_state(*model_); }
   int threads() const { return threads_; }
+  SimdPath simd_path() const { return workspace_simd_path(*workspace_); }
 
   // One time step; returns false when the pose increment was rejected (pose held).
   bool step(const PoseIncrement& increment = {});

@@ -1,5 +1,5 @@
 // Engine: one time step of Position Based Fluids (Macklin & Mueller 2013) with container
-// boundaries, as a fixed pipeline of named, TBB-parallel, gather-only stages.
+// boundaries, as a fixed pipeline of named stages over TBB-parallel loops.
 #pragma once
 
 #include <array>
@@ -9,17 +9,18 @@
 #include <vector>
 
 #include "engine/model.hpp"
+#include "engine/simd_path.hpp"
 
 namespace decant {
 
 enum class Stage : int {
   Predict,     // gravity, prediction, moving the containers' boundary samples
-  Neighbours,  // grid build, counting sort, neighbour lists
+  Neighbours,  // fluid and boundary neighbour lists
   Density,     // density constraint: rho, lambda
   Position,    // position corrections (lambda_i + lambda_j + s_corr) grad W
-  Collision,   // Embree swept test + closest-point push-out, world bounds
+  Collision,   // broad phase, Embree swept test + closest-point push-out, world bounds
   Velocity,    // v = (p* - p) / dt, vorticity confinement, XSPH, cohesion
-  Reorder,     // re-sorting particles by grid cell for memory order
+  Reorder,     // the particles' bounding box, counting sort by grid cell, permutation
   Count
 };
 std::string_view stage_name(Stage stage);
@@ -28,27 +29,31 @@ std::string_view stage_name(Stage stage);
 struct StageProfile {
   std::array<double, static_cast<int>(Stage::Count)> seconds{};
   std::int64_t steps = 0;
-  std::int64_t neighbour_overflows = 0;  // neighbours dropped past the per-particle cap
+  std::int64_t neighbour_overflows = 0;  // particle-substeps that had neighbours dropped past the cap
   std::int64_t collision_queries = 0;    // segments that reached Embree
   void reset() { *this = StageProfile{}; }
   double total() const;
 };
 
-// Scratch memory of the solver; reused across steps so a step allocates nothing.
+// The solver's buffers, sized by the first step and reused: a step allocates no memory
+// unless the particle count changes or the water spreads over more grid cells than before.
 struct Workspace;
 
 struct WorkspaceDeleter {
   void operator()(Workspace* w) const;
 };
 using WorkspacePtr = std::unique_ptr<Workspace, WorkspaceDeleter>;
-WorkspacePtr make_workspace(const Model& model);
+// Throws std::invalid_argument if this build or CPU lacks the SIMD path.
+WorkspacePtr make_workspace(const Model& model, SimdPath simd = best_simd_path());
 const StageProfile& workspace_profile(const Workspace& workspace);
 void reset_workspace_profile(Workspace& workspace);
+SimdPath workspace_simd_path(const Workspace& workspace);
 
 // Advances `state` by one time step. The controllable container's pose changes by
 // `increment` spread evenly over the substeps. Returns false (and holds the pose) when
 // the move is rejected: it would make containers intersect or leave the world bounds.
-// Call inside a tbb::task_arena to choose the thread count.
+// Call inside a tbb::task_arena to choose the thread count; the result does not depend
+// on it.
 bool step(const Model& model, State& state, Workspace& workspace, const PoseIncrement& increment);
 
 // Whether the controllable container may take this pose (no intersection with another

@@ -9,20 +9,10 @@ std::array<Vec3, 8> box_corners(const Box& b) {
   return c;
 }
 
-Box outer_box(const ContainerView& c) {
-  const float A = c.inner_size.x / 2 + c.wall_thickness, B = c.inner_size.y / 2 + c.wall_thickness;
-  return {{-A, -B, -c.wall_thickness}, {A, B, c.inner_size.z}};
-}
-
-Box cavity(const ContainerView& c) {
-  const float a = c.inner_size.x / 2, b = c.inner_size.y / 2;
-  return {{-a, -b, 0}, {a, b, c.inner_size.z}};
-}
-
 }  // namespace
 
 std::vector<GlassVertex> outer_box_triangles(const ContainerView& c) {
-  const std::array<Vec3, 8> p = box_corners(outer_box(c));
+  const std::array<Vec3, 8> p = box_corners(c.shape.outer_box());
   struct Face {
     std::array<int, 4> corner;  // counter-clockwise seen from outside
     Vec3 normal;
@@ -41,7 +31,7 @@ std::vector<GlassVertex> outer_box_triangles(const ContainerView& c) {
 
 std::vector<std::array<Vec3, 2>> container_edges(const ContainerView& c) {
   std::vector<std::array<Vec3, 2>> edges;
-  for (const Box& box : {outer_box(c), cavity(c)}) {
+  for (const Box& box : {c.shape.outer_box(), c.shape.cavity()}) {
     const std::array<Vec3, 8> p = box_corners(box);
     // Corners k and k ^ bit differ along one axis: each such pair is an edge.
     for (int k = 0; k < 8; ++k)

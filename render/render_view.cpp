@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/geometry.hpp"
+
 namespace decant::render {
 namespace {
 
@@ -30,7 +32,7 @@ RenderView make_render_view(const Model& model, const State& state) {
   const auto& containers = model.containers();
   for (std::size_t c = 0; c < containers.size(); ++c) {
     const ContainerGeometry& g = containers[c];
-    view.containers.push_back({g.name(), g.inner_size(), g.wall_thickness(), state.container_poses.at(c),
+    view.containers.push_back({g.name(), g.shape(), state.container_poses.at(c),
                                role_of(g.controllable(), static_cast<int>(c) == model.target_index())});
   }
   view.bounds = model.bounds();
@@ -52,7 +54,8 @@ RenderView make_render_view(const Frame& frame, float particle_spacing, const Bo
   for (const FrameContainer& c : frame.containers) {
     const bool is_target = !c.controllable && !target_found;
     target_found = target_found || is_target;
-    view.containers.push_back({c.name, c.inner_size, c.wall_thickness, c.pose, role_of(c.controllable, is_target)});
+    view.containers.push_back(
+        {c.name, {c.inner_size, c.wall_thickness}, c.pose, role_of(c.controllable, is_target)});
   }
   view.bounds = bounds;
   view.particle_radius = 0.5f * particle_spacing;
@@ -61,14 +64,7 @@ RenderView make_render_view(const Frame& frame, float particle_spacing, const Bo
   return view;
 }
 
-Box container_world_box(const ContainerView& c) {
-  const float a = c.inner_size.x / 2 + c.wall_thickness, b = c.inner_size.y / 2 + c.wall_thickness;
-  Box box = kEmptyBox;
-  for (float x : {-a, a})
-    for (float y : {-b, b})
-      for (float z : {-c.wall_thickness, c.inner_size.z}) grow(box, c.pose.to_world({x, y, z}));
-  return box;
-}
+Box container_world_box(const ContainerView& c) { return world_bounds(c.shape.outer_box(), c.pose); }
 
 Box box_union(const Box& a, const Box& b) {
   Box box = a;

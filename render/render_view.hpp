@@ -17,8 +17,7 @@ enum class ContainerRole { Pourer, Target, Other };
 
 struct ContainerView {
   std::string name;
-  Vec3 inner_size;           // m, inner x, y, z extent (engine/container.hpp local frame)
-  float wall_thickness = 0;  // m, walls grow outwards, the floor downwards
+  ContainerShape shape;  // cavity size and wall thickness, in the frame of engine/container_shape.hpp
   Pose pose;
   ContainerRole role = ContainerRole::Other;
 };

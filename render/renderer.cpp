@@ -248,15 +248,15 @@ struct Renderer::Gl {
       // Perspective rays all start at the eye: the boxes' corners relative to it are the same
       // for every fragment.
       const Vec3 origin = camera.orthographic ? Vec3{} : eye;
-      const float a = c->inner_size.x / 2, b = c->inner_size.y / 2, t = c->wall_thickness;
+      const Box outer = c->shape.outer_box(), cavity = c->shape.cavity();
       set(glass_program, "u_eye_local", eye);
       set(glass_program, "u_forward_local", c->pose.rotate_to_local(camera.forward()));
-      set(glass_program, "u_outer_min", Vec3{-a - t, -b - t, -t} - origin);
-      set(glass_program, "u_outer_max", Vec3{a + t, b + t, c->inner_size.z} - origin);
-      set(glass_program, "u_cavity_min", Vec3{-a, -b, 0} - origin);
-      set(glass_program, "u_cavity_max", Vec3{a, b, c->inner_size.z} - origin);
-      set(glass_program, "u_cavity_top", c->inner_size.z);
-      glUniform2f(glGetUniformLocation(glass_program, "u_cavity_half"), a, b);
+      set(glass_program, "u_outer_min", outer.min - origin);
+      set(glass_program, "u_outer_max", outer.max - origin);
+      set(glass_program, "u_cavity_min", cavity.min - origin);
+      set(glass_program, "u_cavity_max", cavity.max - origin);
+      set(glass_program, "u_cavity_top", cavity.max.z);
+      glUniform2f(glGetUniformLocation(glass_program, "u_cavity_half"), cavity.max.x, cavity.max.y);
       set(glass_program, "u_glass", style.glass[static_cast<int>(c->role)]);
       const std::vector<GlassVertex> box = outer_box_triangles(*c);
       glBindVertexArray(glass_vao);

@@ -84,9 +84,9 @@ TEST(Renderer, WaterAtRestShowsOnlyInsideThePourer) {
     // The projected cavity: the bounding rectangle of its eight corners.
     const ContainerView& pourer = view.containers[model.controllable_index()];
     float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
-    for (float x : {-pourer.inner_size.x / 2, pourer.inner_size.x / 2})
-      for (float y : {-pourer.inner_size.y / 2, pourer.inner_size.y / 2})
-        for (float z : {0.0f, pourer.inner_size.z}) {
+    for (float x : {-pourer.shape.inner_size.x / 2, pourer.shape.inner_size.x / 2})
+      for (float y : {-pourer.shape.inner_size.y / 2, pourer.shape.inner_size.y / 2})
+        for (float z : {0.0f, pourer.shape.inner_size.z}) {
           const Vec3 p = camera.project(pourer.pose.to_world({x, y, z}), W, H);
           x0 = std::min(x0, p.x);
           x1 = std::max(x1, p.x);

@@ -1,0 +1,110 @@
+// Engine (internal): the neighbour-list loop, compiled once per SIMD path (see
+// engine/simd_variants.hpp); included by neighbour_search.cpp only.
+
+namespace decant::DECANT_SIMD_NAMESPACE {
+namespace {
+
+// For a 4-bit mask, the positions of its set bits in order (the rest padded with 0).
+constexpr std::array<std::array<std::uint8_t, 4>, 16> kSetBitPositions = [] {
+  std::array<std::array<std::uint8_t, 4>, 16> table{};
+  for (unsigned m = 0; m < 16; ++m) {
+    int k = 0;
+    for (std::uint8_t b = 0; b < 4; ++b)
+      if (m & (1u << b)) table[m][k++] = b;
+  }
+  return table;
+}();
+
+// Appends to `list` offset + j for each j in [begin, end) within h of (xi, yi, zi),
+// skipping j == skip. Four candidates at a time: SSE distances give a bit mask, and the
+// hits are compacted through kSetBitPositions without a branch (four slots are always
+// written; `count` advances by the hits). The list keeps four slots of slack: at most
+// `capacity` - 4 entries are kept; more only raise `count`, which the caller reports.
+// Reads up to three candidates past `end`, which the callers' padding makes safe.
+inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+                           std::uint32_t skip, float xi, float yi, float zi, float h2, std::uint32_t begin,
+                           std::uint32_t end, std::uint32_t offset, std::uint32_t* __restrict list, int capacity,
+                           int count) {
+  const int last_write = capacity - 4;
+#if defined(__SSE2__)
+  const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
+  for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
+    const __m128 dx = _mm_sub_ps(x, _mm_loadu_ps(px + j0));
+    const __m128 dy = _mm_sub_ps(y, _mm_loadu_ps(py + j0));
+    const __m128 dz = _mm_sub_ps(z, _mm_loadu_ps(pz + j0));
+    const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(r2, radius2)));
+    if (end - j0 < 4) bits &= (1u << (end - j0)) - 1u;
+    if (skip - j0 < 4) bits &= ~(1u << (skip - j0));
+    std::uint32_t* out = list + std::min(count, last_write);
+    const auto& lane = kSetBitPositions[bits];
+    for (int k = 0; k < 4; ++k) out[k] = offset + j0 + lane[k];
+    count += __builtin_popcount(bits);
+  }
+#else
+  for (std::uint32_t j = begin; j < end; ++j) {
+    const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
+    list[std::min(count, last_write)] = offset + j;
+    count += (dx * dx + dy * dy + dz * dz < h2) & (j != skip);
+  }
+#endif
+  return count;
+}
+
+// Pads a list of `count` entries (at most `capacity` - 4 are kept) with `sentinel` up to a
+// multiple of kLanes; returns the padded length.
+inline int pad_list(std::uint32_t* list, int count, int capacity, std::uint32_t sentinel) {
+  count = std::min(count, capacity - 4);
+  const int padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (int q = count; q < padded; ++q) list[q] = sentinel;
+  return padded;
+}
+
+}  // namespace
+
+void find_neighbours_block(const Model& model, std::span<const PoseTransform> poses, Workspace& w,
+                           std::size_t begin_i, std::size_t end_i) {
+  constexpr int kFluid = NeighbourLists::kFluidCapacity, kBoundary = NeighbourLists::kBoundaryCapacity;
+  const float h2 = model.kernels().h2, h = model.kernels().h;
+  const auto& containers = model.containers();
+  const std::uint32_t fluid_sentinel = static_cast<std::uint32_t>(w.n);
+  const std::uint32_t boundary_sentinel = w.boundary.sentinel();
+  const float *px = w.px.data(), *py = w.py.data(), *pz = w.pz.data();
+  NeighbourLists& nl = w.neighbours;
+  for (std::size_t i = begin_i; i < end_i; ++i) {
+    const float xi = px[i], yi = py[i], zi = pz[i];
+    const Vec3 p{xi, yi, zi};
+    std::uint32_t* list = &nl.fluid[i * kFluid];
+    int count = 0;
+    w.grid.for_each_run(p, [&](std::uint32_t begin, std::uint32_t end) {
+      count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2, begin, end, 0, list, kFluid,
+                              count);
+    });
+    bool overflow = count > kFluid - 4;
+    nl.fluid_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kFluid, fluid_sentinel));
+
+    // Boundary samples, looked up in each container's own static grid.
+    std::uint32_t* blist = &nl.boundary[i * kBoundary];
+    int bcount = 0;
+    for (std::size_t c = 0; c < containers.size(); ++c) {
+      const ContainerGeometry& geom = containers[c];
+      const Vec3 local = poses[c].to_local(p);
+      if (!geom.outer_box().expanded(h).contains(local)) continue;
+      const Box& in = geom.inner_box();
+      if (local.x > in.min.x + h && local.x < in.max.x - h && local.y > in.min.y + h && local.y < in.max.y - h &&
+          local.z > in.min.z + h)
+        continue;  // deep inside the cavity: no wall within h
+      const std::uint32_t offset = w.boundary.offset[c];
+      const float *sx = geom.sample_x().data(), *sy = geom.sample_y().data(), *sz = geom.sample_z().data();
+      geom.boundary_grid().for_each_run(local, [&](std::uint32_t begin, std::uint32_t end) {
+        bcount = append_in_range(sx, sy, sz, ~0u, local.x, local.y, local.z, h2, begin, end, offset, blist, kBoundary,
+                                 bcount);
+      });
+    }
+    overflow = overflow || bcount > kBoundary - 4;
+    nl.boundary_count[i] = static_cast<std::uint8_t>(pad_list(blist, bcount, kBoundary, boundary_sentinel));
+    nl.overflowed[i] = overflow;
+  }
+}
+
+}  // namespace decant::DECANT_SIMD_NAMESPACE

@@ -1,0 +1,85 @@
+// Engine (internal): what the solver's stages share — the Workspace (every buffer a step
+// reuses), the step's constants, and the StepContext a substep's stages run on.
+// solver.cpp orchestrates; the stages are in neighbour_search, pbf_kernels,
+// container_collision and boundary_samples.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/cell_grid.hpp"
+#include "engine/model.hpp"
+#include "engine/simd_path.hpp"
+#include "engine/solver.hpp"
+
+namespace decant {
+
+// Neighbour lists are padded to a multiple of kLanes with the index of a sentinel placed
+// far away (kFar), whose every kernel term is exactly zero: the SIMD loops then run whole
+// vectors only. Per-particle arrays carry kLanes sentinel slots past the end.
+inline constexpr int kLanes = 8;
+inline constexpr float kFar = 1e10f;
+
+// Per particle, up to kCapacity - 4 neighbours (4 slots of slack for the 4-wide append),
+// padded with the sentinel to a multiple of kLanes; `count` is the padded length.
+struct NeighbourLists {
+  static constexpr int kFluidCapacity = 64;
+  static constexpr int kBoundaryCapacity = 64;
+  static_assert(kFluidCapacity % kLanes == 0 && kBoundaryCapacity % kLanes == 0);
+  std::vector<std::uint32_t> fluid, boundary;           // n * capacity
+  std::vector<std::uint8_t> fluid_count, boundary_count;  // n
+  std::vector<std::uint8_t> overflowed;                   // n: neighbours were dropped
+};
+
+// Every container's boundary samples in world space at the substep's end pose, one array
+// per coordinate, followed by one far-away sentinel sample of zero volume.
+struct WorldBoundarySamples {
+  std::vector<std::uint32_t> offset;  // first sample of each container, then the total
+  std::vector<float> x, y, z, vx, vy, vz, volume;
+  std::uint32_t sentinel() const { return offset.back(); }
+};
+
+struct Workspace {
+  SimdPath simd = SimdPath::Baseline;
+  std::size_t n = 0;
+  // Positions at the start of the substep (o), predicted (p) and corrected (q).
+  std::vector<float> ox, oy, oz, px, py, pz, qx, qy, qz;
+  std::vector<float> lambda, density;
+  std::vector<float> wx, wy, wz, wmag;  // vorticity and its magnitude
+  std::vector<float> vx, vy, vz;        // velocities (with sentinels) read by the neighbour loops
+  std::vector<float> scratch;
+  std::vector<std::uint32_t> scratch_ids;
+  CellGrid grid;          // over the predicted positions
+  float cell_size = 1;    // the grid's: the kernel support h
+  NeighbourLists neighbours;
+  WorldBoundarySamples boundary;
+  // The step's container poses, kept here so that a step allocates nothing.
+  std::vector<Pose> start_poses, end_poses;
+  std::vector<PoseTransform> from, to;  // the substep's start and end poses
+  StageProfile profile;
+};
+
+// The solver's constants for one substep, from the Model (named: many are floats).
+struct PbfConstants {
+  float h = 0, h2 = 0;
+  float mass = 0, rest_density = 0, volume = 0;  // volume = mass / rest density
+  float poly6 = 0, spiky = 0, cohesion_kernel = 0;  // the kernels' constant factors
+  float lambda_epsilon = 0;
+  float tensile_scale = 0, tensile_inv_w_dq = 0;  // s_corr = -scale (W / W(dq))^n
+  int tensile_n = 0;
+  float over_relaxation = 0;
+  float viscosity = 0, vorticity = 0, cohesion = 0;  // vorticity as eps * h
+  float dt = 0;
+};
+PbfConstants pbf_constants(const Model& model, float dt);
+
+// What a substep's stages run on.
+struct StepContext {
+  const Model& model;
+  State& state;
+  Workspace& w;
+  const PbfConstants& k;
+};
+
+}  // namespace decant

@@ -1,2 +1,2 @@
-add_executable(fluid_benchmarks fluid_benchmarks.cpp)
+add_executable(fluid_benchmarks fluid_benchmarks.cpp naive_pbf.cpp)
 target_link_libraries(fluid_benchmarks PRIVATE decant_engine benchmark::benchmark)

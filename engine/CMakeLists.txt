@@ -31,3 +31,5 @@ add_subdirectory(plugin)
 # sentinels are far, not infinite). Embree's collision geometry keeps IEEE arithmetic.
 set_source_files_properties(pbf_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-ffast-math")
 set_source_files_properties(container_collision.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+# Both SIMD paths of the neighbour search must find the same neighbours: no FMA.
+set_source_files_properties(neighbour_search.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -15,11 +15,12 @@ WorldBoundarySamples make_world_boundary_samples(const Model& model) {
     offset += static_cast<std::uint32_t>(c.boundary_samples().size());
   }
   b.offset.push_back(offset);
-  for (auto* v : {&b.x, &b.y, &b.z}) v->assign(offset + 1, kFar);  // the sentinel at `offset`
-  for (auto* v : {&b.vx, &b.vy, &b.vz, &b.volume}) v->assign(offset + 1, 0.0f);
+  b.position_mass.assign(offset + 1, {kFar, kFar, kFar, 0.0f});  // the sentinel at `offset`
+  b.velocity.assign(offset + 1, {});
+  const float mass_ratio = model.rest_density() / model.particle_mass();
   for (std::size_t c = 0; c < model.containers().size(); ++c) {
     const auto& volumes = model.containers()[c].boundary_volumes();
-    std::copy(volumes.begin(), volumes.end(), b.volume.begin() + b.offset[c]);
+    for (std::size_t k = 0; k < volumes.size(); ++k) b.position_mass[b.offset[c] + k].w = volumes[k] * mass_ratio;
   }
   return b;
 }
@@ -33,13 +34,9 @@ void place_boundary_samples(const Model& model, std::span<const PoseTransform> f
     const PoseTransform &xa = from[c], &xb = to[c];
     parallel_over(samples.size(), [&](std::size_t k) {
       const Vec3 pb = xb.to_world(samples[k]), pa = xa.to_world(samples[k]);
-      const std::size_t i = offset + k;
-      b.x[i] = pb.x;
-      b.y[i] = pb.y;
-      b.z[i] = pb.z;
-      b.vx[i] = (pb.x - pa.x) / dt;
-      b.vy[i] = (pb.y - pa.y) / dt;
-      b.vz[i] = (pb.z - pa.z) / dt;
+      Packed4& p = b.position_mass[offset + k];
+      p = {pb.x, pb.y, pb.z, p.w};
+      b.velocity[offset + k] = {(pb.x - pa.x) / dt, (pb.y - pa.y) / dt, (pb.z - pa.z) / dt, 0.0f};
     });
   }
 }

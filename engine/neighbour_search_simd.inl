@@ -4,6 +4,22 @@
 namespace decant::DECANT_SIMD_NAMESPACE {
 namespace {
 
+// A list keeps kSlack slots past its last kept entry: every append writes a whole vector
+// of candidates, and `count` then advances by the hits.
+constexpr int kSlack = 8;
+
+#if DECANT_SIMD_AVX2
+// For an 8-bit mask, the positions of its set bits in order, one per byte (rest 0).
+constexpr std::array<std::uint64_t, 256> kSetBitPositions = [] {
+  std::array<std::uint64_t, 256> table{};
+  for (unsigned m = 0; m < 256; ++m) {
+    int k = 0;
+    for (std::uint64_t b = 0; b < 8; ++b)
+      if (m & (1u << b)) table[m] |= b << (8 * k++);
+  }
+  return table;
+}();
+#else
 // For a 4-bit mask, the positions of its set bits in order (the rest padded with 0).
 constexpr std::array<std::array<std::uint8_t, 4>, 16> kSetBitPositions = [] {
   std::array<std::array<std::uint8_t, 4>, 16> table{};
@@ -14,19 +30,36 @@ constexpr std::array<std::array<std::uint8_t, 4>, 16> kSetBitPositions = [] {
   }
   return table;
 }();
+#endif
 
 // Appends to `list` offset + j for each j in [begin, end) within h of (xi, yi, zi),
-// skipping j == skip. Four candidates at a time: SSE distances give a bit mask, and the
-// hits are compacted through kSetBitPositions without a branch (four slots are always
-// written; `count` advances by the hits). The list keeps four slots of slack: at most
-// `capacity` - 4 entries are kept; more only raise `count`, which the caller reports.
-// Reads up to three candidates past `end`, which the callers' padding makes safe.
+// skipping j == skip. A vector of candidates at a time (8 with AVX2, 4 with SSE2): the
+// distances give a bit mask, and the hits are compacted through kSetBitPositions without a
+// branch. At most `capacity` - kSlack entries are kept; more only raise `count`, which the
+// caller reports. Reads up to 7 candidates past `end`, which the callers' padding makes
+// safe. Both paths compute r^2 with the same IEEE operations (this file is compiled
+// without FMA contraction), so they find the same neighbours.
 inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
                            std::uint32_t skip, float xi, float yi, float zi, float h2, std::uint32_t begin,
                            std::uint32_t end, std::uint32_t offset, std::uint32_t* __restrict list, int capacity,
                            int count) {
-  const int last_write = capacity - 4;
-#if defined(__SSE2__)
+  const int last_write = capacity - kSlack;
+#if DECANT_SIMD_AVX2
+  const __m256 x = _mm256_set1_ps(xi), y = _mm256_set1_ps(yi), z = _mm256_set1_ps(zi), radius2 = _mm256_set1_ps(h2);
+  for (std::uint32_t j0 = begin; j0 < end; j0 += 8) {
+    const __m256 dx = _mm256_sub_ps(x, _mm256_loadu_ps(px + j0));
+    const __m256 dy = _mm256_sub_ps(y, _mm256_loadu_ps(py + j0));
+    const __m256 dz = _mm256_sub_ps(z, _mm256_loadu_ps(pz + j0));
+    const __m256 r2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
+    unsigned bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(r2, radius2, _CMP_LT_OQ)));
+    if (end - j0 < 8) bits &= (1u << (end - j0)) - 1u;
+    if (skip - j0 < 8) bits &= ~(1u << (skip - j0));
+    const __m256i lanes = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kSetBitPositions[bits])));
+    const __m256i ids = _mm256_add_epi32(lanes, _mm256_set1_epi32(static_cast<int>(offset + j0)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list + std::min(count, last_write)), ids);
+    count += __builtin_popcount(bits);
+  }
+#elif defined(__SSE2__)
   const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
   for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
     const __m128 dx = _mm_sub_ps(x, _mm_loadu_ps(px + j0));
@@ -51,10 +84,10 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
   return count;
 }
 
-// Pads a list of `count` entries (at most `capacity` - 4 are kept) with `sentinel` up to a
-// multiple of kLanes; returns the padded length.
+// Pads a list of `count` entries (at most `capacity` - kSlack are kept) with `sentinel` up
+// to a multiple of kLanes; returns the padded length.
 inline int pad_list(std::uint32_t* list, int count, int capacity, std::uint32_t sentinel) {
-  count = std::min(count, capacity - 4);
+  count = std::min(count, capacity - kSlack);
   const int padded = (count + kLanes - 1) / kLanes * kLanes;
   for (int q = count; q < padded; ++q) list[q] = sentinel;
   return padded;
@@ -80,7 +113,7 @@ void find_neighbours_block(const Model& model, std::span<const PoseTransform> po
       count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2, begin, end, 0, list, kFluid,
                               count);
     });
-    bool overflow = count > kFluid - 4;
+    bool overflow = count > kFluid - kSlack;
     nl.fluid_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kFluid, fluid_sentinel));
 
     // Boundary samples, looked up in each container's own static grid.
@@ -101,7 +134,7 @@ void find_neighbours_block(const Model& model, std::span<const PoseTransform> po
                                  bcount);
       });
     }
-    overflow = overflow || bcount > kBoundary - 4;
+    overflow = overflow || bcount > kBoundary - kSlack;
     nl.boundary_count[i] = static_cast<std::uint8_t>(pad_list(blist, bcount, kBoundary, boundary_sentinel));
     nl.overflowed[i] = overflow;
   }

@@ -1,6 +1,9 @@
 #include "engine/pbf_kernels.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 

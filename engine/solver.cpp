@@ -100,9 +100,9 @@ void resize_for(Workspace& w, std::size_t n) {
   w.n = n;
   // Sentinel slots [n, n + kLanes): far away, at rest, with no pressure or vorticity.
   for (auto* v : {&w.px, &w.py, &w.pz, &w.qx, &w.qy, &w.qz}) v->assign(n + kLanes, kFar);
-  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.lambda, &w.density, &w.wx, &w.wy, &w.wz, &w.wmag, &w.vx, &w.vy, &w.vz,
-                  &w.scratch})
-    v->assign(n + kLanes, 0.0f);
+  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.density, &w.wx, &w.wy, &w.wz, &w.scratch}) v->assign(n + kLanes, 0.0f);
+  for (auto* v : {&w.p4, &w.q4}) v->assign(n + 1, {kFar, kFar, kFar, 0.0f});
+  for (auto* v : {&w.v4, &w.vw4}) v->assign(n + 1, {});
   NeighbourLists& nl = w.neighbours;
   nl.fluid.resize(n * NeighbourLists::kFluidCapacity);
   nl.boundary.resize(n * NeighbourLists::kBoundaryCapacity);
@@ -114,6 +114,11 @@ void resize_for(Workspace& w, std::size_t n) {
 
 void set_transforms(std::span<const Pose> poses, std::vector<PoseTransform>& out) {
   std::transform(poses.begin(), poses.end(), out.begin(), [](const Pose& p) { return PoseTransform(p); });
+}
+
+// The kernels' packed copy of the predicted positions.
+void pack_positions(Workspace& w) {
+  parallel_over(w.n, [&](std::size_t i) { w.p4[i] = {w.px[i], w.py[i], w.pz[i], 0.0f}; });
 }
 
 // The parallel launch of a kernel over every particle.
@@ -161,6 +166,7 @@ void substep(const StepContext& c) {
   for (int it = 0; it < model.solver().iterations; ++it) {
     {
       StageTimer t(w.profile, Stage::Density);
+      pack_positions(w);
       run_kernel(kernels.density, c);
     }
     {
@@ -182,12 +188,11 @@ void substep(const StepContext& c) {
     StageTimer t(w.profile, Stage::Velocity);
     const float inv_dt = 1.0f / dt;
     parallel_over(w.n, [&](std::size_t i) {
-      w.vx[i] = (w.px[i] - w.ox[i]) * inv_dt;
-      w.vy[i] = (w.py[i] - w.oy[i]) * inv_dt;
-      w.vz[i] = (w.pz[i] - w.oz[i]) * inv_dt;
+      w.p4[i] = {w.px[i], w.py[i], w.pz[i], 0.0f};
+      w.v4[i] = {(w.px[i] - w.ox[i]) * inv_dt, (w.py[i] - w.oy[i]) * inv_dt, (w.pz[i] - w.oz[i]) * inv_dt, 0.0f};
     });
     if (c.k.vorticity > 0) run_kernel(kernels.vorticity, c);
-    run_kernel(kernels.velocity, c);  // reads w.v (with sentinels), writes the state's
+    run_kernel(kernels.velocity, c);  // reads w.v4 (or w.vw4), writes the state's
   }
   std::copy(w.px.begin(), w.px.begin() + static_cast<std::ptrdiff_t>(w.n), state.x.begin());
   std::copy(w.py.begin(), w.py.begin() + static_cast<std::ptrdiff_t>(w.n), state.y.begin());
@@ -268,6 +273,7 @@ std::vector<float> compute_densities(const Model& model, const State& state) {
   sort_by_cell(*w, sorted);
   find_neighbours(model, w->to, *w);
   const PbfConstants constants = pbf_constants(model, model.solver().time_step);
+  pack_positions(*w);
   run_kernel(pbf_kernels(w->simd).density, {.model = model, .state = sorted, .w = *w, .k = constants});
   // Back to the caller's order: sorted position k holds the particle with id sorted.id[k].
   std::vector<std::uint32_t> index_of_id(state.size());

@@ -21,7 +21,12 @@ namespace decant {
 inline constexpr int kLanes = 8;
 inline constexpr float kFar = 1e10f;
 
-// Per particle, up to kCapacity - 4 neighbours (4 slots of slack for the 4-wide append),
+// Four floats that a SIMD gather loads in one go: a position and one more value.
+struct alignas(16) Packed4 {
+  float x = 0, y = 0, z = 0, w = 0;
+};
+
+// Per particle, up to kCapacity - 8 neighbours (8 slots of slack for the vector append),
 // padded with the sentinel to a multiple of kLanes; `count` is the padded length.
 struct NeighbourLists {
   static constexpr int kFluidCapacity = 64;
@@ -32,11 +37,14 @@ struct NeighbourLists {
   std::vector<std::uint8_t> overflowed;                   // n: neighbours were dropped
 };
 
-// Every container's boundary samples in world space at the substep's end pose, one array
-// per coordinate, followed by one far-away sentinel sample of zero volume.
+// Every container's boundary samples in world space at the substep's end pose, followed by
+// one far-away sentinel sample of zero mass.
 struct WorldBoundarySamples {
   std::vector<std::uint32_t> offset;  // first sample of each container, then the total
-  std::vector<float> x, y, z, vx, vy, vz, volume;
+  // Position, and the sample's mass rho0 V_b relative to a particle's mass: the weight its
+  // kernel terms carry beside a particle's.
+  std::vector<Packed4> position_mass;
+  std::vector<Packed4> velocity;  // w unused
   std::uint32_t sentinel() const { return offset.back(); }
 };
 
@@ -45,9 +53,11 @@ struct Workspace {
   std::size_t n = 0;
   // Positions at the start of the substep (o), predicted (p) and corrected (q).
   std::vector<float> ox, oy, oz, px, py, pz, qx, qy, qz;
-  std::vector<float> lambda, density;
-  std::vector<float> wx, wy, wz, wmag;  // vorticity and its magnitude
-  std::vector<float> vx, vy, vz;        // velocities (with sentinels) read by the neighbour loops
+  // What the kernels gather, with the sentinel at [n]: p packed; p and lambda; velocity;
+  // velocity and |vorticity|.
+  std::vector<Packed4> p4, q4, v4, vw4;
+  std::vector<float> density;
+  std::vector<float> wx, wy, wz;  // vorticity
   std::vector<float> scratch;
   std::vector<std::uint32_t> scratch_ids;
   CellGrid grid;          // over the predicted positions

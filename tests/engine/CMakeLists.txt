@@ -1,3 +1,6 @@
 decant_add_test(engine_tests geometry_test.cpp fluid_test.cpp scene_test.cpp io_test.cpp)
 target_link_libraries(engine_tests PRIVATE decant_engine)
 add_dependencies(engine_tests decant)
+# Its own binary: it replaces the global operator new to count allocations.
+decant_add_test(engine_allocation_tests allocation_test.cpp)
+target_link_libraries(engine_allocation_tests PRIVATE decant_engine)

@@ -1,10 +1,13 @@
-// Physical facts of the PBF water in the shipped PourWater scene: it rests at rest
-// density, is conserved, stays out of the walls when shaken, pours into the target, and
-// is deterministic across runs and thread counts.
+// Physical facts of the PBF water: in the shipped PourWater scene it rests at rest density,
+// is conserved, stays out of the walls when shaken and pours into the target; a free
+// droplet holds together by cohesion; results are deterministic across runs and thread
+// counts on each SIMD path, and the two paths agree closely.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include <tbb/task_arena.h>
 
 #include "engine/scene_builders.hpp"
 #include "engine/solver.hpp"
@@ -142,13 +145,76 @@ TEST(Determinism, SameSceneTwiceAndOneVersusTwoThreadsAreBitwiseEqual) {
   EXPECT_EQ(first, run(1));
 }
 
-TEST(Determinism, DamBreakHashDoesNotDependOnThreads) {
-  auto run = [](int threads) {
-    Simulation sim(scenes::dam_break(4000), threads);
-    settle(sim, 40);
-    return state_hash(sim.state());
+// The dam break with cohesion and vorticity on, so every kernel branch runs.
+SceneDef determinism_dam_break() {
+  SolverSettings solver = scenes::throughput_solver();
+  solver.cohesion = 0.1f;
+  return scenes::dam_break(4000, solver);
+}
+
+State run_dam_break(int threads, SimdPath simd, int steps) {
+  Simulation sim(determinism_dam_break(), threads, simd);
+  settle(sim, steps);
+  return sim.state();
+}
+
+std::vector<SimdPath> available_simd_paths() {
+  std::vector<SimdPath> paths;
+  for (SimdPath p : {SimdPath::Baseline, SimdPath::X86_64_V3})
+    if (simd_path_supported(p)) paths.push_back(p);
+  return paths;
+}
+
+TEST(Determinism, EachSimdPathGivesTheSameBitsOnOneAndTwoThreads) {
+  for (SimdPath simd : available_simd_paths())
+    EXPECT_EQ(state_hash(run_dam_break(1, simd, 40)), state_hash(run_dam_break(2, simd, 40))) << simd_path_name(simd);
+}
+
+// Vector width changes the order of the neighbour sums (and fast-math contracts them into
+// FMAs on one path only), so the paths agree closely, not bitwise. The difference starts at
+// a float ulp (3e-8 m here) and grows with the flow's chaos: 2.4e-7 m after 5 steps, 2.5e-6
+// after 10, 2.5e-5 after 20. A wrong term on one path would differ by far more.
+TEST(Determinism, TheBaselineAndX8664V3PathsAgreeToRounding) {
+  if (!simd_path_supported(SimdPath::X86_64_V3)) GTEST_SKIP() << "this CPU or build has no x86-64-v3 path";
+  const State a = run_dam_break(2, SimdPath::Baseline, 5), b = run_dam_break(2, SimdPath::X86_64_V3, 5);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<Vec3> by_id(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) by_id[a.id[i]] = a.position(i);
+  float worst = 0, moved = 0;
+  const State start = Simulation(determinism_dam_break(), 1).state();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    worst = std::max(worst, length(b.position(i) - by_id[b.id[i]]));
+    moved = std::max(moved, length(b.position(i) - start.position(b.id[i])));
+  }
+  EXPECT_LT(worst, 1e-6f) << "m, largest position difference between the paths";
+  EXPECT_GT(moved, 1e-3f) << "m: the water should be moving, or the comparison shows nothing";
+  EXPECT_NE(state_hash(a), state_hash(b)) << "the paths agree bitwise: update the README's Determinism";
+}
+
+// A cube of water in zero gravity: the s_corr term alone pushes its surface particles out,
+// and only cohesion (Akinci et al. 2013) holds the droplet together.
+TEST(Cohesion, AFreeDropletHoldsTogetherOnlyWithCohesion) {
+  auto radius_of_gyration = [](float cohesion, int steps) {
+    SceneDef scene;
+    scene.solver.gravity = {0, 0, 0};
+    scene.solver.cohesion = cohesion;
+    const float half = 5 * scene.solver.particle_spacing;  // 10 x 10 x 10 particles
+    scene.bounds = {{-0.5f, -0.5f, 0.0f}, {0.5f, 0.5f, 1.0f}};
+    scene.fluid_blocks.push_back({{-half, -half, 0.5f - half}, {half, half, 0.5f + half}});
+    Simulation sim(scene, 2);
+    settle(sim, steps);
+    const State& s = sim.state();
+    Vec3 centre{};
+    for (std::size_t i = 0; i < s.size(); ++i) centre += s.position(i) / static_cast<float>(s.size());
+    double sum = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) sum += length_squared(s.position(i) - centre);
+    return std::sqrt(sum / static_cast<double>(s.size()));
   };
-  EXPECT_EQ(run(1), run(2));
+  const double start = radius_of_gyration(0.0f, 0);
+  const double with = radius_of_gyration(default_solver_settings().cohesion, 100);  // 1 s
+  const double without = radius_of_gyration(0.0f, 100);
+  EXPECT_NEAR(with / start, 1.0, 0.03) << "with cohesion the droplet keeps its size";
+  EXPECT_GT(without / start, 1.5) << "without cohesion the surface particles fly off";
 }
 
 TEST(Moves, ARejectedMoveHoldsThePose) {

@@ -80,13 +80,17 @@ int simulate_command(int argc, char** argv) {
     print_accounting(sim);
     if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
     const double rate = seconds > 0 ? static_cast<double>(sim.state().size()) * steps / seconds : 0;
-    std::printf("%d steps in %.2f s on %d threads: %.3g particle-steps/s\n", steps, seconds, sim.threads(), rate);
+    std::printf("%d steps in %.2f s on %d threads (%s): %.3g particle-steps/s\n", steps, seconds, sim.threads(),
+                std::string(simd_path_name(sim.simd_path())).c_str(), rate);
     const StageProfile& p = sim.profile();
     std::printf("stage profile:");
     for (int s = 0; s < static_cast<int>(Stage::Count); ++s)
       std::printf(" %s %.1f%%", std::string(stage_name(static_cast<Stage>(s))).c_str(),
                   p.total() > 0 ? 100.0 * p.seconds[s] / p.total() : 0.0);
     std::printf("\n");
+    std::printf("neighbour lists over their cap of %d: %lld particle-substeps%s\n", kNeighbourCap,
+                static_cast<long long>(p.neighbour_overflows),
+                p.neighbour_overflows > 0 ? " (neighbours left out: the water is compressed far beyond rest)" : "");
     if (exporter) std::printf("exported %d frames to %s\n", exporter->frames_written(), export_dir.c_str());
     return kExitOk;
   }, is_bad_input);

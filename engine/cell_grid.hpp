@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -32,18 +33,31 @@ class CellGrid {
     return out;
   }
 
-  // Calls f(begin, end) for each run of consecutive sorted points that covers the 27 cells
-  // around p: one run per row of three cells along x, empty runs skipped.
-  template <class F>
-  void for_each_run(const Vec3& p, F&& f) const {
+  // The runs of consecutive sorted points [begin, end) that cover the 27 cells around p:
+  // one run per row of three cells along x, empty runs left out. Returns how many (<= 9).
+  struct Run {
+    std::uint32_t begin, end;
+  };
+  using Runs = std::array<Run, 9>;
+  int runs_near(const Vec3& p, Runs& runs) const {
     const int cx = coord(p.x, origin_.x, nx_), cy = coord(p.y, origin_.y, ny_), cz = coord(p.z, origin_.z, nz_);
     const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+    int count = 0;
     for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
       for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
         const std::size_t row = (static_cast<std::size_t>(z) * ny_ + y) * nx_;
-        const std::uint32_t begin = cell_start_[row + x0], end = cell_start_[row + x1 + 1];
-        if (begin < end) f(begin, end);
+        runs[count] = {cell_start_[row + x0], cell_start_[row + x1 + 1]};
+        count += runs[count].begin < runs[count].end;
       }
+    return count;
+  }
+
+  // Calls f(begin, end) for each run of runs_near(p).
+  template <class F>
+  void for_each_run(const Vec3& p, F&& f) const {
+    Runs runs;
+    const int count = runs_near(p, runs);
+    for (int r = 0; r < count; ++r) f(runs[r].begin, runs[r].end);
   }
 
   // Calls f(k) for every sorted point k in the 27 cells around p.

@@ -91,10 +91,14 @@ std::int64_t collide(const Model& model, std::span<const PoseTransform> from, st
     std::int64_t queries = 0;
     std::uint8_t near[kBroadPhaseContainers][kChunk];
     const std::size_t count = std::min(containers.size(), kBroadPhaseContainers);
+    const bool all_near = containers.size() > kBroadPhaseContainers;
     for (std::size_t chunk = begin; chunk < end; chunk += kChunk) {
       const std::size_t chunk_end = std::min(end, chunk + kChunk);
       for (std::size_t c = 0; c < count; ++c) broad_phase(containers[c], from[c], to[c], move, d, chunk, chunk_end, near[c]);
       for (std::size_t i = chunk; i < chunk_end; ++i) {
+        bool any = all_near;
+        for (std::size_t c = 0; c < count; ++c) any |= near[c][i - chunk] != 0;
+        if (!any) continue;
         Vec3 p{move.x[i], move.y[i], move.z[i]};
         bool moved = false;  // by an earlier container: the broad phase no longer applies
         for (std::size_t c = 0; c < containers.size(); ++c) {
@@ -107,9 +111,16 @@ std::int64_t collide(const Model& model, std::span<const PoseTransform> from, st
             moved = true;
           }
         }
-        move.x[i] = std::clamp(p.x, b.min.x + d, b.max.x - d);
-        move.y[i] = std::clamp(p.y, b.min.y + d, b.max.y - d);
-        move.z[i] = std::clamp(p.z, b.min.z + d, b.max.z - d);
+        move.x[i] = p.x;
+        move.y[i] = p.y;
+        move.z[i] = p.z;
+      }
+      // The world bounds, after the containers.
+#pragma omp simd
+      for (std::size_t i = chunk; i < chunk_end; ++i) {
+        move.x[i] = std::clamp(move.x[i], b.min.x + d, b.max.x - d);
+        move.y[i] = std::clamp(move.y[i], b.min.y + d, b.max.y - d);
+        move.z[i] = std::clamp(move.z[i], b.min.z + d, b.max.z - d);
       }
     }
     total_queries += queries;

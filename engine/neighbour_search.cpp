@@ -40,21 +40,24 @@ void sort_by_cell(Workspace& w, State& state) {
   w.grid.sort(w.px.data(), w.py.data(), w.pz.data(), n);
   if (w.grid.order_is_identity()) return;
   const std::vector<std::uint32_t>& order = w.grid.order();
-  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.px, &w.py, &w.pz, &state.vx, &state.vy, &state.vz}) {
-    parallel_over(n, [&](std::size_t k) { w.scratch[k] = (*v)[order[k]]; });
-    std::copy(w.scratch.begin(), w.scratch.begin() + static_cast<std::ptrdiff_t>(n), v->begin());
-  }
+  auto permute = [&](float* v) {
+    parallel_over(n, [&](std::size_t k) { w.scratch[k] = v[order[k]]; });
+    std::copy(w.scratch.begin(), w.scratch.begin() + static_cast<std::ptrdiff_t>(n), v);
+  };
+  for (float* v : {w.ox.data(), w.oy.data(), w.oz.data(), w.px.data(), w.py.data(), w.pz.data(), state.vx.data(),
+                   state.vy.data(), state.vz.data()})
+    permute(v);
   parallel_over(n, [&](std::size_t k) { w.scratch_ids[k] = state.id[order[k]]; });
   state.id.swap(w.scratch_ids);
 }
 
 std::int64_t find_neighbours(const Model& model, std::span<const PoseTransform> poses, Workspace& w) {
   DECANT_ASSERT(poses.size() == model.containers().size(), "one pose per container");
-  auto* block = &simd_baseline::find_neighbours_block;
+  auto* chunk_lists = &simd_baseline::find_neighbours_chunk;
 #if DECANT_HAVE_X86_64_V3_PATH
-  if (w.simd == SimdPath::X86_64_V3) block = &simd_x86_64_v3::find_neighbours_block;
+  if (w.simd == SimdPath::X86_64_V3) chunk_lists = &simd_x86_64_v3::find_neighbours_chunk;
 #endif
-  parallel_blocks(w.n, [&](std::size_t begin, std::size_t end) { block(model, poses, w, begin, end); });
+  tbb::parallel_for(std::size_t{0}, w.neighbours.chunks(w.n), [&](std::size_t c) { chunk_lists(model, poses, w, c); });
   return tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, w.n, kParallelGrain), std::int64_t{0},
       [&](const tbb::blocked_range<std::size_t>& r, std::int64_t sum) {

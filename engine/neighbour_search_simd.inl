@@ -7,6 +7,7 @@ namespace {
 // A list keeps kSlack slots past its last kept entry: every append writes a whole vector
 // of candidates, and `count` then advances by the hits.
 constexpr int kSlack = 8;
+static_assert(NeighbourLists::kListCapacity - kSlack == kNeighbourCap);
 
 #if DECANT_SIMD_AVX2
 // For an 8-bit mask, the positions of its set bits in order, one per byte (rest 0).
@@ -95,29 +96,36 @@ inline int pad_list(std::uint32_t* list, int count, int capacity, std::uint32_t 
 
 }  // namespace
 
-void find_neighbours_block(const Model& model, std::span<const PoseTransform> poses, Workspace& w,
-                           std::size_t begin_i, std::size_t end_i) {
-  constexpr int kFluid = NeighbourLists::kFluidCapacity, kBoundary = NeighbourLists::kBoundaryCapacity;
+// The lists of the particles of one chunk (NeighbourLists::kChunk of them).
+void find_neighbours_chunk(const Model& model, std::span<const PoseTransform> poses, Workspace& w,
+                           std::size_t chunk) {
+  constexpr int kCapacity = NeighbourLists::kListCapacity;
   const float h2 = model.kernels().h2, h = model.kernels().h;
   const auto& containers = model.containers();
   const std::uint32_t fluid_sentinel = static_cast<std::uint32_t>(w.n);
   const std::uint32_t boundary_sentinel = w.boundary.sentinel();
   const float *px = w.px.data(), *py = w.py.data(), *pz = w.pz.data();
   NeighbourLists& nl = w.neighbours;
+  std::uint32_t cursor = static_cast<std::uint32_t>(chunk * NeighbourLists::kChunkCapacity);
+  const std::size_t begin_i = chunk * NeighbourLists::kChunk, end_i = std::min(w.n, begin_i + NeighbourLists::kChunk);
   for (std::size_t i = begin_i; i < end_i; ++i) {
     const float xi = px[i], yi = py[i], zi = pz[i];
     const Vec3 p{xi, yi, zi};
-    std::uint32_t* list = &nl.fluid[i * kFluid];
+    nl.first[i] = cursor;
+    std::uint32_t* list = nl.entries.data() + cursor;
+    // Loops over runs_near, not for_each_run: a lambda of this SIMD path could not be
+    // inlined into the header's template.
+    CellGrid::Runs runs;
+    const int run_count = w.grid.runs_near(p, runs);
     int count = 0;
-    w.grid.for_each_run(p, [&](std::uint32_t begin, std::uint32_t end) {
-      count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2, begin, end, 0, list, kFluid,
-                              count);
-    });
-    bool overflow = count > kFluid - kSlack;
-    nl.fluid_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kFluid, fluid_sentinel));
+    for (int r = 0; r < run_count; ++r)
+      count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2, runs[r].begin, runs[r].end, 0,
+                              list, kCapacity, count);
+    bool overflow = count > kNeighbourCap;
+    nl.fluid_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kCapacity, fluid_sentinel));
 
     // Boundary samples, looked up in each container's own static grid.
-    std::uint32_t* blist = &nl.boundary[i * kBoundary];
+    std::uint32_t* blist = list + nl.fluid_count[i];
     int bcount = 0;
     for (std::size_t c = 0; c < containers.size(); ++c) {
       const ContainerGeometry& geom = containers[c];
@@ -129,14 +137,15 @@ void find_neighbours_block(const Model& model, std::span<const PoseTransform> po
         continue;  // deep inside the cavity: no wall within h
       const std::uint32_t offset = w.boundary.offset[c];
       const float *sx = geom.sample_x().data(), *sy = geom.sample_y().data(), *sz = geom.sample_z().data();
-      geom.boundary_grid().for_each_run(local, [&](std::uint32_t begin, std::uint32_t end) {
-        bcount = append_in_range(sx, sy, sz, ~0u, local.x, local.y, local.z, h2, begin, end, offset, blist, kBoundary,
-                                 bcount);
-      });
+      const int sample_runs = geom.boundary_grid().runs_near(local, runs);
+      for (int r = 0; r < sample_runs; ++r)
+        bcount = append_in_range(sx, sy, sz, ~0u, local.x, local.y, local.z, h2, runs[r].begin, runs[r].end, offset,
+                                 blist, kCapacity, bcount);
     }
-    overflow = overflow || bcount > kBoundary - kSlack;
-    nl.boundary_count[i] = static_cast<std::uint8_t>(pad_list(blist, bcount, kBoundary, boundary_sentinel));
+    overflow = overflow || bcount > kNeighbourCap;
+    nl.boundary_count[i] = static_cast<std::uint8_t>(pad_list(blist, bcount, kCapacity, boundary_sentinel));
     nl.overflowed[i] = overflow;
+    cursor += nl.fluid_count[i] + nl.boundary_count[i];
   }
 }
 

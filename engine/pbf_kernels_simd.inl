@@ -67,7 +67,6 @@ inline std::array<float, 4> sum_lanes(V a, V b, V c, V d) {
 static_assert(kLanes % kWidth == 0, "lists are padded to whole vectors");
 
 constexpr float kTinySquared = 1e-20f;
-constexpr int kFluid = NeighbourLists::kFluidCapacity, kBoundary = NeighbourLists::kBoundaryCapacity;
 
 // 1 / sqrt(r2), from the estimate and one Newton step (relative error about 1e-7).
 inline V inverse_sqrt(V r2) {
@@ -100,7 +99,7 @@ struct Lists {
   int boundary_count;
 };
 inline Lists lists_of(const NeighbourLists& nl, std::size_t i) {
-  return {nl.fluid.data() + i * kFluid, nl.fluid_count[i], nl.boundary.data() + i * kBoundary, nl.boundary_count[i]};
+  return {nl.fluid(i), nl.fluid_count[i], nl.boundary(i), nl.boundary_count[i]};
 }
 
 void density_block(const StepContext& c, std::size_t begin, std::size_t end) {

@@ -104,8 +104,8 @@ void resize_for(Workspace& w, std::size_t n) {
   for (auto* v : {&w.p4, &w.q4}) v->assign(n + 1, {kFar, kFar, kFar, 0.0f});
   for (auto* v : {&w.v4, &w.vw4}) v->assign(n + 1, {});
   NeighbourLists& nl = w.neighbours;
-  nl.fluid.resize(n * NeighbourLists::kFluidCapacity);
-  nl.boundary.resize(n * NeighbourLists::kBoundaryCapacity);
+  nl.entries.resize(nl.chunks(n) * NeighbourLists::kChunkCapacity);
+  nl.first.resize(n);
   nl.fluid_count.resize(n);
   nl.boundary_count.resize(n);
   nl.overflowed.resize(n);

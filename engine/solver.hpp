@@ -25,11 +25,15 @@ enum class Stage : int {
 };
 std::string_view stage_name(Stage stage);
 
+// The most fluid neighbours, and the most boundary samples, a particle's lists keep. More
+// (water compressed far beyond rest density) are left out and counted as an overflow.
+inline constexpr int kNeighbourCap = 56;
+
 // Accumulated wall-clock seconds per stage since the last reset.
 struct StageProfile {
   std::array<double, static_cast<int>(Stage::Count)> seconds{};
   std::int64_t steps = 0;
-  std::int64_t neighbour_overflows = 0;  // particle-substeps that had neighbours dropped past the cap
+  std::int64_t neighbour_overflows = 0;  // particle-substeps with neighbours left out (kNeighbourCap)
   std::int64_t collision_queries = 0;    // segments that reached Embree
   void reset() { *this = StageProfile{}; }
   double total() const;

@@ -26,15 +26,24 @@ struct alignas(16) Packed4 {
   float x = 0, y = 0, z = 0, w = 0;
 };
 
-// Per particle, up to kCapacity - 8 neighbours (8 slots of slack for the vector append),
-// padded with the sentinel to a multiple of kLanes; `count` is the padded length.
+// Per particle: up to kNeighbourCap fluid neighbours, padded with the fluid sentinel to a
+// multiple of kLanes, then up to kNeighbourCap boundary samples padded with the boundary
+// sentinel; the counts are the padded lengths. The lists of consecutive particles follow
+// one another in memory (in chunks of kChunk particles, each with room for the longest
+// lists), so that the kernels stream them in order, as the prefetcher likes.
 struct NeighbourLists {
-  static constexpr int kFluidCapacity = 64;
-  static constexpr int kBoundaryCapacity = 64;
-  static_assert(kFluidCapacity % kLanes == 0 && kBoundaryCapacity % kLanes == 0);
-  std::vector<std::uint32_t> fluid, boundary;           // n * capacity
+  static constexpr int kListCapacity = kNeighbourCap + 8;  // 8 slots of slack for the vector append
+  static constexpr std::size_t kChunk = 64;
+  static constexpr std::size_t kChunkCapacity = kChunk * 2 * kListCapacity;
+  static_assert(kListCapacity % kLanes == 0);
+  std::vector<std::uint32_t> entries;                     // chunks * kChunkCapacity
+  std::vector<std::uint32_t> first;                       // n: where a particle's lists start
   std::vector<std::uint8_t> fluid_count, boundary_count;  // n
-  std::vector<std::uint8_t> overflowed;                   // n: neighbours were dropped
+  std::vector<std::uint8_t> overflowed;                   // n: neighbours were left out
+
+  const std::uint32_t* fluid(std::size_t i) const { return entries.data() + first[i]; }
+  const std::uint32_t* boundary(std::size_t i) const { return fluid(i) + fluid_count[i]; }
+  std::size_t chunks(std::size_t n) const { return (n + kChunk - 1) / kChunk; }
 };
 
 // Every container's boundary samples in world space at the substep's end pose, followed by

@@ -1,5 +1,6 @@
 // Files: actions CSV validation, PLY frames readable back with their container poses,
-// and `decant simulate --export` writing frames and measure.csv.
+// `decant simulate --export` writing frames and measure.csv, and its summary's report of
+// neighbour lists that overflowed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
+#include "engine/solver.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant {
@@ -80,6 +82,9 @@ TEST(SimulateCommand, ExportWritesFramesAndMeasurementsAndHonoursActions) {
                                       " --export-every 3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("in pourer"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("neighbour lists over their cap of " + std::to_string(kNeighbourCap) + ": 0 particle-substeps"),
+            std::string::npos)
+      << r.output;
   for (const char* name : {"frame_000000.ply", "frame_000003.ply", "frame_000006.ply", "measure.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
   const CsvTable table = read_csv((dir / "out" / "measure.csv").string());
@@ -92,6 +97,26 @@ TEST(SimulateCommand, ExportWritesFramesAndMeasurementsAndHonoursActions) {
   const auto help = testing::run_command(testing::decant_binary() + " simulate --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.output.find("--export-every"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// With h = 2.9 spacings (the most a scene may ask), a particle inside the water has about
+// 4/3 pi 2.9^3 = 102 neighbours, more than a list keeps: the summary says so.
+TEST(SimulateCommand, TheSummaryReportsNeighbourListsOverTheirCap) {
+  const auto dir = testing::temporary_directory("overflow");
+  SceneDef scene;
+  scene.solver.smoothing_radius = 2.9f * scene.solver.particle_spacing;
+  const float half = 4 * scene.solver.particle_spacing;
+  scene.fluid_blocks.push_back({{-half, -half, 0.1f}, {half, half, 0.1f + 2 * half}});  // 8 x 8 x 8
+  const std::string path = write_file(dir / "crowded.json", scene_to_json(scene));
+  const auto r = testing::run_command(testing::decant_binary() + " simulate " + path + " --steps 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string prefix = "neighbour lists over their cap of " + std::to_string(kNeighbourCap) + ": ";
+  const std::size_t at = r.output.find(prefix);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const long long overflows = std::stoll(r.output.substr(at + prefix.size()));
+  EXPECT_GT(overflows, 2 * 64) << "at least the 4 x 4 x 4 core, on both steps";  // 2 substeps each
+  EXPECT_NE(r.output.find("neighbours left out"), std::string::npos) << r.output;
   std::filesystem::remove_all(dir);
 }
 

@@ -15,6 +15,7 @@ add_library(decant_engine
   scene_builders.cpp
   simd_path.cpp
   simulation.cpp
+  snapshot.cpp
   solver.cpp
 )
 target_link_libraries(decant_engine

@@ -39,6 +39,6 @@ SceneDef dam_break(int particles, const SolverSettings& solver) {
   return scene;
 }
 
-SceneDef pour_water(const std::string& root) { return load_scene_file(root + "/scenes/pour_water.json"); }
+SceneDef pour_water_tall(const std::string& root) { return load_scene_file(root + "/scenes/pour_water_tall.json"); }
 
 }  // namespace decant::scenes

@@ -1,5 +1,5 @@
 // Engine: scenes built in code, shared by the tests and the benchmarks: the dam break (a
-// water column of any particle count in an open tank) and the shipped PourWater scene.
+// water column of any particle count in an open tank) and the shipped tall PourWater scene.
 #pragma once
 
 #include <string>
@@ -16,7 +16,8 @@ SolverSettings throughput_solver();
 // an open tank three columns long, walls max(2 cm, one spacing) thick: a dam break.
 SceneDef dam_break(int particles, const SolverSettings& solver = throughput_solver());
 
-// The shipped PourWater scene (path relative to the repository root).
-SceneDef pour_water(const std::string& root = ".");
+// The shipped tall PourWater scene, on which the engine's tests and benchmarks were
+// measured (path relative to the repository root; scenes/README.md).
+SceneDef pour_water_tall(const std::string& root = ".");
 
 }  // namespace decant::scenes

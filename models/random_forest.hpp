@@ -1,5 +1,6 @@
 // Learned models: a multi-output random-forest regressor with scikit-learn's semantics
-// (bootstrap, every feature tried at each split, mid-point thresholds, MSE impurity).
+// (bootstrap, every feature tried, in a random order, at each split, mid-point
+// thresholds, MSE impurity summed over the outputs).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@ struct RandomForestOptions {
   int min_samples_split = 2;   // a node with fewer (distinct) samples is a leaf
   int min_samples_leaf = 1;    // each child of a split keeps at least this many
   bool bootstrap = true;       // each tree sees n draws with replacement
+  bool shuffle_features = true;  // try the features in a random order at each node (false: index order)
   std::uint64_t seed = 0;
 
   void validate() const;  // throws std::invalid_argument naming the option
@@ -36,10 +38,13 @@ class RandomForestRegressor {
   explicit RandomForestRegressor(RandomForestOptions options = {});
 
   // inputs: rows = samples, outputs: one row of targets per sample. Throws
-  // std::invalid_argument on empty, mismatched or non-finite data.
+  // std::invalid_argument on empty or mismatched data, TrainingValueError (one) for a
+  // value beyond single precision in the inputs or beyond kLargestTrainingValue in the
+  // outputs (training_values.hpp).
   void fit(const RowMatrix& inputs, const RowMatrix& outputs);
   bool fitted() const { return !tree_roots_.empty(); }
 
+  // Any finite input: one beyond single precision lies beyond every threshold.
   RowMatrix predict(const RowMatrix& inputs) const;
   // One sample: `input` has inputs() values, `output` receives outputs() values.
   void predict_one(const double* input, double* output) const;

@@ -4,3 +4,7 @@ add_dependencies(engine_tests decant)
 # Its own binary: it replaces the global operator new to count allocations.
 decant_add_test(engine_allocation_tests allocation_test.cpp)
 target_link_libraries(engine_allocation_tests PRIVATE decant_engine)
+# Snapshots: exact save and restore of the engine state, through the library and the CLI.
+decant_add_test(snapshot_tests snapshot_test.cpp)
+target_link_libraries(snapshot_tests PRIVATE decant_engine)
+add_dependencies(snapshot_tests decant decant_move_pourer)

@@ -27,7 +27,7 @@ namespace decant {
 namespace {
 
 TEST(Allocation, StepsOverWaterTheWorkspaceHasSeenAllocateNothing) {
-  Simulation sim(scenes::pour_water(), 2);
+  Simulation sim(scenes::pour_water_tall(), 2);
   testing::settle(sim, 20);
   ASSERT_TRUE(testing::move_to(sim, 0.0f, 0.35f, 0.3f, 0.5f, 1.0f));  // moving walls, a rotated pourer
   const State start = sim.state();

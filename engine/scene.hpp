@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/container_shape.hpp"
 #include "engine/vec3.hpp"
 
 namespace decant {
@@ -52,6 +53,9 @@ struct ContainerDef {
   // "pourer" (the controllable container skills move), "target" (the one they pour into)
   // or "" (no role). See scenes/README.md for the rule when no role is given.
   std::string role;
+
+  ContainerShape shape() const { return {inner_size, wall_thickness}; }
+  Pose pose() const { return {position.x, position.y, position.z, angle}; }
 };
 
 struct FluidBlockDef {

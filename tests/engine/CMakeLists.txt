@@ -1,6 +1,9 @@
-decant_add_test(engine_tests geometry_test.cpp fluid_test.cpp scene_test.cpp io_test.cpp)
+decant_add_test(engine_tests geometry_test.cpp cell_grid_test.cpp fluid_test.cpp scene_test.cpp io_test.cpp)
 target_link_libraries(engine_tests PRIVATE decant_engine)
 add_dependencies(engine_tests decant)
+# Its own binary: it replaces the global operator new to count allocations.
+decant_add_test(engine_allocation_tests allocation_test.cpp)
+target_link_libraries(engine_allocation_tests PRIVATE decant_engine)
 # Snapshots: exact save and restore of the engine state, through the library and the CLI.
 decant_add_test(snapshot_tests snapshot_test.cpp)
 target_link_libraries(snapshot_tests PRIVATE decant_engine)

@@ -4,6 +4,7 @@ add_library(decant_engine
   csv.cpp
   embree_mesh.cpp
   frames.cpp
+  input_limits.cpp
   measure.cpp
   model.cpp
   scene.cpp

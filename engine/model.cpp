@@ -70,15 +70,13 @@ State make_initial_state(const Model& model) {
   std::uniform_real_distribution<float> jitter(-s.jitter, s.jitter);
   for (const FluidBlockDef& block : model.scene().fluid_blocks) {
     // Lattice points at half a spacing inside the block, so a block tiles its box.
-    const int nx = std::max(1, static_cast<int>(std::floor((block.max.x - block.min.x) / d + 1e-4f)));
-    const int ny = std::max(1, static_cast<int>(std::floor((block.max.y - block.min.y) / d + 1e-4f)));
-    const int nz = std::max(1, static_cast<int>(std::floor((block.max.z - block.min.z) / d + 1e-4f)));
+    const auto [nx, ny, nz] = fluid_block_lattice(block, d);
     const Vec3 start{block.min.x + 0.5f * ((block.max.x - block.min.x) - (nx - 1) * d),
                      block.min.y + 0.5f * ((block.max.y - block.min.y) - (ny - 1) * d),
                      block.min.z + 0.5f * ((block.max.z - block.min.z) - (nz - 1) * d)};
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
+    for (std::int64_t k = 0; k < nz; ++k)
+      for (std::int64_t j = 0; j < ny; ++j)
+        for (std::int64_t i = 0; i < nx; ++i) {
           const float jx = s.jitter > 0 ? jitter(rng) : 0.0f;
           const float jy = s.jitter > 0 ? jitter(rng) : 0.0f;
           const float jz = s.jitter > 0 ? jitter(rng) : 0.0f;

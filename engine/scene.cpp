@@ -4,8 +4,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
 #include <cmath>
-#include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -71,12 +74,20 @@ class ObjectReader {
     out = v.get<float>();
     if (!std::isfinite(out)) fail(at, "must be finite");
   }
-  void parse(const json& v, const std::string& at, int& out) const {
+  // Integers are read at full width and never narrowed: 4294967297 is out of range, not 1.
+  void parse(const json& v, const std::string& at, std::int64_t& out) const {
     if (!v.is_number_integer()) fail(at, "expected an integer, got " + std::string(v.type_name()));
-    out = v.get<int>();
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t{INT64_MAX}) fail(at, "integer out of range");
+    out = v.get<std::int64_t>();
+  }
+  void parse(const json& v, const std::string& at, int& out) const {
+    std::int64_t wide = 0;
+    parse(v, at, wide);
+    if (wide < INT_MIN || wide > INT_MAX) fail(at, "integer " + std::to_string(wide) + " out of range");
+    out = static_cast<int>(wide);
   }
   void parse(const json& v, const std::string& at, std::uint64_t& out) const {
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
       fail(at, "expected a non-negative integer, got " + std::string(v.type_name()));
     out = v.get<std::uint64_t>();
   }
@@ -101,10 +112,6 @@ class ObjectReader {
   const std::string& file_;
   std::set<std::string> seen_;
 };
-
-void require_positive(const std::string& file, const std::string& field, double value) {
-  if (!(value > 0)) throw SceneError(file, field, "must be positive");
-}
 
 Pose pose_of(const ContainerDef& c) { return {c.position.x, c.position.y, c.position.z, c.angle}; }
 
@@ -179,6 +186,7 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.read("jitter", s.jitter);
     r.read("threads", s.threads);
     r.read("seed", s.seed);
+    r.read("max_particles", s.max_particles);
     r.finish();
   }
   if (root.contains("bounds")) {
@@ -218,37 +226,115 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
   return scene;
 }
 
+namespace {
+constexpr std::int64_t kManyParticles = 9'000'000'000'000'000'000;  // counts saturate here
+}  // namespace
+
+std::array<std::int64_t, 3> fluid_block_lattice(const FluidBlockDef& block, float spacing) {
+  // Lattice points at half a spacing inside the block, so a block tiles its box.
+  const auto count = [spacing](float extent) {
+    const float n = std::floor(extent / spacing + 1e-4f);
+    return n >= 1 ? (n < 9e18f ? static_cast<std::int64_t>(n) : kManyParticles) : 1;
+  };
+  return {count(block.max.x - block.min.x), count(block.max.y - block.min.y), count(block.max.z - block.min.z)};
+}
+
+namespace {
+
+// Points of the container's boundary sampling (container.cpp: every face of the solid on
+// a grid no coarser than the spacing), counting shared edges twice: an upper bound.
+double boundary_samples_bound(const ContainerDef& c, double spacing) {
+  const double a = c.inner_size.x / 2.0, b = c.inner_size.y / 2.0, H = c.inner_size.z, t = c.wall_thickness;
+  const double A = a + t, B = b + t;
+  const double faces[][2] = {{2 * A, 2 * B}, {2 * B, H + t}, {2 * B, H + t}, {2 * A, H + t}, {2 * A, H + t},
+                             {t, 2 * B},     {t, 2 * B},     {2 * a, t},     {2 * a, t},     {2 * b, H},
+                             {2 * b, H},     {2 * a, H},     {2 * a, H},     {2 * a, 2 * b}};
+  double total = 0;
+  for (const auto& f : faces) total += (std::ceil(f[0] / spacing) + 1) * (std::ceil(f[1] / spacing) + 1);
+  return total;
+}
+
+std::int64_t clamp_count(double n) { return n < 9e18 ? static_cast<std::int64_t>(n) : kManyParticles; }
+
+// "must be in [lo, hi] unit (got v)" unless lo <= v <= hi (NaN fails too).
+void require_range(const std::string& file, const std::string& field, double value, double lo, double hi,
+                   const char* unit = "") {
+  if (lo <= value && value <= hi) return;
+  std::ostringstream msg;
+  msg << "must be in [" << lo << ", " << hi << "]" << unit << " (got " << value << ")";
+  throw SceneError(file, field, msg.str());
+}
+
+void require_vector_range(const std::string& file, const std::string& field, const Vec3& v, double bound,
+                          const char* unit) {
+  const float values[3] = {v.x, v.y, v.z};
+  for (int k = 0; k < 3; ++k)
+    require_range(file, field + "[" + std::to_string(k) + "]", values[k], -bound, bound, unit);
+}
+
+bool valid_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (const char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
+bool boxes_overlap(const FluidBlockDef& p, const FluidBlockDef& q) {
+  return p.min.x < q.max.x && q.min.x < p.max.x && p.min.y < q.max.y && q.min.y < p.max.y && p.min.z < q.max.z &&
+         q.min.z < p.max.z;
+}
+
+}  // namespace
+
+ParticleBudget particle_budget(const SceneDef& scene) {
+  const double d = scene.solver.particle_spacing;
+  double fluid = 0, boundary = 0;
+  for (const FluidBlockDef& b : scene.fluid_blocks) {
+    const auto n = fluid_block_lattice(b, scene.solver.particle_spacing);
+    fluid += static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]);
+  }
+  for (const ContainerDef& c : scene.containers) boundary += boundary_samples_bound(c, d);
+  return {clamp_count(fluid), clamp_count(boundary)};
+}
+
 void validate_scene(const SceneDef& scene) {
   const std::string& f = scene.source;
   const SolverSettings& s = scene.solver;
-  require_positive(f, "solver.time_step", s.time_step);
-  if (s.substeps < 1) throw SceneError(f, "solver.substeps", "must be at least 1");
-  if (s.iterations < 1) throw SceneError(f, "solver.iterations", "must be at least 1");
-  require_positive(f, "solver.particle_spacing", s.particle_spacing);
-  require_positive(f, "solver.smoothing_radius", s.smoothing_radius);
-  if (s.smoothing_radius <= s.particle_spacing)
+  // Ranges in which the solver is meant to work; each stops a value that breaks it (a
+  // time step of 1e30 or 1e-39, a cohesion of 1e30 drive positions to infinity).
+  require_range(f, "solver.time_step", s.time_step, 1e-4, 0.1, " s");
+  require_range(f, "solver.substeps", s.substeps, 1, 100);
+  require_range(f, "solver.iterations", s.iterations, 1, 100);
+  require_range(f, "solver.particle_spacing", s.particle_spacing, 1e-3, 1, " m");
+  if (!(s.smoothing_radius > s.particle_spacing))
     throw SceneError(f, "solver.smoothing_radius", "must exceed solver.particle_spacing");
   if (s.smoothing_radius > 3.0f * s.particle_spacing)
     throw SceneError(f, "solver.smoothing_radius", "must be at most 3 particle spacings (neighbour lists are capped)");
-  if (s.viscosity < 0 || s.viscosity > 1) throw SceneError(f, "solver.viscosity", "must be in [0, 1]");
-  if (s.vorticity < 0) throw SceneError(f, "solver.vorticity", "must not be negative");
-  if (s.cohesion < 0) throw SceneError(f, "solver.cohesion", "must not be negative");
-  if (s.relaxation <= 0) throw SceneError(f, "solver.relaxation", "must be positive");
-  if (s.over_relaxation <= 0 || s.over_relaxation >= 2)
+  require_range(f, "solver.viscosity", s.viscosity, 0, 1);
+  require_range(f, "solver.vorticity", s.vorticity, 0, 1000, " 1/s");
+  require_range(f, "solver.cohesion", s.cohesion, 0, 10);
+  if (!(s.relaxation > 0)) throw SceneError(f, "solver.relaxation", "must be positive");
+  require_range(f, "solver.relaxation", s.relaxation, 0, 1000);
+  if (!(s.over_relaxation > 0 && s.over_relaxation < 2))
     throw SceneError(f, "solver.over_relaxation", "must be in (0, 2)");
-  if (s.tensile_k < 0) throw SceneError(f, "solver.tensile_k", "must not be negative");
-  if (s.tensile_dq <= 0 || s.tensile_dq >= 1) throw SceneError(f, "solver.tensile_dq", "must be in (0, 1)");
+  require_range(f, "solver.tensile_k", s.tensile_k, 0, 10);
+  if (!(s.tensile_dq > 0 && s.tensile_dq < 1)) throw SceneError(f, "solver.tensile_dq", "must be in (0, 1)");
   if (s.tensile_n < 1 || s.tensile_n > 8) throw SceneError(f, "solver.tensile_n", "must be in 1..8");
-  require_positive(f, "solver.collision_distance", s.collision_distance);
+  if (!(s.collision_distance > 0)) throw SceneError(f, "solver.collision_distance", "must be positive");
   if (s.collision_distance >= 0.5f * s.particle_spacing)
     throw SceneError(f, "solver.collision_distance", "must be below half the particle spacing");
-  if (s.wall_friction < 0 || s.wall_friction > 1) throw SceneError(f, "solver.wall_friction", "must be in [0, 1]");
-  require_positive(f, "solver.rest_density", s.rest_density);
-  if (s.jitter < 0 || s.jitter >= 0.5f * s.particle_spacing)
+  require_range(f, "solver.wall_friction", s.wall_friction, 0, 1);
+  require_vector_range(f, "solver.gravity", s.gravity, 1000, " m/s^2");
+  require_range(f, "solver.rest_density", s.rest_density, 1, 1e5, " kg/m^3");
+  if (!(s.jitter >= 0 && s.jitter < 0.5f * s.particle_spacing))
     throw SceneError(f, "solver.jitter", "must be in [0, half the particle spacing)");
-  if (s.threads < 1) throw SceneError(f, "solver.threads", "must be at least 1");
+  require_range(f, "solver.threads", s.threads, 1, limits::kThreads);
+  require_range(f, "solver.max_particles", static_cast<double>(s.max_particles), 1,
+                static_cast<double>(limits::kParticlesCeiling));
 
   const BoundsDef& b = scene.bounds;
+  require_vector_range(f, "bounds.min", b.min, 1000, " m");
+  require_vector_range(f, "bounds.max", b.max, 1000, " m");
   if (!(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z))
     throw SceneError(f, "bounds", "min must be below max on every axis");
   const double cells = std::ceil((b.max.x - b.min.x) / s.smoothing_radius + 1) *
@@ -256,26 +342,35 @@ void validate_scene(const SceneDef& scene) {
                        std::ceil((b.max.z - b.min.z) / s.smoothing_radius + 1);
   if (cells > 64e6) throw SceneError(f, "bounds", "too large for the neighbour grid (over 64 million cells)");
 
+  // Pairwise checks below are quadratic: bound the counts.
+  if (scene.containers.size() > 64) throw SceneError(f, "containers", "at most 64 containers");
+  if (scene.fluid_blocks.size() > 1024) throw SceneError(f, "fluid_blocks", "at most 1024 fluid blocks");
   std::set<std::string> names;
   int controllable = 0;
   for (std::size_t i = 0; i < scene.containers.size(); ++i) {
     const ContainerDef& c = scene.containers[i];
     const std::string at = "containers[" + std::to_string(i) + "]";
-    if (c.name.empty()) throw SceneError(f, at + ".name", "must not be empty");
-    if (c.name.find_first_of(" ,\t\n\"") != std::string::npos)
-      throw SceneError(f, at + ".name", "must not contain spaces, commas or quotes");
+    if (!valid_name(c.name))
+      throw SceneError(f, at + ".name", "must be 1 to 64 characters of A-Z a-z 0-9 _ - . (it names CSV columns)");
     if (!names.insert(c.name).second) throw SceneError(f, at + ".name", "duplicate name '" + c.name + "'");
     for (int k = 0; k < 3; ++k) {
       const float v = k == 0 ? c.inner_size.x : k == 1 ? c.inner_size.y : c.inner_size.z;
       if (!(v > 0)) throw SceneError(f, at + ".inner_size[" + std::to_string(k) + "]", "must be positive");
     }
-    if (c.wall_thickness < s.particle_spacing * 0.5f)
+    require_vector_range(f, at + ".inner_size", c.inner_size, 100, " m");
+    if (!(c.wall_thickness >= s.particle_spacing * 0.5f))
       throw SceneError(f, at + ".wall_thickness", "must be at least half the particle spacing");
+    require_range(f, at + ".wall_thickness", c.wall_thickness, 0, 1, " m");
+    require_vector_range(f, at + ".position", c.position, 1000, " m");
+    require_range(f, at + ".angle", c.angle, -std::numbers::pi, std::numbers::pi, " rad");
     if (c.controllable) ++controllable;
     const Box box = outer_world_box(c);
     if (box.min.x < b.min.x || box.max.x > b.max.x || box.min.y < b.min.y || box.max.y > b.max.y ||
         box.max.z > b.max.z)
       throw SceneError(f, at + ".position", "container reaches outside the bounds");
+    // A container stands on the floor: only its own floor slab may sink into it.
+    if (box.min.z < b.min.z - c.wall_thickness * 1.001f)
+      throw SceneError(f, at + ".position", "container reaches below the floor (bounds.min.z) by more than its wall");
     for (std::size_t j = 0; j < i; ++j)
       if (posed_boxes_overlap(outer_local_box(c), pose_of(c), outer_local_box(scene.containers[j]),
                               pose_of(scene.containers[j])))
@@ -295,15 +390,34 @@ void validate_scene(const SceneDef& scene) {
     for (const ContainerDef& c : scene.containers)
       if (block_hits_walls(blk, c))
         throw SceneError(f, at, "block intersects a wall of container '" + c.name + "'");
+    // Overlapping blocks would seed particles on top of each other, which explode apart.
+    for (std::size_t j = 0; j < i; ++j)
+      if (boxes_overlap(blk, scene.fluid_blocks[j]))
+        throw SceneError(f, at, "block overlaps fluid_blocks[" + std::to_string(j) + "]");
+  }
+
+  // Refused before anything is allocated, with what it would cost.
+  const ParticleBudget budget = particle_budget(scene);
+  if (budget.total() > s.max_particles) {
+    std::ostringstream msg;
+    msg << "the scene would create " << budget.fluid << " fluid particles";
+    if (budget.boundary > 0) msg << " and up to " << budget.boundary << " container boundary samples";
+    msg << ", needing about "
+        << format_bytes(static_cast<double>(budget.total()) * limits::kBytesPerParticle) << " of memory; that is over "
+        << "the limit of " << s.max_particles << " (set solver.max_particles to raise it, up to "
+        << limits::kParticlesCeiling << ")";
+    throw SceneError(f, "fluid_blocks", msg.str());
   }
 }
 
 SceneDef load_scene_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path, "", "cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_scene_json(buffer.str(), path);
+  std::string text;
+  try {
+    text = read_input_file(path, input_file_limit(limits::kJsonFileBytes), "a scene");
+  } catch (const InputFileError& e) {
+    throw SceneError(path, "", e.reason());
+  }
+  return parse_scene_json(text, path);
 }
 
 std::string scene_to_json(const SceneDef& scene) {
@@ -330,7 +444,8 @@ std::string scene_to_json(const SceneDef& scene) {
                     {"rest_density", s.rest_density},
                     {"jitter", s.jitter},
                     {"threads", s.threads},
-                    {"seed", s.seed}};
+                    {"seed", s.seed},
+                    {"max_particles", s.max_particles}};
   root["bounds"] = {{"min", vec(scene.bounds.min)}, {"max", vec(scene.bounds.max)}};
   root["containers"] = json::array();
   for (const ContainerDef& c : scene.containers)

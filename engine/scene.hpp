@@ -2,11 +2,13 @@
 // defaults, and their validated loading from JSON (schema v1, see scenes/README.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/input_limits.hpp"
 #include "engine/vec3.hpp"
 
 namespace decant {
@@ -32,6 +34,8 @@ struct SolverSettings {
   float jitter = 0.0f;               // m, random offset of seeded particles
   int threads = 2;
   std::uint64_t seed = 0;
+  // Fluid particles plus container boundary samples the scene may create (memory guard).
+  std::int64_t max_particles = limits::kDefaultParticles;
 };
 SolverSettings default_solver_settings();
 
@@ -52,6 +56,9 @@ struct ContainerDef {
 struct FluidBlockDef {
   Vec3 min, max;
 };
+// Lattice points per axis that make_initial_state seeds a block with (64-bit, so that a
+// huge block cannot wrap around; call on a validated scene).
+std::array<std::int64_t, 3> fluid_block_lattice(const FluidBlockDef& block, float spacing);
 
 struct SceneDef {
   SolverSettings solver;
@@ -83,8 +90,16 @@ class SceneError : public std::runtime_error {
 // Parses and validates; throws SceneError naming the file and field.
 SceneDef load_scene_file(const std::string& path);
 SceneDef parse_scene_json(const std::string& text, const std::string& source);
-// Checks ranges and geometry (containers overlapping, fluid inside a wall, ...).
+// Checks every value against its documented range (README, "Input limits") and the
+// geometry (containers overlapping, fluid inside a wall, ...), and refuses a scene that
+// would create more than solver.max_particles particles before any is allocated.
 void validate_scene(const SceneDef& scene);
+// Fluid particles and (an upper bound of) container boundary samples the scene creates.
+struct ParticleBudget {
+  std::int64_t fluid = 0, boundary = 0;
+  std::int64_t total() const { return fluid + boundary; }
+};
+ParticleBudget particle_budget(const SceneDef& scene);
 // The scene back as JSON text (every field, defaults included).
 std::string scene_to_json(const SceneDef& scene);
 

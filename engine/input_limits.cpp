@@ -1,0 +1,75 @@
+#include "engine/input_limits.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace decant {
+
+std::size_t input_file_limit(std::size_t default_bytes) {
+  const char* text = std::getenv("DECANT_MAX_INPUT_MB");
+  if (!text || !*text) return default_bytes;
+  std::size_t mib = 0;
+  const char* end = text + std::strlen(text);
+  const auto [ptr, ec] = std::from_chars(text, end, mib);
+  if (ec != std::errc() || ptr != end || mib > (std::size_t{1} << 20)) return default_bytes;  // at most 1 TiB
+  return std::max(default_bytes, mib * limits::kMiB);
+}
+
+std::string format_bytes(double bytes) {
+  char text[32];
+  const double KiB = 1024, MiB = KiB * KiB, GiB = MiB * KiB;
+  if (bytes >= GiB) std::snprintf(text, sizeof text, "%.1f GiB", bytes / GiB);
+  else if (bytes >= MiB) std::snprintf(text, sizeof text, "%.0f MiB", bytes / MiB);
+  else std::snprintf(text, sizeof text, "%.0f KiB", bytes / KiB);
+  return text;
+}
+
+std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what) {
+  const auto too_large = [&] {
+    return InputFileError(path, "larger than the " + format_bytes(static_cast<double>(max_bytes)) + " limit for " +
+                                    what + " (set DECANT_MAX_INPUT_MB to raise it)");
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputFileError(path, std::string("cannot open the file: ") + std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) == 0) {
+    if (S_ISDIR(info.st_mode)) {
+      ::close(fd);
+      throw InputFileError(path, "is a folder, not a file");
+    }
+    if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) {
+      ::close(fd);
+      throw too_large();
+    }
+  }
+  // Pipes and devices have no size: read at most one byte past the limit.
+  std::string text;
+  char chunk[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw InputFileError(path, std::string("cannot read the file: ") + std::strerror(error));
+    }
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
+      ::close(fd);
+      throw too_large();
+    }
+    text.append(chunk, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return text;
+}
+
+}  // namespace decant

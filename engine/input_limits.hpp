@@ -1,0 +1,59 @@
+// Engine: the documented limits every number read from a file or flag is checked against
+// before any work (README, "Input limits"), and reading a text input file whole without
+// ever holding more than its limit.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace decant {
+
+namespace limits {
+
+inline constexpr std::size_t kMiB = std::size_t{1} << 20;
+// Input files: scenes, experiment configurations and manifests (JSON); CSV tables; PLY
+// frames. Each can be raised with the environment variable DECANT_MAX_INPUT_MB.
+inline constexpr std::size_t kJsonFileBytes = 16 * kMiB;
+inline constexpr std::size_t kCsvFileBytes = 64 * kMiB;
+// A PLY frame (binary; its vertex count is checked against its length): ~150 M particles.
+inline constexpr std::size_t kFrameFileBytes = 4096 * kMiB;
+// Time steps one command may run, and the last step an actions row may name.
+inline constexpr std::int64_t kSteps = 10'000'000;
+inline constexpr int kThreads = 256;
+// Particles a scene may ask for (fluid particles plus the containers' boundary samples);
+// a scene raises it with solver.max_particles, up to kParticlesCeiling (ids are 32-bit).
+inline constexpr std::int64_t kDefaultParticles = 2'000'000;
+inline constexpr std::int64_t kParticlesCeiling = 2'000'000'000;
+// Memory of one particle in a running simulation (state, solver scratch, neighbour lists),
+// measured with `decant simulate`: peak RSS grows by 633 bytes per particle.
+inline constexpr double kBytesPerParticle = 640;
+
+}  // namespace limits
+
+// A file that cannot be read, or that is larger than its limit. The message names the file.
+class InputFileError : public std::runtime_error {
+ public:
+  InputFileError(std::string path, std::string reason)
+      : std::runtime_error(path + ": " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
+  const std::string& path() const { return path_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string path_, reason_;
+};
+
+// The limit for one kind of text input in bytes, raised by DECANT_MAX_INPUT_MB when set to
+// a larger whole number of MiB.
+std::size_t input_file_limit(std::size_t default_bytes);
+
+// The whole file, read in chunks; a file (or pipe, or device) holding more than
+// `max_bytes` is refused before more than that is held. `what` names the kind of file.
+std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what);
+
+// "2.5 GiB", "640 MiB", "12 KiB": a byte count for messages.
+std::string format_bytes(double bytes);
+
+}  // namespace decant

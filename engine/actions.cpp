@@ -1,14 +1,18 @@
 #include "engine/actions.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "engine/csv.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant {
 
-ActionSchedule load_actions_csv(const std::string& path, const Model& model) {
-  const CsvTable table = read_csv(path);
+namespace {
+
+ActionSchedule actions_from_table(const CsvTable& table, const Model& model) {
+  const std::string& path = table.source;
   const std::vector<std::string> expected{"step", "dx", "dz", "dtheta"};
   if (table.columns != expected)
     throw CsvError(path + ": header must be 'step,dx,dz,dtheta'");
@@ -19,8 +23,13 @@ ActionSchedule load_actions_csv(const std::string& path, const Model& model) {
     const auto& row = table.rows[r];
     const std::string where = path + ": data row " + std::to_string(r + 1);
     const double step = row[0];
-    if (step < 1 || step != std::floor(step) || step > 1e12)
-      throw CsvError(where + ", column 'step': must be a whole number from 1 (got " + std::to_string(step) + ")");
+    // A step past limits::kSteps could never be run (and would not fit the commands' counters).
+    if (!(step >= 1 && step <= static_cast<double>(limits::kSteps)) || step != std::floor(step)) {
+      std::ostringstream msg;
+      msg << where << ", column 'step': must be a whole number from 1 to " << limits::kSteps << " (got "
+          << std::setprecision(17) << step << ")";
+      throw CsvError(msg.str());
+    }
     const PoseIncrement inc{static_cast<float>(row[1]), static_cast<float>(row[2]), static_cast<float>(row[3])};
     const double translation = std::hypot(row[1], row[2]);
     if (translation > model.max_step_translation() * (1 + 1e-6)) {
@@ -40,6 +49,16 @@ ActionSchedule load_actions_csv(const std::string& path, const Model& model) {
                      " appears twice");
   }
   return schedule;
+}
+
+}  // namespace
+
+ActionSchedule load_actions_csv(const std::string& path, const Model& model) {
+  return actions_from_table(read_csv(path), model);
+}
+
+ActionSchedule parse_actions_csv(std::string_view text, const std::string& source, const Model& model) {
+  return actions_from_table(parse_csv(text, source), model);
 }
 
 }  // namespace decant

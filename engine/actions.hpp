@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "engine/model.hpp"
 
@@ -21,7 +22,8 @@ struct ActionSchedule {
 };
 
 // Throws CsvError naming the file, row and column: wrong header, non-numbers, a step that
-// is not a positive integer or repeats, or an increment over the speed limits.
+// is not a whole number in 1..limits::kSteps or repeats, or an increment over the speed limits.
 ActionSchedule load_actions_csv(const std::string& path, const Model& model);
+ActionSchedule parse_actions_csv(std::string_view text, const std::string& source, const Model& model);
 
 }  // namespace decant

@@ -3,28 +3,32 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "engine/atomic_file.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string trim(std::string_view s) {
   const auto begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
+  if (begin == std::string_view::npos) return "";
   const auto end = s.find_last_not_of(" \t\r");
-  return s.substr(begin, end - begin + 1);
+  return std::string(s.substr(begin, end - begin + 1));
 }
 
-std::vector<std::string> split_line(const std::string& line) {
+std::vector<std::string> split_line(std::string_view line) {
   std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.push_back("");
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', begin);
+    cells.push_back(trim(line.substr(begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin)));
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
+  }
   return cells;
 }
 
@@ -52,21 +56,28 @@ std::vector<double> CsvTable::select(const std::vector<std::string>& names) cons
   return out;
 }
 
-CsvTable parse_csv(const std::string& text, const std::string& source) {
+CsvTable parse_csv(std::string_view text, const std::string& source) {
   CsvTable table;
   table.source = source;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t line_number = 0;
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::size_t line_number = 0, offset = 0;
   bool have_header = false;
-  while (std::getline(in, line)) {
+  while (offset < text.size()) {
+    const std::size_t newline = text.find('\n', offset);
+    const std::string_view line = text.substr(offset, newline == std::string_view::npos ? std::string_view::npos
+                                                                                          : newline - offset);
+    offset = newline == std::string_view::npos ? text.size() : newline + 1;
     ++line_number;
+    if (line.find('\0') != std::string_view::npos)
+      throw CsvError(source + ": line " + std::to_string(line_number) + ": holds a NUL byte (not a text CSV file)");
     if (trim(line).empty()) continue;
     std::vector<std::string> cells = split_line(line);
     if (!have_header) {
       std::set<std::string> seen;
       for (const auto& c : cells) {
-        if (c.empty()) throw CsvError(source + ": line 1: empty column name in the header");
+        if (c.empty())
+          throw CsvError(source + ": line " + std::to_string(line_number) + ": empty column name in the header");
         if (!seen.insert(c).second) throw CsvError(source + ": duplicate column '" + c + "'");
       }
       table.columns = cells;
@@ -99,11 +110,13 @@ CsvTable parse_csv(const std::string& text, const std::string& source) {
 }
 
 CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path + ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_csv(buffer.str(), path);
+  std::string text;
+  try {
+    text = read_input_file(path, input_file_limit(limits::kCsvFileBytes), "a CSV table");
+  } catch (const InputFileError& e) {
+    throw CsvError(e.what());
+  }
+  return parse_csv(text, path);
 }
 
 std::string format_csv(const CsvTable& table) {

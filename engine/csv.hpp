@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace decant {
@@ -26,9 +27,10 @@ struct CsvTable {
 };
 
 // Reads a CSV file whose first line names the columns and whose other lines hold finite
-// numbers. Blank lines are skipped. Rows are numbered as lines of the file in messages.
+// numbers. Blank lines and a leading UTF-8 byte-order mark are skipped. Rows are numbered
+// as lines of the file in messages. A file over limits::kCsvFileBytes is refused unread.
 CsvTable read_csv(const std::string& path);
-CsvTable parse_csv(const std::string& text, const std::string& source);
+CsvTable parse_csv(std::string_view text, const std::string& source);
 // Writes with full float precision ("%.17g"), atomically.
 void write_csv(const std::string& path, const CsvTable& table);
 std::string format_csv(const CsvTable& table);

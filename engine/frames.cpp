@@ -1,14 +1,20 @@
 #include "engine/frames.hpp"
 
 #include <bit>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <type_traits>
 
 #include "engine/atomic_file.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant {
 
@@ -49,74 +55,137 @@ void write_ply_frame(const std::string& path, const Model& model, const State& s
   write_file_atomically(path, header.str() + body);
 }
 
-Frame read_ply_frame(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the file");
-  auto fail = [&](const std::string& why) -> void { throw std::runtime_error(path + ": " + why); };
-  std::string line;
-  std::getline(in, line);
-  if (line != "ply") fail("not a PLY file");
+namespace {
+
+// The header's words, parsed strictly: a count "abc" or "-1" is an error, not 0.
+class HeaderLine {
+ public:
+  HeaderLine(std::string_view line, const std::string& source, std::size_t number)
+      : source_(source), number_(number) {
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && line[i] == ' ') ++i;
+      const std::size_t begin = i;
+      while (i < line.size() && line[i] != ' ') ++i;
+      if (i > begin) words_.push_back(line.substr(begin, i - begin));
+    }
+  }
+  std::size_t size() const { return words_.size(); }
+  std::string_view word(std::size_t k) const { return k < words_.size() ? words_[k] : std::string_view(); }
+  template <class T>
+  T number(std::size_t k, const char* what) const {
+    const std::string_view text = word(k);
+    T value{};
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+      fail(std::string(what) + ": expected a number, got '" + std::string(text) + "'");
+    if constexpr (std::is_floating_point_v<T>)
+      if (!std::isfinite(value)) fail(std::string(what) + ": must be finite");
+    return value;
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw FrameError(source_ + ": header line " + std::to_string(number_) + ": " + why);
+  }
+
+ private:
+  const std::string& source_;
+  std::size_t number_;
+  std::vector<std::string_view> words_;
+};
+
+int property_size(std::string_view type) {
+  if (type == "float" || type == "float32" || type == "uint" || type == "uint32" || type == "int" || type == "int32")
+    return 4;
+  if (type == "double" || type == "float64") return 8;
+  if (type == "uchar" || type == "uint8" || type == "char" || type == "int8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  return 0;
+}
+
+constexpr std::size_t kMaxHeaderBytes = 1 << 20;
+constexpr std::size_t kMaxFrameContainers = 64;
+
+}  // namespace
+
+Frame parse_ply_frame(std::string_view bytes, const std::string& source) {
+  auto fail = [&](const std::string& why) -> void { throw FrameError(source + ": " + why); };
   Frame frame;
-  std::size_t count = 0;
+  std::uint64_t count = 0;
   struct Property {
     std::string name, type;
   };
   std::vector<Property> properties;
-  bool in_vertex = false, binary = false;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      std::string format;
-      words >> format;
-      if (format != "binary_little_endian") fail("only binary_little_endian PLY is supported");
-      binary = true;
-    } else if (word == "comment") {
-      std::string tag, kind;
-      words >> tag >> kind;
-      if (tag != "decant") continue;
-      if (kind == "frame") {
-        std::string k1, k2;
-        words >> k1 >> frame.step >> k2 >> frame.time;
-      } else if (kind == "container") {
+  bool have_format = false, have_vertex = false, have_end = false;
+  std::size_t offset = 0, line_number = 0;
+  while (offset < bytes.size() && !have_end) {
+    const std::size_t newline = bytes.find('\n', offset);
+    if (newline == std::string_view::npos || newline >= kMaxHeaderBytes) fail("no end_header line (not a PLY frame)");
+    std::string_view text = bytes.substr(offset, newline - offset);
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    offset = newline + 1;
+    ++line_number;
+    const HeaderLine line(text, source, line_number);
+    const std::string_view word = line.word(0);
+    if (line_number == 1) {
+      if (text != "ply") fail("not a PLY file");
+    } else if (word == "format") {
+      if (line.word(1) != "binary_little_endian") fail("only binary_little_endian PLY is supported");
+      have_format = true;
+    } else if (word == "comment" || word == "obj_info") {
+      if (line.word(1) != "decant") continue;
+      if (line.word(2) == "frame") {
+        if (line.size() != 7 || line.word(3) != "step" || line.word(5) != "time")
+          line.fail("expected 'comment decant frame step S time T'");
+        frame.step = line.number<std::int64_t>(4, "step");
+        frame.time = line.number<double>(6, "time");
+      } else if (line.word(2) == "container") {
+        if (line.size() != 17 || line.word(4) != "inner" || line.word(8) != "wall" || line.word(10) != "pose" ||
+            line.word(15) != "controllable")
+          line.fail("malformed container comment");
+        if (frame.containers.size() >= kMaxFrameContainers)
+          line.fail("more than " + std::to_string(kMaxFrameContainers) + " containers");
         FrameContainer c;
-        std::string k;
-        int controllable = 0;
-        words >> c.name >> k >> c.inner_size.x >> c.inner_size.y >> c.inner_size.z >> k >> c.wall_thickness >> k >>
-            c.pose.x >> c.pose.y >> c.pose.z >> c.pose.theta >> k >> controllable;
-        if (!words) fail("malformed container comment: " + line);
-        c.controllable = controllable != 0;
+        c.name = line.word(3);
+        c.inner_size = {line.number<float>(5, "inner"), line.number<float>(6, "inner"), line.number<float>(7, "inner")};
+        c.wall_thickness = line.number<float>(9, "wall");
+        c.pose = {line.number<float>(11, "pose"), line.number<float>(12, "pose"), line.number<float>(13, "pose"),
+                  line.number<float>(14, "pose")};
+        const int controllable = line.number<int>(16, "controllable");
+        if (!(c.inner_size.x > 0 && c.inner_size.y > 0 && c.inner_size.z > 0) || !(c.wall_thickness >= 0))
+          line.fail("container sizes must be positive");
+        if (controllable != 0 && controllable != 1) line.fail("controllable: expected 0 or 1");
+        c.controllable = controllable == 1;
         frame.containers.push_back(c);
       }
     } else if (word == "element") {
-      std::string name;
-      words >> name;
-      in_vertex = name == "vertex";
-      if (in_vertex) words >> count;
-      else fail("unsupported element '" + name + "' (only vertex)");
-    } else if (word == "property" && in_vertex) {
-      Property p;
-      words >> p.type >> p.name;
+      if (line.word(1) != "vertex") fail("unsupported element '" + std::string(line.word(1)) + "' (only vertex)");
+      if (have_vertex) line.fail("a second vertex element");
+      if (line.size() != 3) line.fail("expected 'element vertex COUNT'");
+      count = line.number<std::uint64_t>(2, "vertex count");
+      have_vertex = true;
+    } else if (word == "property") {
+      if (!have_vertex) line.fail("a property before 'element vertex'");
+      if (line.size() != 3) line.fail("expected 'property TYPE NAME' (list properties are not supported)");
+      Property p{std::string(line.word(2)), std::string(line.word(1))};
+      for (const Property& q : properties)
+        if (q.name == p.name) line.fail("property '" + p.name + "' appears twice");
       properties.push_back(p);
     } else if (word == "end_header") {
-      break;
+      have_end = true;
+    } else {
+      line.fail("unknown header keyword '" + std::string(word) + "'");
     }
   }
-  if (!binary) fail("missing format line");
+  if (line_number == 0 || bytes.substr(0, 3) != "ply") fail("not a PLY file");
+  if (!have_end) fail("no end_header line (truncated header)");
+  if (!have_format) fail("missing format line");
+  if (!have_vertex) fail("no 'element vertex' line");
   std::vector<int> offset_of(properties.size());
   int stride = 0, ix = -1, iy = -1, iz = -1, ivx = -1, ivy = -1, ivz = -1, iid = -1;
   for (std::size_t k = 0; k < properties.size(); ++k) {
     const Property& p = properties[k];
-    int size = 0;
-    if (p.type == "float" || p.type == "float32" || p.type == "uint" || p.type == "uint32" || p.type == "int")
-      size = 4;
-    else if (p.type == "double" || p.type == "float64")
-      size = 8;
-    else if (p.type == "uchar" || p.type == "uint8" || p.type == "char")
-      size = 1;
-    else
-      fail("unsupported property type '" + p.type + "'");
+    const int size = property_size(p.type);
+    if (size == 0) fail("unsupported property type '" + p.type + "'");
     offset_of[k] = stride;
     stride += size;
     const bool is_float = p.type == "float" || p.type == "float32";
@@ -129,26 +198,47 @@ Frame read_ply_frame(const std::string& path) {
     if (p.name == "id" && (p.type == "uint" || p.type == "uint32")) iid = static_cast<int>(k);
   }
   if (ix < 0 || iy < 0 || iz < 0) fail("vertices need float x, y and z properties");
-  std::vector<char> data(count * static_cast<std::size_t>(stride));
-  in.read(data.data(), static_cast<std::streamsize>(data.size()));
-  if (static_cast<std::size_t>(in.gcount()) != data.size()) fail("truncated vertex data");
+  // The declared size is checked against the bytes that follow before anything is allocated.
+  const std::size_t available = bytes.size() - offset;
+  const auto stride_bytes = static_cast<std::uint64_t>(stride);
+  if (count > available / stride_bytes)
+    fail("truncated vertex data: the header declares " + std::to_string(count) + " vertices of " +
+         std::to_string(stride) + " bytes, but only " + std::to_string(available) + " bytes follow");
+  if (count * stride_bytes != available)
+    fail(std::to_string(available - count * stride_bytes) + " unexpected bytes after the vertex data");
+  if (count > std::numeric_limits<std::uint32_t>::max()) fail("more vertices than 32-bit ids can name");
+  const char* data = bytes.data() + offset;
+  const auto n = static_cast<std::size_t>(count);
   auto get = [&](std::size_t i, int k) {
     float v;
-    std::memcpy(&v, data.data() + i * stride + offset_of[k], 4);
+    std::memcpy(&v, data + i * stride + offset_of[k], 4);
     return v;
   };
-  for (std::size_t i = 0; i < count; ++i) {
-    frame.x.push_back(get(i, ix));
-    frame.y.push_back(get(i, iy));
-    frame.z.push_back(get(i, iz));
-    frame.vx.push_back(ivx >= 0 ? get(i, ivx) : 0.0f);
-    frame.vy.push_back(ivy >= 0 ? get(i, ivy) : 0.0f);
-    frame.vz.push_back(ivz >= 0 ? get(i, ivz) : 0.0f);
+  for (auto* v : {&frame.x, &frame.y, &frame.z, &frame.vx, &frame.vy, &frame.vz}) v->resize(n);
+  frame.id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    frame.x[i] = get(i, ix);
+    frame.y[i] = get(i, iy);
+    frame.z[i] = get(i, iz);
+    frame.vx[i] = ivx >= 0 ? get(i, ivx) : 0.0f;
+    frame.vy[i] = ivy >= 0 ? get(i, ivy) : 0.0f;
+    frame.vz[i] = ivz >= 0 ? get(i, ivz) : 0.0f;
+    if (!std::isfinite(frame.x[i]) || !std::isfinite(frame.y[i]) || !std::isfinite(frame.z[i]) ||
+        !std::isfinite(frame.vx[i]) || !std::isfinite(frame.vy[i]) || !std::isfinite(frame.vz[i]))
+      fail("vertex " + std::to_string(i) + ": a position or velocity is not finite");
     std::uint32_t id = static_cast<std::uint32_t>(i);
-    if (iid >= 0) std::memcpy(&id, data.data() + i * stride + offset_of[iid], 4);
-    frame.id.push_back(id);
+    if (iid >= 0) std::memcpy(&id, data + i * stride + offset_of[iid], 4);
+    frame.id[i] = id;
   }
   return frame;
+}
+
+Frame read_ply_frame(const std::string& path) {
+  try {
+    return parse_ply_frame(read_input_file(path, input_file_limit(limits::kFrameFileBytes), "a PLY frame"), path);
+  } catch (const InputFileError& e) {
+    throw FrameError(e.what());
+  }
 }
 
 FrameExporter::FrameExporter(std::string directory, const Model& model, int every)

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <fstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/measure.hpp"
@@ -29,10 +31,20 @@ struct Frame {
   std::vector<FrameContainer> containers;
 };
 
+// A PLY frame that cannot be read: the message names the file and what is wrong.
+class FrameError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Writes atomically (a temporary file renamed into place). Throws std::runtime_error.
 void write_ply_frame(const std::string& path, const Model& model, const State& state);
-// Reads a frame written by write_ply_frame; any PLY with float x y z vertices is accepted.
+// Reads a frame written by write_ply_frame; any binary little-endian PLY with float x y z
+// vertices is accepted. The header is parsed strictly and its vertex count checked against
+// the bytes that follow before anything is allocated; positions and velocities must be
+// finite. Throws FrameError.
 Frame read_ply_frame(const std::string& path);
+Frame parse_ply_frame(std::string_view bytes, const std::string& source);
 
 // Writes DIR/frame_<step>.ply every `every` steps (and the initial state), and one row per
 // frame to DIR/measure.csv: step,time,x,z,theta,in_<name>...,spilled.

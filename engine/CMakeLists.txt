@@ -5,6 +5,7 @@ add_library(decant_engine
   embree_mesh.cpp
   frames.cpp
   input_limits.cpp
+  output_lock.cpp
   measure.cpp
   model.cpp
   scene.cpp

@@ -184,28 +184,49 @@ void PluginRegistry::fail(const std::string& library, const std::string& reason)
 }
 
 bool PluginRegistry::load(const std::string& path) {
+  // Every file-system call reports errors through error codes: a symlink loop or an
+  // unreadable entry is one failed library, never an exception that stops the command.
   std::error_code ec;
   if (!fs::is_directory(path, ec)) return load_library(path);
   std::vector<fs::path> files;
-  for (const fs::directory_entry& entry : fs::directory_iterator(path, ec))
-    if (entry.path().extension() == ".so" && !entry.is_directory()) files.push_back(entry.path());
+  bool all_loaded = true;
+  fs::directory_iterator it(path, ec);
+  for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    if (it->path().extension() != ".so") continue;
+    std::error_code entry_error;
+    const bool folder = it->is_directory(entry_error);
+    if (entry_error && entry_error != std::errc::no_such_file_or_directory) {
+      fail(it->path().string(), "cannot read: " + entry_error.message());
+      all_loaded = false;
+    } else if (!folder) {
+      files.push_back(it->path());
+    }
+  }
   if (ec) {
     fail(path, "cannot list the folder: " + ec.message());
     return false;
   }
   std::sort(files.begin(), files.end());
-  bool all_loaded = true;
   for (const fs::path& file : files) all_loaded = load_library(file.string()) && all_loaded;
   return all_loaded;
 }
 
 bool PluginRegistry::load_library(const std::string& file) {
   std::error_code ec;
-  if (!fs::exists(file, ec)) {
+  const bool exists = fs::exists(file, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    fail(file, "cannot read: " + ec.message());
+    return false;
+  }
+  if (!exists) {
     fail(file, "no such file or folder");
     return false;
   }
   const std::string path = fs::canonical(file, ec).string();
+  if (ec) {
+    fail(file, "cannot resolve the path: " + ec.message());
+    return false;
+  }
   if (std::find(attempted_.begin(), attempted_.end(), path) != attempted_.end())
     return std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end();
   attempted_.push_back(path);

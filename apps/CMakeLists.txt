@@ -5,6 +5,8 @@ target_link_libraries(decant_cli PUBLIC decant_options)
 add_executable(decant
   main.cpp
   input_errors.cpp
+  output_paths.cpp
+  scene_input.cpp
   plugin_options.cpp
   simulate_command.cpp
   plugin_commands.cpp

@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -38,32 +41,41 @@ ArgParser& ArgParser::option(const std::string& name, const std::string& metavar
 }
 
 namespace {
-long long parse_integer(const std::string& name, const std::string& v) {
-  std::size_t used = 0;
+long long parse_integer(const std::string& name, const std::string& v, long long min, long long max) {
   long long value = 0;
-  try {
-    value = std::stoll(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty()) throw UsageError("--" + name + ": expected an integer, got '" + v + "'");
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), value);
+  if (ec == std::errc::result_out_of_range || (ec == std::errc() && end == v.data() + v.size() && (value < min || value > max)))
+    throw UsageError("--" + name + ": must be in " + std::to_string(min) + ".." + std::to_string(max) + " (got " + v + ")");
+  if (v.empty() || ec != std::errc() || end != v.data() + v.size())
+    throw UsageError("--" + name + ": expected an integer, got '" + v + "'");
   return value;
 }
 }  // namespace
 
 ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help, int* out) {
-  options_.push_back({name, metavar, help, [out, name](const std::string& v) {
-                        const long long value = parse_integer(name, v);
-                        if (value < -2147483647LL || value > 2147483647LL)
-                          throw UsageError("--" + name + ": out of range: " + v);
-                        *out = static_cast<int>(value);
+  return option(name, metavar, help, out, INT_MIN, INT_MAX);
+}
+
+ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help,
+                             long long* out) {
+  return option(name, metavar, help, out, LLONG_MIN, LLONG_MAX);
+}
+
+ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help, int* out,
+                             long long min, long long max) {
+  min = std::max<long long>(min, INT_MIN);
+  max = std::min<long long>(max, INT_MAX);
+  options_.push_back({name, metavar, help, [out, name, min, max](const std::string& v) {
+                        *out = static_cast<int>(parse_integer(name, v, min, max));
                       }});
   return *this;
 }
 
 ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help,
-                             long long* out) {
-  options_.push_back({name, metavar, help, [out, name](const std::string& v) { *out = parse_integer(name, v); }});
+                             long long* out, long long min, long long max) {
+  options_.push_back({name, metavar, help, [out, name, min, max](const std::string& v) {
+                        *out = parse_integer(name, v, min, max);
+                      }});
   return *this;
 }
 

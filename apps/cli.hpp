@@ -30,6 +30,11 @@ class ArgParser {
   ArgParser& option(const std::string& name, const std::string& metavar, const std::string& help, int* out);
   ArgParser& option(const std::string& name, const std::string& metavar, const std::string& help, long long* out);
   ArgParser& option(const std::string& name, const std::string& metavar, const std::string& help, double* out);
+  // Integers checked against [min, max] as they are parsed ("--steps: must be in 0..10000000").
+  ArgParser& option(const std::string& name, const std::string& metavar, const std::string& help, int* out,
+                    long long min, long long max);
+  ArgParser& option(const std::string& name, const std::string& metavar, const std::string& help, long long* out,
+                    long long min, long long max);
   ArgParser& repeated(const std::string& name, const std::string& metavar, const std::string& help,
                       std::vector<std::string>* out);
   ArgParser& flag(const std::string& name, const std::string& help, bool* out);

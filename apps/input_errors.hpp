@@ -1,5 +1,6 @@
 // Command line: which exceptions are the user's bad input (exit 2) rather than an
-// internal failure (exit 1): malformed scenes, CSVs and model files, refused parameters.
+// internal failure (exit 1): malformed or oversized scenes, CSVs, frames and model files,
+// refused parameters, output folders that cannot be written or are in use.
 #pragma once
 
 #include <exception>

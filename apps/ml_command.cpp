@@ -1,6 +1,7 @@
 // `decant ml`: fits a random forest or a Gaussian process on named columns of a CSV file,
 // saves it, and predicts other CSV files with it (models/README.md).
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
 #include "engine/csv.hpp"
 #include "models/column_model.hpp"
 
@@ -70,16 +72,16 @@ int fit_command(int argc, char** argv) {
       .option("inputs", "A,B,C", "input column names (required)", &input_list)
       .option("outputs", "Y1,Y2", "output column names (required)", &output_list)
       .option("out", "MODEL", "model file to write (required)", &out_path)
-      .option("seed", "S", "random seed: bootstrap draws, GP restart points (default 0)", &seed)
-      .option("trees", "N", "forest: number of trees (default 100)", &forest.trees)
-      .option("max-depth", "D", "forest: maximum depth, 0 = unlimited (default 20)", &forest.max_depth)
+      .option("seed", "S", "random seed: bootstrap draws, GP restart points (default 0)", &seed, 0, LLONG_MAX)
+      .option("trees", "N", "forest: number of trees (default 100)", &forest.trees, 1, 10000)
+      .option("max-depth", "D", "forest: maximum depth, 0 = unlimited (default 20)", &forest.max_depth, 0, 1000)
       .option("min-samples-split", "K", "forest: fewest samples a node needs to be split (default 2)",
-              &forest.min_samples_split)
+              &forest.min_samples_split, 2, INT_MAX)
       .option("min-samples-leaf", "K", "forest: fewest samples in each child of a split (default 1)",
-              &forest.min_samples_leaf)
+              &forest.min_samples_leaf, 1, INT_MAX)
       .flag("no-bootstrap", "forest: every tree sees all rows once", &no_bootstrap)
       .option("nu", "NU", "GP: Matern smoothness, 1.5 or 2.5 (default 2.5)", &gp.nu)
-      .option("restarts", "R", "GP: optimiser restarts from random points (default 0)", &gp.restarts)
+      .option("restarts", "R", "GP: optimiser restarts from random points (default 0)", &gp.restarts, 0, 1000)
       .flag("anisotropic", "GP: one length scale per input", &anisotropic)
       .flag("no-signal-variance", "GP: no constant factor on the Matern kernel", &no_signal_variance)
       .flag("no-white-noise", "GP: no white-noise term", &no_white_noise)
@@ -109,7 +111,7 @@ int fit_command(int argc, char** argv) {
   for (const char* name : is_forest ? std::vector<const char*>(std::begin(kGpOptions), std::end(kGpOptions))
                                     : std::vector<const char*>(std::begin(kForestOptions), std::end(kForestOptions)))
     if (args.given(name)) throw UsageError(std::string("--") + name + " does not apply to --kind " + kind);
-  if (seed < 0) throw UsageError("--seed must not be negative");
+  check_output_file(out_path, "--out");  // before the fit, not after it
 
   const std::vector<std::string> inputs = split_names(input_list), outputs = split_names(output_list);
   const CsvTable table = read_csv(data_path);
@@ -171,6 +173,7 @@ int predict_command(int argc, char** argv) {
     if (value->empty()) throw UsageError(std::string("--") + name + " is required");
   if (std_kind != "with-noise" && std_kind != "latent")
     throw UsageError("--std must be with-noise or latent, not '" + std_kind + "'");
+  check_output_file(out_path, "--out");
   const ColumnModel model = ColumnModel::load(model_path);
   if (args.given("std") && !model.is_gaussian_process()) throw UsageError("--std applies to Gaussian processes only");
   const CsvTable table = read_csv(data_path);

@@ -1,5 +1,6 @@
 // `decant plan` plans one goal (with or without model preconditions), executes the plan
 // in the engine and prints the outcome; `decant experiment` runs the paper's protocol.
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "apps/commands.hpp"
 #include "apps/experiment_figures.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
 #include "apps/plugin_options.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -73,16 +75,16 @@ int plan_command(int argc, char** argv) {
         .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs", &models_dir)
         .flag("no-preconditions", "plan without model preconditions (the paper's control)", &no_preconditions)
         .option("config", "FILE", "experiment configuration (scene, skills, planner settings)", &config_path)
-        .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
-        .option("threads", "T", "engine threads (default: the configuration's)", &threads)
-        .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
+        .option("seed", "S", "seed of the parameter sampler (default 0)", &seed, 0, LLONG_MAX)
+        .option("threads", "T", "engine threads (default: the configuration's)", &threads, 0, limits::kThreads)
+        .option("export", "DIR", "write the execution's frames and measure.csv to DIR (locked while running)",
+                &export_dir)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Without --models the prior models are used (the kinematic MovePourer model and the\n"
                 "round-1 Pour model); they have no MDEs, so add --no-preconditions.\n"
                 "Example: decant plan --task water-in-box --goal 0.3 --models results/");
     if (!args.parse(argc, argv)) return kExitOk;
     if (task_name.empty() || goal_text.empty()) throw UsageError("--task and --goal are required");
-    if (seed < 0) throw UsageError("--seed must not be negative");
     planning::ExperimentConfig config =
         config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
     if (threads > 0) config.threads = threads;
@@ -115,8 +117,12 @@ int plan_command(int argc, char** argv) {
     print_plan(result);
     if (!result.found) return kExitFailure;
 
+    std::optional<OutputLock> lock;
     std::optional<FrameExporter> exporter;
-    if (!export_dir.empty()) exporter.emplace(export_dir, sim.model(), 1);
+    if (!export_dir.empty()) {
+      lock.emplace(export_dir);
+      exporter.emplace(export_dir, sim.model(), 1);
+    }
     const auto observer = [&](const Simulation& s, const plugin::SkillStep&) {
       if (exporter) exporter->export_frame(s.state());
     };
@@ -138,7 +144,7 @@ int experiment_command(int argc, char** argv) {
     std::string config_path, out_dir = "experiment";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0;
-    long long seed = -1;
+    long long seed = 0;
     bool no_figures = false;
     ArgParser args("experiment",
                    "Runs the paper's protocol: plan and execute N_f goals with the prior models (D_f), fit the\n"
@@ -146,10 +152,12 @@ int experiment_command(int argc, char** argv) {
                    "then plan 50 test goals per task with model preconditions (\"ours\") and without\n"
                    "(\"control\"), execute every plan found, and print the Figure-4 table.");
     args.option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
-        .option("out", "DIR", "output folder (default: experiment); re-running with it resumes", &out_dir)
-        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
-        .option("seed", "S", "seed of all randomness (default 0)", &seed)
-        .option("threads", "T", "engine threads (default 2)", &threads)
+        .option("out", "DIR", "output folder (default: experiment; locked while running); re-running with it resumes",
+                &out_dir)
+        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds, 1,
+                planning::kMaxRounds)
+        .option("seed", "S", "seed of all randomness (default 0)", &seed, 0, LLONG_MAX)
+        .option("threads", "T", "engine threads (default 2; may change on resume)", &threads, 1, limits::kThreads)
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
@@ -159,12 +167,13 @@ int experiment_command(int argc, char** argv) {
     if (!args.parse(argc, argv)) return kExitOk;
     planning::ExperimentConfig config =
         config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
-    if (rounds > 0) config.rounds = rounds;
-    if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
-    if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
-    if (threads > 0) config.threads = threads;
+    if (args.given("rounds")) config.rounds = rounds;
+    if (args.given("seed")) config.seed = static_cast<std::uint64_t>(seed);
+    if (args.given("threads")) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
+    // Held to the end (Figure 5 is written after the protocol); a second writer gets exit 2.
+    const OutputLock lock(out_dir);
 
     std::unique_ptr<Progress> progress;
     planning::ExperimentObserver observer;

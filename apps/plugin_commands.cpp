@@ -1,6 +1,7 @@
 // `decant plugins` lists the skills and effect models the plugin host finds; `decant
 // run-skill` runs one skill closed-loop from a scene's initial state and prints (s, params, s').
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,7 +12,9 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
 #include "apps/plugin_options.hpp"
+#include "apps/scene_input.hpp"
 #include "engine/frames.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
@@ -126,9 +129,10 @@ int plugins_command(int argc, char** argv) {
     args.repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("json", "print one JSON object instead of the listing", &as_json)
         .epilog(std::string(kPluginSearchEpilog) +
-                "Libraries that fail to load are reported on stderr; the listing still succeeds (exit 0).");
+                "This listing is the place to see why a library fails: here every library that fails\n"
+                "to load, --plugin ones too, is reported on stderr and the listing still succeeds (exit 0).");
     if (!args.parse(argc, argv)) return kExitOk;
-    const PluginRegistry registry = load_registry(extra);
+    const PluginRegistry registry = load_registry(extra, RequestedPlugins::ReportOnly);
     if (!as_json) {
       print_listing(registry);
       return kExitOk;
@@ -157,11 +161,12 @@ int run_skill_command(int argc, char** argv) {
         .option("skill", "NAME", "the skill to run (see 'decant plugins')", &skill_name)
         .repeated("param", "NAME=VALUE", "a parameter of the skill; those not given are sampled",
                   &param_pairs)
-        .option("seed", "S", "seed of the skill's sampler for parameters not given (default 0)", &seed)
-        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("seed", "S", "seed of the skill's sampler for parameters not given (default 0)", &seed, 0,
+                LLONG_MAX)
+        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads, 0, limits::kThreads)
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv, as 'decant simulate' does",
                 &export_dir)
-        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every, 1, limits::kSteps)
         .repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("ignore-precondition", "run even when the skill's precondition does not hold", &ignore_precondition)
         .flag("quiet", "no progress bar", &quiet)
@@ -171,14 +176,11 @@ int run_skill_command(int argc, char** argv) {
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
     if (!args.parse(argc, argv)) return kExitOk;
     if (skill_name.empty()) throw UsageError("--skill is required");
-    if (seed < 0) throw UsageError("--seed must not be negative");
-    if (threads < 0) throw UsageError("--threads must be positive");
-    if (export_every < 1) throw UsageError("--export-every must be at least 1");
 
     const PluginRegistry registry = load_registry(extra);
     const Skill& skill = registry.skill(skill_name);
     const std::vector<std::optional<double>> given = parse_params(skill, param_pairs);
-    Simulation sim(load_scene_file(scene_path), threads);
+    Simulation sim(load_scene(scene_path), threads);
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState s0 = sim.high_level_state();
     const std::vector<double> params = complete_params(skill, given, scene, s0, static_cast<std::uint64_t>(seed));
@@ -188,8 +190,10 @@ int run_skill_command(int argc, char** argv) {
       throw std::invalid_argument("the precondition of skill '" + skill.name() + "' does not hold in s = " +
                                   state_json(s0).dump() + " with these parameters (--ignore-precondition runs anyway)");
 
+    std::optional<OutputLock> lock;
     std::optional<FrameExporter> exporter;
     if (!export_dir.empty()) {
+      lock.emplace(export_dir);
       exporter.emplace(export_dir, sim.model(), export_every);
       exporter->maybe_export(sim.state());
     }

@@ -13,10 +13,16 @@ inline constexpr const char* kPluginOptionHelp = "also load this plugin library 
 inline constexpr const char* kPluginSearchEpilog =
     "Plugins are loaded from the folder next to the decant binary (plugins/, or\n"
     "lib/decant/plugins/ when installed), then from each folder of DECANT_PLUGIN_PATH\n"
-    "(colon-separated), then from every --plugin PATH.\n";
+    "(colon-separated), then from every --plugin PATH. A library found on the search path\n"
+    "that fails to load is reported on stderr; one named by --plugin is an error (exit 2).\n";
 
-// The built-in plugins, DECANT_PLUGIN_PATH and `extra`; each library that fails to load is
-// reported on stderr (the others are still usable).
-plugin::PluginRegistry load_registry(const std::vector<std::string>& extra);
+// What to do when a library named by --plugin (or a configuration's "plugins") fails.
+enum class RequestedPlugins { Required, ReportOnly };
+
+// The built-in plugins, DECANT_PLUGIN_PATH and `requested`. Each library that fails to
+// load is reported on stderr (the others are still usable); when one of `requested`
+// fails and they are Required, throws std::invalid_argument naming it.
+plugin::PluginRegistry load_registry(const std::vector<std::string>& requested,
+                                     RequestedPlugins policy = RequestedPlugins::Required);
 
 }  // namespace decant::cli

@@ -10,6 +10,8 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
+#include "apps/scene_input.hpp"
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -19,6 +21,10 @@
 namespace decant::cli {
 
 namespace {
+
+// A filmstrip holds its frames side by side in one image: bound its size.
+constexpr int kMaxFilmstripFrames = 64;
+constexpr double kMaxFilmstripBytes = 1024.0 * 1024 * 1024;
 
 struct ImageSize {
   int width = 720, height = 720;
@@ -75,14 +81,6 @@ std::vector<std::filesystem::path> ply_frames(const std::string& directory, int 
   return chosen;
 }
 
-Frame read_frame(const std::filesystem::path& path) {
-  try {
-    return read_ply_frame(path.string());
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());  // a malformed input file: exit 2
-  }
-}
-
 }  // namespace
 
 int render_command(int argc, char** argv) {
@@ -96,19 +94,23 @@ int render_command(int argc, char** argv) {
                     false)
         .option("frames", "DIR", "render DIR/*.ply (from 'decant simulate --export DIR') instead of simulating",
                 &frames_dir)
-        .option("out", "DIR", "output folder (created if missing); required", &out_dir)
+        .option("out", "DIR", "output folder (created if missing, locked while running); required", &out_dir)
         .option("actions", "FILE", "CSV step,dx,dz,dtheta driving the controllable container", &actions_path)
-        .option("steps", "N", "time steps to simulate (default 200, or the last step of --actions if later)", &steps)
-        .option("every", "K", "render every K-th step (default 5), or every K-th PLY frame (default 1)", &every)
+        .option("steps", "N", "time steps to simulate (default 200, or the last step of --actions if later)", &steps,
+                0, limits::kSteps)
+        .option("every", "K", "render every K-th step (default 5), or every K-th PLY frame (default 1)", &every, 1,
+                limits::kSteps)
         .option("camera", "SPEC", "side (default, or the scene's \"camera\"), three-quarter, or ex,ey,ez,tx,ty,tz[,fov]: eye, look-at point, "
                                   "vertical field of view in degrees",
                 &camera_spec)
         .option("size", "WxH", "image size in pixels (default 720x720)", &size_text)
-        .option("filmstrip", "N", "also write DIR/filmstrip.png: N evenly chosen frames side by side", &filmstrip)
+        .option("filmstrip", "N", "also write DIR/filmstrip.png: N evenly chosen frames side by side", &filmstrip, 0,
+                kMaxFilmstripFrames)
         .flag("gif", "also write DIR/rollout.gif, every rendered frame (looping)", &gif)
         .flag("no-frames", "do not write the frame PNGs (only the filmstrip and the GIF)", &no_frames)
         .flag("colour-by-speed", "shade water from deep blue (still) to pale (1.5 m/s and faster)", &by_speed)
-        .option("threads", "T", "simulation threads (default: the scene's solver.threads)", &threads)
+        .option("threads", "T", "simulation threads (default: the scene's solver.threads)", &threads, 0,
+                limits::kThreads)
         .flag("quiet", "no progress bar", &quiet)
         .epilog("Writes DIR/frame_<step>.png for step 0, every K-th step and the last one.\n"
                 "Cameras: 'side' looks along +y (x runs left to right, z up) from slightly above;\n"
@@ -123,17 +125,19 @@ int render_command(int argc, char** argv) {
     if (frames_dir.empty() && scene_path.empty()) throw UsageError("give a SCENE to simulate or --frames DIR");
     if (!frames_dir.empty() && (!actions_path.empty() || args.given("steps")))
       throw UsageError("--actions and --steps simulate a SCENE; they do not apply to --frames");
-    if (steps < 0) throw UsageError("--steps must not be negative");
-    if (every < 1) throw UsageError("--every must be at least 1");
-    if (filmstrip < 0) throw UsageError("--filmstrip must not be negative");
-    if (threads < 0) throw UsageError("--threads must be positive");
     if (!frames_dir.empty() && !args.given("every")) every = 1;
     const ImageSize size = parse_size(size_text);
+    const double strip_bytes = 3.0 * size.width * size.height * filmstrip;
+    if (strip_bytes > kMaxFilmstripBytes)
+      throw UsageError("--filmstrip " + std::to_string(filmstrip) + " at " + size_text + " needs " +
+                       format_bytes(strip_bytes) + " for the strip, over the " + format_bytes(kMaxFilmstripBytes) +
+                       " limit: choose fewer frames or a smaller --size");
     const float aspect = static_cast<float>(size.width) / size.height;
     std::optional<SceneDef> scene;
-    if (!scene_path.empty()) scene = load_scene_file(scene_path);
+    if (!scene_path.empty()) scene = load_scene(scene_path);
     if (scene && !scene->camera.empty() && !args.given("camera")) camera_spec = scene->camera;
     render::camera_from_spec(camera_spec, Box{{-1, -1, 0}, {1, 1, 1}}, aspect);  // a bad spec fails before any work
+    const OutputLock lock(out_dir);  // a second writer is refused before any work
     render::Renderer renderer(size.width, size.height);  // fails (exit 1) before the simulation if it must
     render::RecordingOptions options;
     options.directory = out_dir;
@@ -151,7 +155,7 @@ int render_command(int argc, char** argv) {
       Box extent;
       std::vector<double> first_times;  // of the first two frames: the GIF's frame delay
       for (std::size_t k = 0; k < files.size(); ++k) {
-        const Frame frame = read_frame(files[k]);
+        const Frame frame = read_ply_frame(files[k].string());
         const render::RenderView view = render::make_render_view(frame, spacing, bounds);
         if (k == 0) extent = render::view_extent(view);
         for (const render::ContainerView& c : view.containers)
@@ -165,7 +169,7 @@ int render_command(int argc, char** argv) {
       render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
       Progress progress("render", static_cast<long long>(files.size()));
       for (std::size_t k = 0; k < files.size(); ++k) {
-        const Frame frame = read_frame(files[k]);
+        const Frame frame = read_ply_frame(files[k].string());
         recorder.record(render::make_render_view(frame, spacing, bounds));
         if (!quiet) progress.update(static_cast<long long>(k + 1));
       }
@@ -178,7 +182,7 @@ int render_command(int argc, char** argv) {
     std::optional<ActionSchedule> actions;
     if (!actions_path.empty()) {
       actions = load_actions_csv(actions_path, sim.model());
-      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step()));
+      steps = steps_with_actions(steps, args.given("steps"), *actions);
     }
     const render::RenderView initial = render::make_render_view(sim.model(), sim.state());
     const Box extent =

@@ -8,6 +8,8 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
+#include "apps/scene_input.hpp"
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
@@ -39,28 +41,29 @@ int simulate_command(int argc, char** argv) {
     ArgParser args("simulate", "Steps SCENE and prints where the water is: the fraction inside each container and\n"
                                "the fraction spilled.");
     args.positional("SCENE", "scene JSON file (e.g. scenes/pour_water.json)", &scene_path)
-        .option("steps", "N", "time steps to run (default 200, or the last step of --actions if later)", &steps)
-        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("steps", "N", "time steps to run (default 200, or the last step of --actions if later)", &steps, 0,
+                limits::kSteps)
+        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads, 0, limits::kThreads)
         .option("actions", "FILE", "CSV step,dx,dz,dtheta: pose increments of the controllable container", &actions_path)
-        .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv", &export_dir)
-        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv (DIR is locked while running)",
+                &export_dir)
+        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every, 1, limits::kSteps)
         .flag("quiet", "no progress bar", &quiet)
         .epilog("Step k of --actions moves the state from step k-1 to step k (steps count from 1).\n"
                 "Increments are limited to 1 m/s and 3 rad/s; steps without a row hold the pose.\n"
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, actions, options).");
     if (!args.parse(argc, argv)) return kExitOk;
-    if (steps < 0) throw UsageError("--steps must not be negative");
-    if (threads < 0) throw UsageError("--threads must be positive");
-    if (export_every < 1) throw UsageError("--export-every must be at least 1");
 
-    Simulation sim(load_scene_file(scene_path), threads);
+    Simulation sim(load_scene(scene_path), threads);
     std::optional<ActionSchedule> actions;
     if (!actions_path.empty()) {
       actions = load_actions_csv(actions_path, sim.model());
-      if (!args.given("steps")) steps = std::max<int>(steps, static_cast<int>(actions->last_step()));
+      steps = steps_with_actions(steps, args.given("steps"), *actions);
     }
+    std::optional<OutputLock> lock;
     std::optional<FrameExporter> exporter;
     if (!export_dir.empty()) {
+      lock.emplace(export_dir);
       exporter.emplace(export_dir, sim.model(), export_every);
       exporter->maybe_export(sim.state());
     }

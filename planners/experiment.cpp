@@ -10,11 +10,14 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
+#include "engine/input_limits.hpp"
+#include "engine/output_lock.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
 #include "planners/figure.hpp"
@@ -55,17 +58,23 @@ class ConfigReader {
     auto it = object_.find(key);
     return it == object_.end() ? nullptr : &*it;
   }
-  void number(const char* key, double& out) {
+  // A finite number in [lo, hi].
+  void number(const char* key, double& out, double lo, double hi) {
     if (const json* v = find(key)) {
       if (!v->is_number()) fail(at(key), "expected a number");
       out = v->get<double>();
+      check_range(at(key), out, lo, hi);
     }
   }
-  void integer(const char* key, int& out, int min_value) {
+  // An integer in [lo, hi], read at full width (4294967297 is out of range, not 1).
+  void integer(const char* key, int& out, int lo, int hi) {
     if (const json* v = find(key)) {
       if (!v->is_number_integer()) fail(at(key), "expected an integer");
-      out = v->get<int>();
-      if (out < min_value) fail(at(key), "must be at least " + std::to_string(min_value));
+      const bool too_large = v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi);
+      const std::int64_t wide = too_large ? std::int64_t{hi} + 1 : v->get<std::int64_t>();
+      if (wide < lo || wide > hi)
+        fail(at(key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + v->dump() + ")");
+      out = static_cast<int>(wide);
     }
   }
   void seed(const char* key, std::uint64_t& out) {
@@ -86,12 +95,23 @@ class ConfigReader {
       out = v->dump();
     }
   }
-  void pair(const char* key, double& a, double& b) {
+  // [a, b], both in [lo, hi]; a range (a <= b) unless `ordered` is false.
+  void pair(const char* key, double& a, double& b, double lo, double hi, bool ordered = true) {
     if (const json* v = find(key)) {
       if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
         fail(at(key), "expected [a, b]");
       a = (*v)[0].get<double>();
       b = (*v)[1].get<double>();
+      check_range(at(key) + "[0]", a, lo, hi);
+      check_range(at(key) + "[1]", b, lo, hi);
+      if (ordered && a > b) fail(at(key), "expected [a, b] with a <= b");
+    }
+  }
+  void check_range(const std::string& field, double value, double lo, double hi) const {
+    if (!(lo <= value && value <= hi)) {
+      std::ostringstream msg;
+      msg << "must be in [" << lo << ", " << hi << "] (got " << value << ")";
+      fail(field, msg.str());
     }
   }
   void finish() const {
@@ -108,6 +128,8 @@ class ConfigReader {
 
 }  // namespace
 
+// Every number is checked against the range it is meant for before any work, so that a
+// bad value fails at once, not after minutes of collection (README, "Input limits").
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
   json root;
   try {
@@ -115,17 +137,19 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   } catch (const json::parse_error& e) {
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
+  constexpr int kMaxGoals = 100'000;
   ExperimentConfig c = default_experiment_config();
   ConfigReader r(root, "", source);
   r.text("scene", c.scene);
-  r.integer("rounds", c.rounds, 1);
+  if (c.scene.empty()) r.fail("scene", "must name a scene file");
+  r.integer("rounds", c.rounds, 1, kMaxRounds);
   r.seed("seed", c.seed);
-  r.integer("threads", c.threads, 1);
-  r.integer("collect_f", c.collect_f, 0);
-  r.integer("collect_mde", c.collect_mde, 2);
-  r.number("validation_fraction", c.validation_fraction);
-  if (c.validation_fraction < 0 || c.validation_fraction >= 1) r.fail("validation_fraction", "must be in [0, 1)");
-  r.integer("test_goals", c.test_goals, 0);
+  r.integer("threads", c.threads, 1, limits::kThreads);
+  r.integer("collect_f", c.collect_f, 0, kMaxGoals);
+  r.integer("collect_mde", c.collect_mde, 2, kMaxGoals);
+  r.number("validation_fraction", c.validation_fraction, 0, 1);
+  if (c.validation_fraction >= 1) r.fail("validation_fraction", "must be in [0, 1)");
+  r.integer("test_goals", c.test_goals, 0, kMaxGoals);
   r.text("mde_model", c.mde_model);
   r.object_text("mde_options", c.mde_options);
   if (const json* skills = r.find("skills")) {
@@ -140,8 +164,9 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
       sr.text("model", found->model);
       sr.text("initial_model", found->initial_model);
       sr.object_text("model_options", found->model_options);
-      sr.number("beta", found->beta);
-      sr.number("d_max", found->d_max);
+      sr.number("beta", found->beta, 0, 100);
+      sr.number("d_max", found->d_max, 0, 1e6);
+      if (!(found->d_max > 0)) sr.fail(sr.at("d_max"), "must be positive");
       sr.finish();
       if (found->model.empty()) r.fail("skills." + it.key() + ".model", "is required");
     }
@@ -149,30 +174,36 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const json* p = r.find("planner")) {
     ConfigReader pr(*p, "planner", source);
     PlannerSettings& s = c.planner;
-    pr.number("weight", s.weight);
-    pr.integer("samples_per_skill", s.samples_per_skill, 1);
-    pr.integer("max_expansions", s.max_expansions, 1);
-    pr.integer("max_depth", s.max_depth, 1);
-    pr.number("timeout_seconds", s.timeout_seconds);
-    pr.number("duplicate_distance", s.duplicate_distance);
+    pr.number("weight", s.weight, 0, 1000);
+    pr.integer("samples_per_skill", s.samples_per_skill, 1, 100'000);
+    pr.integer("max_expansions", s.max_expansions, 1, 10'000'000);
+    pr.integer("max_depth", s.max_depth, 1, 1000);
+    pr.number("timeout_seconds", s.timeout_seconds, 0, 7 * 86400.0);
+    if (!(s.timeout_seconds > 0)) pr.fail(pr.at("timeout_seconds"), "must be positive");
+    pr.number("duplicate_distance", s.duplicate_distance, 0, 10);
+    // Every expansion keeps samples_per_skill children per skill: bound the search's memory.
+    if (static_cast<double>(s.samples_per_skill) * s.max_expansions > 1e7)
+      pr.fail("planner", "samples_per_skill x max_expansions must be at most 10 million edges per plan");
     pr.finish();
   }
   if (const json* t = r.find("tasks")) {
     ConfigReader tr(*t, "tasks", source);
-    tr.pair("box_x", c.regions.x_min, c.regions.x_max);
-    tr.pair("box_z", c.regions.z_min, c.regions.z_max);
-    tr.pair("water_share", c.regions.share_min, c.regions.share_max);
-    tr.number("box_tolerance", c.box_limits.tolerance);
-    tr.number("water_tolerance", c.water_limits.tolerance);
+    tr.pair("box_x", c.regions.x_min, c.regions.x_max, -100, 100);
+    tr.pair("box_z", c.regions.z_min, c.regions.z_max, -100, 100);
+    tr.pair("water_share", c.regions.share_min, c.regions.share_max, 0, 1);
+    tr.number("box_tolerance", c.box_limits.tolerance, 0, 10);
+    tr.number("water_tolerance", c.water_limits.tolerance, 0, 1);
+    if (!(c.box_limits.tolerance > 0)) tr.fail(tr.at("box_tolerance"), "must be positive");
+    if (!(c.water_limits.tolerance > 0)) tr.fail(tr.at("water_tolerance"), "must be positive");
     double spill = c.box_limits.max_spill;
-    tr.number("max_spill", spill);
+    tr.number("max_spill", spill, 0, 1);
     c.box_limits.max_spill = c.water_limits.max_spill = spill;
-    tr.pair("pour_point", c.pour_point.x, c.pour_point.z);
+    tr.pair("pour_point", c.pour_point.x, c.pour_point.z, -100, 100, false);
     tr.finish();
   }
   if (const json* e = r.find("execution")) {
     ConfigReader er(*e, "execution", source);
-    er.integer("settle_steps", c.execution.settle_steps, 0);
+    er.integer("settle_steps", c.execution.settle_steps, 0, 100'000);
     er.finish();
   }
   if (const json* p = r.find("plugins")) {
@@ -187,11 +218,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
 }
 
 ExperimentConfig load_experiment_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_experiment_config(text.str(), path);
+  std::string text;
+  try {
+    text = read_input_file(path, input_file_limit(limits::kJsonFileBytes), "an experiment configuration");
+  } catch (const InputFileError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  return parse_experiment_config(text, path);
 }
 
 std::string experiment_config_to_json(const ExperimentConfig& c) {
@@ -362,23 +395,35 @@ class Runner {
 
  private:
   void prepare_directory() {
+    // One writer per folder: a second run on it fails here (OutputFolderError, naming the
+    // holder's PID) before it duplicates any work; a killed run's lock is taken over.
+    lock_.emplace(dir_.string());
     fs::create_directories(dir_ / "datasets");
     fs::create_directories(dir_ / "models");
     fs::create_directories(dir_ / "progress");
+    log_.open(dir_ / "log.txt", std::ios::app);
     const std::string config_json = experiment_config_to_json(config_);
     const fs::path config_path = dir_ / "config.json";
     if (fs::exists(config_path)) {
       std::ifstream in(config_path);
-      std::stringstream previous;
-      previous << in.rdbuf();
-      if (previous.str() != config_json)
+      std::stringstream text;
+      text << in.rdbuf();
+      // The thread count cannot change results (the engine is bitwise the same on any),
+      // so a resumed run may use another one; every other setting must match.
+      json previous = json::parse(text.str(), nullptr, false), current = json::parse(config_json);
+      const json previous_threads = previous.is_object() ? previous["threads"] : json();
+      if (previous.is_object()) previous.erase("threads");
+      current.erase("threads");
+      if (previous != current)
         throw std::invalid_argument((dir_ / "config.json").string() +
                                     ": this directory holds an experiment with other settings; use another --out");
       log("resuming in " + dir_.string());
+      if (previous_threads != json(config_.threads))
+        log("threads: " + previous_threads.dump() + " in config.json, " + std::to_string(config_.threads) +
+            " now (results do not depend on it)");
     } else {
       write_file_atomically(config_path.string(), config_json);
     }
-    log_.open(dir_ / "log.txt", std::ios::app);
   }
 
   void log(const std::string& line) {
@@ -598,6 +643,7 @@ class Runner {
   State start_state_;
   HighLevelState start_;
   std::ofstream log_;
+  std::optional<OutputLock> lock_;
 };
 
 }  // namespace

@@ -42,9 +42,13 @@ struct ExperimentConfig {
   std::vector<std::string> plugins;  // extra plugin libraries or folders
 };
 
+// Rounds an experiment may run (configuration and --rounds).
+inline constexpr int kMaxRounds = 100;
+
 // The paper's settings: beta = 1, d_max = 0.08 m for MovePourer and 0.3 for Pour.
 ExperimentConfig default_experiment_config();
-// A JSON object overriding any of the defaults; unknown keys are errors naming the field.
+// A JSON object overriding any of the defaults; unknown keys and values out of their
+// range are errors naming the field (std::invalid_argument).
 ExperimentConfig load_experiment_config(const std::string& path);
 ExperimentConfig parse_experiment_config(const std::string& json_text, const std::string& source);
 std::string experiment_config_to_json(const ExperimentConfig& config);

@@ -2,10 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <set>
 
 #include "engine/atomic_file.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant::planning {
 
@@ -21,6 +23,20 @@ ModelSet::ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry&
     slots_.push_back({s, nullptr, nullptr, "", ""});
   }
   registry.model_type(config.mde_model);
+  // Each model is created once now, so that bad options fail before any work is done
+  // rather than when the model is first fitted, minutes into an experiment.
+  for (const Slot& s : slots_) {
+    const auto check = [&](const std::string& type, const std::string& options, const std::string& field) {
+      try {
+        create(type, s.config.name, options);
+      } catch (const plugin::PluginError& e) {
+        if (e.status() != DECANT_INVALID_ARGUMENT) throw;
+        throw std::invalid_argument(field + ": " + e.what());
+      }
+    };
+    check(s.config.model, s.config.model_options, "skills." + s.config.name + ".model_options");
+    check(config.mde_model, config.mde_options, "mde_options");
+  }
 }
 
 plugin::ModelInstance ModelSet::create(const std::string& type, const std::string& skill,
@@ -132,33 +148,109 @@ void ModelSet::write_manifest(const fs::path& path, int round) const {
   write_file_atomically(path.string(), json{{"round", round}, {"skills", skills}}.dump(2) + "\n");
 }
 
-void ModelSet::load_manifest(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot open (is this an experiment's output folder?)");
+namespace {
+
+[[noreturn]] void manifest_error(const std::string& source, const std::string& field, const std::string& why) {
+  throw std::invalid_argument(source + ": " + field + ": " + why);
+}
+
+std::string manifest_text(const json& j, const char* key, const std::string& source, const std::string& at) {
+  if (!j.contains(key)) manifest_error(source, at + "." + key, "is required");
+  if (!j[key].is_string()) manifest_error(source, at + "." + key, "expected a string");
+  return j[key].get<std::string>();
+}
+
+double manifest_number(const json& j, const char* key, double lo, double hi, const std::string& source,
+                       const std::string& at) {
+  if (!j.contains(key)) manifest_error(source, at + "." + key, "is required");
+  if (!j[key].is_number()) manifest_error(source, at + "." + key, "expected a number");
+  const double v = j[key].get<double>();
+  if (!(lo <= v && v <= hi))
+    manifest_error(source, at + "." + key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+// A model file named relative to the manifest, inside its folder.
+std::string manifest_file(const json& j, const char* key, const std::string& source, const std::string& at) {
+  const std::string name = manifest_text(j, key, source, at);
+  const fs::path p(name);
+  if (name.size() > 4096 || name.find('\0') != std::string::npos || p.is_absolute() ||
+      std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".."; }))
+    manifest_error(source, at + "." + key, "must be a path inside the manifest's folder");
+  return name;
+}
+
+}  // namespace
+
+Manifest parse_manifest(const std::string& text, const std::string& source) {
   json root;
   try {
-    root = json::parse(in);
+    root = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw std::invalid_argument(path.string() + ": not valid JSON: " + e.what());
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
+  if (!root.is_object()) manifest_error(source, "(top level)", "expected an object");
+  for (auto it = root.begin(); it != root.end(); ++it)
+    if (it.key() != "round" && it.key() != "skills") manifest_error(source, it.key(), "unknown key");
+  Manifest m;
+  const json round = root.contains("round") ? root["round"] : json();
+  // Compared as unsigned, at full width: no narrowing turns 4294967297 into 1.
+  if (!round.is_number_unsigned() || round.get<std::uint64_t>() < 1 ||
+      round.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxRounds))
+    manifest_error(source, "round", "expected an integer in 1.." + std::to_string(kMaxRounds));
+  m.round = static_cast<int>(round.get<std::uint64_t>());
+  if (!root.contains("skills") || !root["skills"].is_object()) manifest_error(source, "skills", "expected an object");
+  static const std::set<std::string> known{"model", "model_file", "model_options", "deviation_estimator",
+                                           "deviation_file", "beta", "d_max"};
+  for (auto it = root["skills"].begin(); it != root["skills"].end(); ++it) {
+    const std::string at = "skills." + it.key();
+    const json& j = it.value();
+    if (!j.is_object()) manifest_error(source, at, "expected an object");
+    for (auto k = j.begin(); k != j.end(); ++k)
+      if (!known.count(k.key())) manifest_error(source, at + "." + k.key(), "unknown key");
+    ManifestEntry e;
+    e.model = manifest_text(j, "model", source, at);
+    if (e.model.empty()) manifest_error(source, at + ".model", "must name a model");
+    e.model_file = manifest_file(j, "model_file", source, at);
+    if (!j.contains("model_options") || !j["model_options"].is_object())
+      manifest_error(source, at + ".model_options", "expected a JSON object");
+    e.model_options = j["model_options"].dump();
+    e.deviation_estimator = manifest_text(j, "deviation_estimator", source, at);
+    e.deviation_file = manifest_file(j, "deviation_file", source, at);
+    if (e.deviation_estimator.empty() != e.deviation_file.empty())
+      manifest_error(source, at + ".deviation_file", "a deviation estimator and its file come together");
+    e.beta = manifest_number(j, "beta", 0, 100, source, at);
+    e.d_max = manifest_number(j, "d_max", 0, 1e6, source, at);
+    m.skills.emplace(it.key(), e);
+  }
+  return m;
+}
+
+void ModelSet::load_manifest(const fs::path& path) {
+  std::string text;
+  try {
+    text = read_input_file(path.string(), input_file_limit(limits::kJsonFileBytes), "a manifest");
+  } catch (const InputFileError& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (is this an experiment's output folder?)");
+  }
+  const Manifest manifest = parse_manifest(text, path.string());
   const fs::path dir = path.parent_path();
   for (Slot& s : slots_) {
-    if (!root["skills"].contains(s.config.name)) continue;
-    const json& j = root["skills"][s.config.name];
-    const std::string model = j.at("model").get<std::string>(), file = j.at("model_file").get<std::string>();
-    const bool is_learned = model == s.config.model;
+    const auto found = manifest.skills.find(s.config.name);
+    if (found == manifest.skills.end()) continue;
+    const ManifestEntry& j = found->second;
+    const bool is_learned = j.model == s.config.model;
     s.effect = std::make_shared<plugin::ModelInstance>(
-        create(model, s.config.name, is_learned ? s.config.model_options : "{}"));
-    if (!file.empty()) s.effect->load((dir / file).string());
-    s.effect_file = file;
-    const std::string mde = j.at("deviation_estimator").get<std::string>();
-    const std::string mde_file = j.at("deviation_file").get<std::string>();
+        create(j.model, s.config.name, is_learned ? s.config.model_options : "{}"));
+    if (!j.model_file.empty()) s.effect->load((dir / j.model_file).string());
+    s.effect_file = j.model_file;
     s.deviation.reset();
-    if (!mde.empty()) {
-      s.deviation = std::make_shared<plugin::ModelInstance>(create(mde, s.config.name, config_.mde_options));
-      s.deviation->load((dir / mde_file).string());
+    if (!j.deviation_estimator.empty()) {
+      s.deviation =
+          std::make_shared<plugin::ModelInstance>(create(j.deviation_estimator, s.config.name, config_.mde_options));
+      s.deviation->load((dir / j.deviation_file).string());
     }
-    s.deviation_file = mde_file;
+    s.deviation_file = j.deviation_file;
   }
 }
 

@@ -15,6 +15,21 @@
 
 namespace decant::planning {
 
+// models/manifest.json as written by ModelSet::write_manifest, checked field by field.
+struct ManifestEntry {
+  std::string model, model_file;                    // the effect model type and its file ("" if analytic)
+  std::string deviation_estimator, deviation_file;  // both empty when the skill has no MDE
+  std::string model_options = "{}";
+  double beta = 1, d_max = 0.1;                     // the precondition the experiment used
+};
+struct Manifest {
+  int round = 1;
+  std::map<std::string, ManifestEntry> skills;
+};
+// Throws std::invalid_argument naming the source and the field: unknown keys, wrong
+// types, values out of range, file names that leave the manifest's folder.
+Manifest parse_manifest(const std::string& text, const std::string& source);
+
 class ModelSet {
  public:
   ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry& registry);

@@ -1,0 +1,15 @@
+# Hostile input: every reproducer of a crash, an unbounded allocation or a silent wrap-around,
+# each refused before any work with exit 2 and a message naming the file and the field;
+# the output-folder lock; plugin search failures.
+decant_add_test(reliability_tests
+  input_file_test.cpp
+  scene_limits_test.cpp
+  frame_limits_test.cpp
+  table_limits_test.cpp
+  plugin_search_test.cpp
+  config_limits_test.cpp
+  output_lock_test.cpp
+)
+target_link_libraries(reliability_tests PRIVATE decant_planners nlohmann_json::nlohmann_json)
+add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_kinematic decant_random_forest
+                 decant_gaussian_process)

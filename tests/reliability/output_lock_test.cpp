@@ -1,0 +1,137 @@
+// Output folders: one writer at a time. The reproducer: two `experiment` runs on the same
+// --out both ran and duplicated the work. Now the second writer gets exit 2 naming the
+// holder's PID; a lock left by a killed run is taken over; changing only --threads (which
+// cannot change results) resumes; and an unwritable output folder is exit 2 in every command.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "engine/output_lock.hpp"
+#include "engine/plugin/registry.hpp"
+#include "planners/experiment.hpp"
+#include "tests/reliability/reliability_support.hpp"
+
+extern char** environ;
+
+namespace decant {
+namespace {
+
+using testing::TempDir;
+
+std::string lock_file_content(const std::filesystem::path& dir) {
+  std::ifstream in(dir / OutputLock::kFileName);
+  std::string pid;
+  std::getline(in, pid);
+  return pid;
+}
+
+TEST(OutputLock, ASecondWriterIsRefusedWithTheHoldersPid) {
+  const TempDir dir("lock-cli");
+  const OutputLock lock((dir / "out").string());
+  EXPECT_EQ(lock_file_content(dir / "out"), std::to_string(::getpid()));
+  const OutputLock nested((dir / "out").string());  // the same process may lock it again
+  const std::string holder = "PID " + std::to_string(::getpid());
+  const std::string out = (dir / "out").string();
+  testing::expect_bad_input(testing::run_command(testing::decant_binary() + " experiment --out " + out),
+                            {out, "in use by another decant process", holder});
+  testing::expect_bad_input(
+      testing::run_command(testing::decant_binary() + " render scenes/pour_water.json --steps 1 --quiet --out " + out),
+      {out, holder});
+  testing::expect_bad_input(testing::run_command(testing::decant_binary() +
+                                                 " simulate scenes/pour_water.json --steps 1 --quiet --export " + out),
+                            {out, holder});
+}
+
+TEST(OutputLock, ALockLeftByAKilledRunIsTakenOver) {
+  const TempDir dir("lock-stale");
+  const std::string out = (dir / "out").string();
+  const std::string binary = testing::decant_binary();
+  std::vector<std::string> args{binary, "simulate", "scenes/pour_water.json", "--steps", "1000000", "--quiet",
+                                "--export", out, "--export-every", "1000000"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t child = 0;
+  ASSERT_EQ(::posix_spawn(&child, binary.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  // Wait until the run holds the folder (it writes its PID into the lock file).
+  for (int k = 0; k < 600 && lock_file_content(out) != std::to_string(child); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(lock_file_content(out), std::to_string(child));
+  try {
+    OutputLock refused(out);
+    ADD_FAILURE() << "a second writer got the lock";
+  } catch (const OutputFolderError& e) {
+    EXPECT_EQ(e.holder(), child) << e.what();
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(lock_file_content(out), std::to_string(child));  // the killed run's PID is still in the file
+  const OutputLock taken(out);
+  EXPECT_EQ(lock_file_content(out), std::to_string(::getpid()));
+}
+
+const plugin::PluginRegistry& registry() {
+  static const plugin::PluginRegistry r = [] {
+    plugin::PluginRegistry reg;
+    reg.load(testing::build_dir() + "/bin/plugins");
+    return reg;
+  }();
+  return r;
+}
+
+TEST(OutputLock, AResumedExperimentMayChangeOnlyTheThreadCount) {
+  planning::ExperimentConfig config = planning::default_experiment_config();
+  config.scene = "tests/planners/small_pour.json";
+  config.collect_f = 1;
+  config.collect_mde = 2;
+  config.test_goals = 0;
+  config.planner.samples_per_skill = 10;
+  config.planner.max_expansions = 10;
+  config.execution.settle_steps = 5;
+  config.mde_options = R"({"nu":2.5,"restarts":0})";
+  for (planning::SkillConfig& s : config.skills)
+    if (s.name == "pour") s.model_options = R"({"trees":5,"max_depth":4})";
+  const TempDir dir("lock-threads");
+  config.threads = 2;
+  planning::run_experiment(config, dir.path.string(), registry());
+  config.threads = 1;
+  EXPECT_NO_THROW(planning::run_experiment(config, dir.path.string(), registry()));
+  std::ifstream log(dir / "log.txt");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("threads: 2 in config.json, 1 now"), std::string::npos) << text.str();
+  config.seed = 7;  // any other change is still refused
+  EXPECT_THROW(planning::run_experiment(config, dir.path.string(), registry()), std::invalid_argument);
+}
+
+TEST(OutputLock, AnUnwritableOutputIsExitTwoInEveryCommand) {
+  const TempDir dir("unwritable");
+  const std::string file = testing::write_text(dir / "a-file", "x");
+  const std::string inside = file + "/out";  // a folder cannot be created inside a file
+  const std::string decant = testing::decant_binary();
+  const std::string commands[] = {
+      " simulate scenes/pour_water.json --steps 1 --quiet --export " + inside,
+      " run-skill scenes/pour_water.json --skill move_pourer --param x_d=0 --param z_d=0.1 --quiet --export " + inside,
+      " render scenes/pour_water.json --steps 1 --quiet --out " + inside,
+      " experiment --out " + inside,
+      " ml fit --kind random-forest --data tests/models/data/engine_pour_transitions.csv --inputs x --outputs "
+      "x_next --out " + inside + "/m.model",
+      " ml predict --model no-such.model --data tests/models/data/engine_pour_transitions.csv --out " + inside +
+          "/p.csv",
+  };
+  for (const std::string& command : commands) {
+    SCOPED_TRACE(command);
+    testing::expect_bad_input(testing::run_command(decant + command), {inside});
+  }
+}
+
+}  // namespace
+}  // namespace decant

@@ -1,0 +1,126 @@
+// Scenes: every number is range-checked before any work. The reproducers: values that
+// passed validation and then aborted in Embree (time_step 1e30, 1e20, 1e-39, cohesion
+// 1e30), integers that wrapped around (substeps 4294967297 ran as 1), a 200-byte scene
+// asking for 36 million particles, a container 5 m below the floor, duplicated fluid
+// blocks, NUL and CR in names, and a camera that only `render` refused.
+#include <gtest/gtest.h>
+
+#include "engine/scene.hpp"
+#include "tests/reliability/reliability_support.hpp"
+
+namespace decant {
+namespace {
+
+using nlohmann::json;
+using testing::TempDir;
+
+// The message of the SceneError the scene raises ("" if it is accepted).
+std::string refusal(const json& scene) {
+  try {
+    parse_scene_json(scene.dump(), "hostile.json");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+json with_solver(const char* key, const json& value) {
+  json scene = testing::shipped_scene();
+  scene["solver"][key] = value;
+  return scene;
+}
+
+TEST(SceneLimits, ValuesThatAbortedInEmbreeAreRefusedNamingTheField) {
+  for (const double dt : {1e30, 1e20, 1e-39, 0.0, 1.0})
+    EXPECT_NE(refusal(with_solver("time_step", dt)).find("hostile.json: solver.time_step: must be in"),
+              std::string::npos)
+        << dt;
+  EXPECT_NE(refusal(with_solver("cohesion", 1e30)).find("solver.cohesion"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("vorticity", 1e30)).find("solver.vorticity"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("gravity", json::array({0, 0, -1e30}))).find("solver.gravity[2]"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("rest_density", 1e30)).find("solver.rest_density"), std::string::npos);
+  EXPECT_EQ(refusal(with_solver("time_step", 0.005)), "");  // an ordinary value still passes
+}
+
+TEST(SceneLimits, IntegersAreNeverNarrowed) {
+  for (const char* key : {"substeps", "iterations", "threads", "tensile_n"}) {
+    const std::string message = refusal(with_solver(key, 4294967297ull));
+    EXPECT_NE(message.find(std::string("solver.") + key), std::string::npos) << message;
+  }
+  json version = testing::shipped_scene();
+  version["version"] = 4294967297ull;
+  EXPECT_NE(refusal(version).find("version"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("seed", -1)).find("solver.seed"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("substeps", 2.5)).find("expected an integer"), std::string::npos);
+}
+
+TEST(SceneLimits, WorkPerStepIsBounded) {
+  EXPECT_NE(refusal(with_solver("substeps", 1000000)).find("solver.substeps: must be in [1, 100]"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("iterations", 1000000)).find("solver.iterations: must be in [1, 100]"),
+            std::string::npos);
+}
+
+const char* const k36MillionParticles =
+    R"({"solver":{"particle_spacing":0.01,"smoothing_radius":0.018,"collision_distance":0.002},)"
+    R"("bounds":{"min":[0,0,0],"max":[3.3,3.3,3.3]},"containers":[],)"
+    R"("fluid_blocks":[{"min":[0,0,0],"max":[3.3,3.3,3.3]}]})";
+
+TEST(SceneLimits, AHugeParticleCountIsRefusedWithItsMemoryAndHowToRaiseTheLimit) {
+  const std::string message = refusal(json::parse(k36MillionParticles));
+  EXPECT_NE(message.find("35937000 fluid particles"), std::string::npos) << message;
+  EXPECT_NE(message.find("21.4 GiB"), std::string::npos) << message;  // 640 bytes per particle
+  EXPECT_NE(message.find("solver.max_particles"), std::string::npos) << message;
+  // Raised explicitly, the same scene is valid (nothing is allocated by validation).
+  json raised = json::parse(k36MillionParticles);
+  raised["solver"]["max_particles"] = 40000000;
+  EXPECT_EQ(refusal(raised), "");
+  raised["solver"]["max_particles"] = 1e12;
+  EXPECT_NE(refusal(raised).find("solver.max_particles"), std::string::npos);
+
+  const TempDir dir("huge-scene");
+  const std::string path = testing::write_text(dir / "huge.json", k36MillionParticles);
+  const auto r = testing::run_command(testing::decant_binary() + " simulate " + path + " --steps 1 --quiet");
+  testing::expect_bad_input(r, {"huge.json", "fluid_blocks", "GiB", "solver.max_particles"});
+}
+
+TEST(SceneLimits, GeometryThatWouldExplodeIsRefused) {
+  json below = testing::shipped_scene();
+  below["containers"][1]["position"] = json::array({0.55, 0, -5});
+  EXPECT_NE(refusal(below).find("containers[1].position: container reaches below the floor"), std::string::npos);
+  json twice = testing::shipped_scene();
+  twice["fluid_blocks"].push_back(twice["fluid_blocks"][0]);
+  EXPECT_NE(refusal(twice).find("fluid_blocks[1]: block overlaps fluid_blocks[0]"), std::string::npos);
+  for (const std::string& name : {std::string("pour\0er", 7), std::string("pour\rer"), std::string("a b"),
+                                 std::string(65, 'x'), std::string()}) {
+    json named = testing::shipped_scene();
+    named["containers"][0]["name"] = name;
+    EXPECT_NE(refusal(named).find("containers[0].name"), std::string::npos) << name;
+  }
+}
+
+TEST(SceneLimits, EveryCommandRefusesThemWithExitTwo) {
+  const TempDir dir("scene-commands");
+  const std::string dt = testing::write_text(dir / "dt.json", with_solver("time_step", 1e30).dump());
+  const std::string cohesion = testing::write_text(dir / "cohesion.json", with_solver("cohesion", 1e30).dump());
+  const std::string wrap = testing::write_text(dir / "wrap.json", with_solver("substeps", 4294967297ull).dump());
+  json camera = testing::shipped_scene();
+  camera["camera"] = "1,2,3";
+  const std::string bad_camera = testing::write_text(dir / "camera.json", camera.dump());
+  const std::string decant = testing::decant_binary();
+  testing::expect_bad_input(testing::run_command(decant + " simulate " + dt + " --steps 5 --quiet"),
+                            {"dt.json", "solver.time_step"});
+  testing::expect_bad_input(
+      testing::run_command(decant + " run-skill " + cohesion + " --skill move_pourer --param x_d=0.1 --param z_d=0.3"),
+      {"cohesion.json", "solver.cohesion"});
+  testing::expect_bad_input(testing::run_command(decant + " simulate " + wrap + " --steps 1 --quiet"),
+                            {"wrap.json", "solver.substeps"});
+  // simulate refuses what render would: the camera is checked with the scene.
+  testing::expect_bad_input(testing::run_command(decant + " simulate " + bad_camera + " --steps 1 --quiet"),
+                            {"camera.json", "camera", "6 or 7 numbers"});
+  testing::expect_bad_input(testing::run_command(decant + " render " + bad_camera + " --steps 1 --quiet --out " +
+                                                 (dir / "out").string()),
+                            {"camera.json", "camera"});
+}
+
+}  // namespace
+}  // namespace decant

@@ -156,6 +156,32 @@ void write_model_file(const std::string& path, ModelKind kind, const std::string
   }
 }
 
+ModelFileContents parse_model_file(std::string_view file, const std::string& source) {
+  if (file.size() < kModelFileHeaderSize + kModelFileChecksumSize)
+    throw ModelFileError(source + ": not a decant model file (only " + std::to_string(file.size()) +
+                         " bytes; truncated or empty)");
+  if (std::memcmp(file.data(), kModelFileMagic, sizeof kModelFileMagic) != 0)
+    throw ModelFileError(source + ": not a decant model file (bad magic)");
+  const auto version = load_little_endian<std::uint32_t>(file.data() + 8);
+  if (version != kModelFileVersion)
+    throw ModelFileError(source + ": format version " + std::to_string(version) + ", but this build reads version " +
+                         std::to_string(kModelFileVersion));
+  const auto kind = static_cast<ModelKind>(load_little_endian<std::uint32_t>(file.data() + 12));
+  if (model_kind_name(kind) == "unknown")
+    throw ModelFileError(source + ": unknown model kind " + std::to_string(static_cast<std::uint32_t>(kind)));
+  // The announced length is checked against the bytes actually there before it is used.
+  const auto payload_length = load_little_endian<std::uint64_t>(file.data() + 16);
+  const std::uint64_t available = file.size() - kModelFileHeaderSize - kModelFileChecksumSize;
+  if (payload_length != available)
+    throw ModelFileError(source + ": the header announces " + std::to_string(payload_length) +
+                         " payload bytes but the file holds " + std::to_string(available) +
+                         (payload_length > available ? " (truncated)" : " (trailing bytes)"));
+  const std::string_view checked = file.substr(0, file.size() - kModelFileChecksumSize);
+  const auto stored = load_little_endian<std::uint64_t>(file.data() + checked.size());
+  if (stored != fnv1a64(checked)) throw ModelFileError(source + ": checksum mismatch (the file is corrupted)");
+  return {kind, std::string(file.substr(kModelFileHeaderSize, static_cast<std::size_t>(payload_length)))};
+}
+
 ModelFileContents read_model_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelFileError(system_error(path + ": cannot open the model file"));
@@ -163,37 +189,11 @@ ModelFileContents read_model_file(const std::string& path) {
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
   if (size < 0) throw ModelFileError(path + ": cannot read the model file");
-  const auto file_size = static_cast<std::uint64_t>(size);
-  if (file_size < kModelFileHeaderSize + kModelFileChecksumSize)
-    throw ModelFileError(path + ": not a decant model file (only " + std::to_string(file_size) +
-                         " bytes; truncated or empty)");
-  char header[kModelFileHeaderSize];
-  in.read(header, sizeof header);
-  if (!in) throw ModelFileError(path + ": cannot read the header");
-  if (std::memcmp(header, kModelFileMagic, sizeof kModelFileMagic) != 0)
-    throw ModelFileError(path + ": not a decant model file (bad magic)");
-  const auto version = load_little_endian<std::uint32_t>(header + 8);
-  if (version != kModelFileVersion)
-    throw ModelFileError(path + ": format version " + std::to_string(version) + ", but this build reads version " +
-                         std::to_string(kModelFileVersion));
-  const auto kind = static_cast<ModelKind>(load_little_endian<std::uint32_t>(header + 12));
-  if (model_kind_name(kind) == "unknown")
-    throw ModelFileError(path + ": unknown model kind " + std::to_string(static_cast<std::uint32_t>(kind)));
-  const auto payload_length = load_little_endian<std::uint64_t>(header + 16);
-  const std::uint64_t available = file_size - kModelFileHeaderSize - kModelFileChecksumSize;
-  if (payload_length != available)
-    throw ModelFileError(path + ": the header announces " + std::to_string(payload_length) +
-                         " payload bytes but the file holds " + std::to_string(available) +
-                         (payload_length > available ? " (truncated)" : " (trailing bytes)"));
-
-  std::string file(header, sizeof header);
-  file.resize(static_cast<std::size_t>(file_size));
-  in.read(file.data() + kModelFileHeaderSize, static_cast<std::streamsize>(file_size - kModelFileHeaderSize));
-  if (!in) throw ModelFileError(path + ": cannot read the payload");
-  const std::string_view checked(file.data(), file.size() - kModelFileChecksumSize);
-  const auto stored = load_little_endian<std::uint64_t>(file.data() + checked.size());
-  if (stored != fnv1a64(checked)) throw ModelFileError(path + ": checksum mismatch (the file is corrupted)");
-  return {kind, file.substr(kModelFileHeaderSize, static_cast<std::size_t>(payload_length))};
+  // The file's own length bounds what is read (a device reports 0 and is refused as empty).
+  std::string file(static_cast<std::size_t>(size), '\0');
+  in.read(file.data(), static_cast<std::streamsize>(file.size()));
+  if (!in) throw ModelFileError(path + ": cannot read the model file");
+  return parse_model_file(file, path);
 }
 
 std::string read_model_file(const std::string& path, ModelKind expected) {

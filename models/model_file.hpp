@@ -96,6 +96,8 @@ struct ModelFileContents {
 };
 // Reads and validates a whole model file (magic, version, kind, length, checksum).
 ModelFileContents read_model_file(const std::string& path);
+// The same checks on a model file's bytes; `source` names it in messages.
+ModelFileContents parse_model_file(std::string_view file, const std::string& source);
 // As above, and requires the given kind.
 std::string read_model_file(const std::string& path, ModelKind expected);
 

@@ -75,7 +75,7 @@ ModelInstance::ModelInstance(ModelType type, std::string skill, std::uint32_t nu
 
 ModelInstance::ModelInstance(ModelInstance&& other) noexcept
     : type_(other.type_), skill_(std::move(other.skill_)), num_params_(other.num_params_),
-      instance_(other.instance_), ready_(other.ready_) {
+      instance_(other.instance_), ready_(other.ready_), loaded_from_(std::move(other.loaded_from_)) {
   other.instance_ = nullptr;
 }
 
@@ -110,6 +110,7 @@ void ModelInstance::fit(const Transitions& data, std::uint64_t seed) {
   detail::call_plugin(type_.library(), subject(), "fit",
                       [&](decant_error* e) { return c.fit(instance_, &dataset, seed, e); });
   ready_ = true;
+  loaded_from_.clear();
 }
 
 void ModelInstance::check_batch(std::span<const HighLevelState> s, std::span<const double> params, ModelKind kind,
@@ -138,7 +139,7 @@ std::vector<HighLevelState> ModelInstance::predict(std::span<const HighLevelStat
   for (const decant_state& row : out) {
     const HighLevelState h = from_c_state(row);
     for (double v : h.as_array())
-      if (!std::isfinite(v)) throw PluginError(type_.library(), DECANT_ERROR, subject() + ": predict returned NaN or inf");
+      if (!std::isfinite(v)) non_finite("predict returned NaN or inf");
     next.push_back(h);
   }
   return next;
@@ -159,8 +160,7 @@ std::vector<Deviation> ModelInstance::predict_deviation(std::span<const HighLeve
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!std::isfinite(mean[i]) || !(stddev[i] >= 0) || !std::isfinite(stddev[i]))
-      throw PluginError(type_.library(), DECANT_ERROR,
-                        subject() + ": predict_deviation returned a non-finite mean or a negative or non-finite std");
+      non_finite("predict_deviation returned a non-finite mean or a negative or non-finite std");
     out.push_back({mean[i], stddev[i]});
   }
   return out;
@@ -187,6 +187,15 @@ void ModelInstance::load(const std::string& path) {
     detail::call_plugin(type_.library(), subject(), "load",
                         [&](decant_error* e) { return c.load(instance_, path.c_str(), e); });
   ready_ = true;
+  loaded_from_ = c.load ? path : "";
+}
+
+void ModelInstance::non_finite(const char* what) const {
+  if (!loaded_from_.empty())
+    throw PluginError(type_.library(), DECANT_INVALID_ARGUMENT,
+                      loaded_from_ + ": " + subject() + " loaded from this file " + what +
+                          " (the file is corrupt or forged)");
+  throw PluginError(type_.library(), DECANT_ERROR, subject() + ": " + what);
 }
 
 }  // namespace decant::plugin

@@ -91,13 +91,16 @@ class ModelInstance {
   std::vector<Deviation> predict_deviation(std::span<const HighLevelState> s, std::span<const double> params) const;
   HighLevelState predict(const HighLevelState& s, std::span<const double> params) const;
   Deviation predict_deviation(const HighLevelState& s, std::span<const double> params) const;
-  // Model types without save/load (no state) write and read nothing.
+  // Model types without save/load (no state) write and read nothing. Once loaded, a
+  // non-finite prediction is blamed on the file (bad input: a corrupt or forged model
+  // that passed the loader's checks), not on the plugin.
   void save(const std::string& path) const;
   void load(const std::string& path);
 
  private:
   void check_batch(std::span<const HighLevelState> s, std::span<const double> params, ModelKind kind,
                    const char* callback) const;
+  [[noreturn]] void non_finite(const char* what) const;
   std::string subject() const;
 
   ModelType type_;
@@ -105,6 +108,7 @@ class ModelInstance {
   std::uint32_t num_params_ = 0;
   void* instance_ = nullptr;
   bool ready_ = false;
+  std::string loaded_from_;  // the model file, if the state came from one
 };
 
 }  // namespace decant::plugin

@@ -9,7 +9,8 @@ decant_add_test(reliability_tests
   plugin_search_test.cpp
   config_limits_test.cpp
   output_lock_test.cpp
+  forged_model_test.cpp
 )
-target_link_libraries(reliability_tests PRIVATE decant_planners nlohmann_json::nlohmann_json)
+target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
 add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_kinematic decant_random_forest
                  decant_gaussian_process)

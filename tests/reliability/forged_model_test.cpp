@@ -1,0 +1,81 @@
+// Model files that pass the loader's structural checks but hold forged numbers. The
+// reproducer: a GP MDE with one value replaced by 1e300 (checksum recomputed) loaded,
+// then predicted NaN, and `decant plan` exited 1 (internal failure) instead of 2.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "engine/plugin/registry.hpp"
+#include "models/model_file.hpp"
+#include "tests/reliability/reliability_support.hpp"
+
+namespace decant::plugin {
+namespace {
+
+using testing::TempDir;
+
+const PluginRegistry& registry() {
+  static const PluginRegistry r = [] {
+    PluginRegistry reg;
+    reg.load(testing::build_dir() + "/bin/plugins");
+    return reg;
+  }();
+  return r;
+}
+
+// A file's bytes with the 8 bytes at `offset` replaced by `value`, checksum made valid.
+std::string forged(std::string file, std::size_t offset, double value) {
+  std::memcpy(file.data() + offset, &value, 8);
+  const std::uint64_t sum = fnv1a64(std::string_view(file).substr(0, file.size() - kModelFileChecksumSize));
+  std::memcpy(file.data() + file.size() - kModelFileChecksumSize, &sum, 8);
+  return file;
+}
+
+TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
+  const ModelType& type = registry().model_type("gaussian_process_mde");
+  const std::uint32_t params = static_cast<std::uint32_t>(registry().skill("pour").num_params());
+  ModelInstance mde = type.create("pour", params, R"({"restarts": 0})");
+  Transitions rows;
+  rows.num_params = params;
+  for (int i = 0; i < 6; ++i) {
+    const HighLevelState s{0.1 * i, 0.4, 0, 1, 0};
+    const std::vector<double> p(params, 1.2 + 0.1 * i);
+    rows.add(s, p, s, 0.05 * i);
+  }
+  mde.fit(rows, 1);
+  const TempDir dir("forged");
+  const std::string path = (dir / "pour.mde.model").string();
+  mde.save(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  // Every 8-byte window of the payload set to 1e300, in turn: the file is refused at load
+  // or its predictions are finite or they are refused as bad input; never an internal failure.
+  const HighLevelState query{0.2, 0.4, 0, 1, 0};
+  const std::vector<double> query_params(params, 1.5);
+  int refused_at_load = 0, refused_at_prediction = 0;
+  for (std::size_t offset = kModelFileHeaderSize; offset + 8 + kModelFileChecksumSize <= original.size(); ++offset) {
+    testing::write_text(path, forged(original, offset, 1e300));
+    ModelInstance loaded = type.create("pour", params, "{}");
+    try {
+      loaded.load(path);
+    } catch (const PluginError& e) {
+      EXPECT_EQ(e.status(), DECANT_INVALID_ARGUMENT) << offset << ": " << e.what();
+      ++refused_at_load;
+      continue;
+    }
+    try {
+      loaded.predict_deviation(query, query_params);
+    } catch (const PluginError& e) {
+      EXPECT_EQ(e.status(), DECANT_INVALID_ARGUMENT) << offset << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("corrupt or forged"), std::string::npos) << e.what();
+      ++refused_at_prediction;
+    }
+  }
+  EXPECT_GT(refused_at_load, 0);
+  EXPECT_GT(refused_at_prediction, 0);  // the reproducer's case is among them
+}
+
+}  // namespace
+}  // namespace decant::plugin

@@ -154,7 +154,7 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw SceneError(source, "", std::string("not valid JSON: ") + e.what());
   }
   SceneDef scene;

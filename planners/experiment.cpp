@@ -134,7 +134,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
   constexpr int kMaxGoals = 100'000;

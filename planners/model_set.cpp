@@ -186,7 +186,7 @@ Manifest parse_manifest(const std::string& text, const std::string& source) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
   if (!root.is_object()) manifest_error(source, "(top level)", "expected an object");

@@ -9,7 +9,7 @@ Options::Options(const std::string& model, const std::string& json, const std::s
     : model_(model) {
   try {
     json_ = nlohmann::json::parse(json.empty() ? "{}" : json);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw sdk::InvalidArgument(model + ": options are not valid JSON: " + e.what());
   }
   if (!json_.is_object()) throw sdk::InvalidArgument(model + ": options must be a JSON object, got " + json);

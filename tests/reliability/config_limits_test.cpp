@@ -50,6 +50,8 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
     EXPECT_NE(message.find(std::string("hostile.json: ") + c.field), std::string::npos) << c.config << "\n" << message;
   }
   EXPECT_EQ(refusal(R"({"tasks": {"pour_point": [0.5, 0.1]}, "threads": 1})"), "");
+  // Found by fuzz_experiment_config: 1e400 is out_of_range for the JSON parser, not parse_error.
+  EXPECT_NE(refusal(R"({"planner": {"weight": 1001e308}})").find("hostile.json: not valid JSON"), std::string::npos);
 }
 
 const plugin::PluginRegistry& registry() {
@@ -98,14 +100,16 @@ TEST(ConfigLimits, AnExperimentOnAnAbortingSceneExitsTwo) {
                             {"dt.json", "solver.time_step"});
 }
 
-std::string manifest_refusal(const json& manifest) {
+std::string manifest_refusal_text(const std::string& text) {
   try {
-    parse_manifest(manifest.dump(), "manifest.json");
+    parse_manifest(text, "manifest.json");
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
   return "";
 }
+
+std::string manifest_refusal(const json& manifest) { return manifest_refusal_text(manifest.dump()); }
 
 json written_manifest() {
   return json::parse(R"({"round": 1, "skills": {"pour": {"beta": 1.0, "d_max": 0.3,
@@ -133,6 +137,7 @@ TEST(ManifestLimits, EveryFieldIsCheckedByTypeAndRange) {
   json round = written_manifest();
   round["round"] = 4294967297ull;
   EXPECT_NE(manifest_refusal(round).find("round"), std::string::npos);
+  EXPECT_NE(manifest_refusal_text(R"({"round": 11e308})").find("manifest.json: not valid JSON"), std::string::npos);
   json lonely = written_manifest();
   lonely["skills"]["pour"]["deviation_file"] = "";
   EXPECT_NE(manifest_refusal(lonely).find("come together"), std::string::npos);

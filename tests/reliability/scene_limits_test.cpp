@@ -54,6 +54,16 @@ TEST(SceneLimits, IntegersAreNeverNarrowed) {
   EXPECT_NE(refusal(with_solver("substeps", 2.5)).find("expected an integer"), std::string::npos);
 }
 
+TEST(SceneLimits, ANumberBeyondDoubleIsInvalidJsonNotAnInternalError) {
+  // Found by fuzz_scene: the JSON parser reports 1e400 as out_of_range, not parse_error.
+  try {
+    parse_scene_json(R"({"solver": {"time_step": 1e400}, "containers": [], "fluid_blocks": []})", "big.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("big.json: not valid JSON"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneLimits, WorkPerStepIsBounded) {
   EXPECT_NE(refusal(with_solver("substeps", 1000000)).find("solver.substeps: must be in [1, 100]"), std::string::npos);
   EXPECT_NE(refusal(with_solver("iterations", 1000000)).find("solver.iterations: must be in [1, 100]"),

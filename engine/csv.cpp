@@ -1,5 +1,6 @@
 #include "engine/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +79,12 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
       for (const auto& c : cells) {
         if (c.empty())
           throw CsvError(source + ": line " + std::to_string(line_number) + ": empty column name in the header");
+        // Names are text: no control characters, and no byte-order mark (one that is not
+        // the file's first bytes would make the header unreadable once written back).
+        if (std::any_of(c.begin(), c.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; }) ||
+            c.find("\xEF\xBB\xBF") != std::string::npos)
+          throw CsvError(source + ": line " + std::to_string(line_number) +
+                         ": a column name holds a control character or a byte-order mark");
         if (!seen.insert(c).second) throw CsvError(source + ": duplicate column '" + c + "'");
       }
       table.columns = cells;

@@ -45,6 +45,19 @@ TEST(TableLimits, AByteOrderMarkIsNotPartOfTheHeader) {
   EXPECT_EQ(t.rows.at(0).at(1), 2.0);
 }
 
+TEST(TableLimits, ColumnNamesAreText) {
+  // Found by fuzz_dataset_csv: a header "\r<BOM>" named a column with a byte-order mark,
+  // which the file written back could not be read from.
+  for (const std::string header : {"\r\xEF\xBB\xBF", "x,\x01y", "x,y\x7f"}) {
+    try {
+      parse_csv(header + "\n1,2\n", "names.csv");
+      ADD_FAILURE() << "accepted";
+    } catch (const CsvError& e) {
+      EXPECT_NE(std::string(e.what()).find("names.csv: line 1: a column name holds"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TableLimits, BinaryContentIsRefusedNamingTheLine) {
   try {
     parse_csv(std::string("x,y\n1,2\n3,\0", 11), "nul.csv");

@@ -1,0 +1,81 @@
+// Fuzzing: writes the seed inputs that are not plain files of the repository, each made
+// from the repository's own data: a forest and a GP fitted on the recorded Pour
+// transitions, a tiny scene, a PLY frame of the small pouring scene, the default experiment
+// configuration and a manifest in the experiment's format.
+//   fuzz_seeds SOURCE_DIR OUT_DIR   (writes OUT_DIR/<target>/*)
+#include <cstdio>
+#include <filesystem>
+
+#include "engine/atomic_file.hpp"
+#include "engine/csv.hpp"
+#include "engine/frames.hpp"
+#include "engine/simulation.hpp"
+#include "models/gaussian_process.hpp"
+#include "models/random_forest.hpp"
+#include "planners/experiment.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: fuzz_seeds SOURCE_DIR OUT_DIR\n");
+    return 2;
+  }
+  namespace fs = std::filesystem;
+  using namespace decant;
+  const fs::path source = argv[1], out = argv[2];
+  const auto folder = [&](const char* target) {
+    fs::create_directories(out / target);
+    return out / target;
+  };
+  const CsvTable data = read_csv((source / "tests/models/data/engine_pour_transitions.csv").string());
+  const std::size_t rows = std::min<std::size_t>(data.rows.size(), 12);  // small seeds mutate faster
+  RowMatrix x(rows, 2), y(rows, 1);
+  for (std::size_t r = 0; r < rows; ++r) {
+    x(r, 0) = data.rows[r][data.column_index("theta_d")];
+    x(r, 1) = data.rows[r][data.column_index("w_cc")];
+    y(r, 0) = data.rows[r][data.column_index("w_tc_next")];
+  }
+  RandomForestOptions forest_options;
+  forest_options.trees = 3;
+  forest_options.max_depth = 3;
+  RandomForestRegressor forest(forest_options);
+  forest.fit(x, y);
+  forest.save((folder("fuzz_forest_model") / "forest.model").string());
+  GaussianProcessOptions gp_options;
+  gp_options.restarts = 0;
+  GaussianProcessRegressor gp(gp_options);
+  gp.fit(x.topRows(6), y.topRows(6));
+  gp.save((folder("fuzz_gp_model") / "gp.model").string());
+
+  // A scene small enough that fuzz_scene steps it in milliseconds: two 6 cm glasses.
+  SceneDef tiny;
+  tiny.solver.particle_spacing = 0.01f;
+  tiny.solver.smoothing_radius = 0.018f;
+  tiny.solver.collision_distance = 0.002f;
+  tiny.solver.threads = 1;
+  tiny.bounds = {{-0.1f, -0.06f, 0.0f}, {0.2f, 0.06f, 0.15f}};
+  tiny.containers = {{"pourer", {0.06f, 0.06f, 0.06f}, 0.01f, {0.0f, 0.0f, 0.01f}, 0.0f, true},
+                     {"target", {0.06f, 0.06f, 0.04f}, 0.01f, {0.12f, 0.0f, 0.01f}, 0.0f, false}};
+  tiny.fluid_blocks = {{{-0.02f, -0.02f, 0.012f}, {0.02f, 0.02f, 0.052f}}};
+  write_file_atomically((folder("fuzz_scene") / "tiny.json").string(), scene_to_json(tiny));
+
+  Simulation sim(load_scene_file((source / "tests/planners/small_pour.json").string()), 1);
+  sim.step({0.0f, 0.005f, 0.01f});
+  write_ply_frame((folder("fuzz_ply_frame") / "frame.ply").string(), sim.model(), sim.state());
+
+  write_file_atomically((folder("fuzz_experiment_config") / "default.json").string(),
+                        planning::experiment_config_to_json(planning::default_experiment_config()));
+  write_file_atomically((folder("fuzz_manifest") / "manifest.json").string(), R"({
+  "round": 1,
+  "skills": {
+    "move_pourer": {"beta": 1.0, "d_max": 0.08, "deviation_estimator": "gaussian_process_mde",
+                    "deviation_file": "round_1/move_pourer.kinematic_move_pourer.gaussian_process_mde.model",
+                    "model": "kinematic_move_pourer", "model_file": "", "model_options": {}},
+    "pour": {"beta": 1.0, "d_max": 0.3, "deviation_estimator": "gaussian_process_mde",
+             "deviation_file": "round_1/pour.random_forest.gaussian_process_mde.model",
+             "model": "random_forest", "model_file": "round_1/pour.random_forest.model",
+             "model_options": {"max_depth": 20, "trees": 100}}
+  }
+}
+)");
+  return 0;
+}

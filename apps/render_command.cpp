@@ -69,11 +69,20 @@ void print_outputs(const render::RolloutRecorder& recorder, const std::vector<st
 
 // Frames of a rollout exported by `decant simulate --export`, in file-name (= step) order.
 std::vector<std::filesystem::path> ply_frames(const std::string& directory, int every) {
-  if (!std::filesystem::is_directory(directory))
+  std::error_code ec;
+  if (!std::filesystem::is_directory(directory, ec))
     throw std::invalid_argument("--frames " + directory + ": not a directory");
   std::vector<std::filesystem::path> all;
-  for (const auto& entry : std::filesystem::directory_iterator(directory))
-    if (entry.is_regular_file() && entry.path().extension() == ".ply") all.push_back(entry.path());
+  // Error codes, not exceptions: an unreadable entry (a symlink loop) is bad input, exit 2.
+  std::filesystem::directory_iterator it(directory, ec);
+  for (; !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    if (it->path().extension() != ".ply") continue;
+    std::error_code entry_error;
+    const bool regular = it->is_regular_file(entry_error);
+    if (entry_error) throw std::invalid_argument(it->path().string() + ": cannot read: " + entry_error.message());
+    if (regular) all.push_back(it->path());
+  }
+  if (ec) throw std::invalid_argument("--frames " + directory + ": cannot list the folder: " + ec.message());
   std::sort(all.begin(), all.end());
   if (all.empty()) throw std::invalid_argument("--frames " + directory + ": no .ply frames in it");
   std::vector<std::filesystem::path> chosen;

@@ -73,5 +73,14 @@ TEST(FrameLimits, RenderExitsTwoNamingTheFrame) {
   }
 }
 
+TEST(FrameLimits, ASymlinkLoopAmongTheFramesIsBadInput) {
+  const TempDir dir("frame-loop");
+  std::filesystem::create_directories(dir / "frames");
+  std::filesystem::create_symlink("loop.ply", dir / "frames" / "loop.ply");
+  const auto r = testing::run_command(testing::decant_binary() + " render --frames " + (dir / "frames").string() +
+                                      " --out " + (dir / "out").string() + " --quiet");
+  testing::expect_bad_input(r, {"loop.ply", "cannot read"});
+}
+
 }  // namespace
 }  // namespace decant

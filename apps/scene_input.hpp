@@ -3,6 +3,7 @@
 // a run driven by an actions CSV.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "engine/actions.hpp"
@@ -13,8 +14,9 @@ namespace decant::cli {
 // Throws SceneError naming the file and the field (the camera too).
 SceneDef load_scene(const std::string& path);
 
-// --steps, or without it the default extended to the last action row. Rows after an
-// explicit --steps are not run; a note on stderr says so.
-int steps_with_actions(int steps, bool steps_given, const ActionSchedule& actions);
+// --steps, or without it the default extended to the last action row, for a run that
+// starts after `first_step` (a snapshot's step). Rows after an explicit --steps are not
+// run; a note on stderr says so.
+int steps_with_actions(int steps, bool steps_given, const ActionSchedule& actions, std::int64_t first_step = 0);
 
 }  // namespace decant::cli

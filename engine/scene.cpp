@@ -183,6 +183,8 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.read("wall_friction", s.wall_friction);
     r.read("gravity", s.gravity);
     r.read("rest_density", s.rest_density);
+    r.read("max_speed", s.max_speed);
+    r.read("max_angular_speed", s.max_angular_speed);
     r.read("jitter", s.jitter);
     r.read("threads", s.threads);
     r.read("seed", s.seed);
@@ -326,6 +328,10 @@ void validate_scene(const SceneDef& scene) {
   require_range(f, "solver.wall_friction", s.wall_friction, 0, 1);
   require_vector_range(f, "solver.gravity", s.gravity, 1000, " m/s^2");
   require_range(f, "solver.rest_density", s.rest_density, 1, 1e5, " kg/m^3");
+  if (!(s.max_speed > 0)) throw SceneError(f, "solver.max_speed", "must be positive");
+  require_range(f, "solver.max_speed", s.max_speed, 0, 100, " m/s");
+  if (!(s.max_angular_speed > 0)) throw SceneError(f, "solver.max_angular_speed", "must be positive");
+  require_range(f, "solver.max_angular_speed", s.max_angular_speed, 0, 100, " rad/s");
   if (!(s.jitter >= 0 && s.jitter < 0.5f * s.particle_spacing))
     throw SceneError(f, "solver.jitter", "must be in [0, half the particle spacing)");
   require_range(f, "solver.threads", s.threads, 1, limits::kThreads);
@@ -442,6 +448,8 @@ std::string scene_to_json(const SceneDef& scene) {
                     {"wall_friction", s.wall_friction},
                     {"gravity", vec(s.gravity)},
                     {"rest_density", s.rest_density},
+                    {"max_speed", s.max_speed},
+                    {"max_angular_speed", s.max_angular_speed},
                     {"jitter", s.jitter},
                     {"threads", s.threads},
                     {"seed", s.seed},

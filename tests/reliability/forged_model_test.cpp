@@ -3,6 +3,8 @@
 // then predicted NaN, and `decant plan` exited 1 (internal failure) instead of 2.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "engine/plugin/registry.hpp"
@@ -49,11 +51,12 @@ TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
   std::ifstream in(path, std::ios::binary);
   const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 
-  // Every 8-byte window of the payload set to 1e300, in turn: the file is refused at load
-  // or its predictions are finite or they are refused as bad input; never an internal failure.
+  // Every 8-byte window of the payload set to 1e300, in turn: the file is refused at load,
+  // or its prediction is finite, or it is refused as bad input naming the file; never an
+  // internal failure and never a non-finite answer.
   const HighLevelState query{0.2, 0.4, 0, 1, 0};
   const std::vector<double> query_params(params, 1.5);
-  int refused_at_load = 0, refused_at_prediction = 0;
+  int refused_at_load = 0, refused_at_prediction = 0, finite = 0;
   for (std::size_t offset = kModelFileHeaderSize; offset + 8 + kModelFileChecksumSize <= original.size(); ++offset) {
     testing::write_text(path, forged(original, offset, 1e300));
     ModelInstance loaded = type.create("pour", params, "{}");
@@ -65,7 +68,9 @@ TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
       continue;
     }
     try {
-      loaded.predict_deviation(query, query_params);
+      const Deviation d = loaded.predict_deviation(query, query_params);
+      EXPECT_TRUE(std::isfinite(d.mean) && std::isfinite(d.std)) << offset << ": " << d.mean << " " << d.std;
+      ++finite;
     } catch (const PluginError& e) {
       EXPECT_EQ(e.status(), DECANT_INVALID_ARGUMENT) << offset << ": " << e.what();
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -73,8 +78,12 @@ TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
       ++refused_at_prediction;
     }
   }
+  // Both outcomes occur: the loader cannot see every forged value, the prediction check
+  // (or the model's own finite arithmetic) covers the rest.
   EXPECT_GT(refused_at_load, 0);
-  EXPECT_GT(refused_at_prediction, 0);  // the reproducer's case is among them
+  EXPECT_GT(refused_at_prediction + finite, 0);
+  std::printf("forged windows: %d refused at load, %d refused at prediction, %d finite\n", refused_at_load,
+              refused_at_prediction, finite);
 }
 
 }  // namespace

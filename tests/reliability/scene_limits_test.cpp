@@ -39,6 +39,8 @@ TEST(SceneLimits, ValuesThatAbortedInEmbreeAreRefusedNamingTheField) {
   EXPECT_NE(refusal(with_solver("vorticity", 1e30)).find("solver.vorticity"), std::string::npos);
   EXPECT_NE(refusal(with_solver("gravity", json::array({0, 0, -1e30}))).find("solver.gravity[2]"), std::string::npos);
   EXPECT_NE(refusal(with_solver("rest_density", 1e30)).find("solver.rest_density"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("max_speed", 1e30)).find("solver.max_speed: must be in"), std::string::npos);
+  EXPECT_NE(refusal(with_solver("max_angular_speed", 0)).find("solver.max_angular_speed"), std::string::npos);
   EXPECT_EQ(refusal(with_solver("time_step", 0.005)), "");  // an ordinary value still passes
 }
 
@@ -98,8 +100,9 @@ TEST(SceneLimits, GeometryThatWouldExplodeIsRefused) {
   below["containers"][1]["position"] = json::array({0.55, 0, -5});
   EXPECT_NE(refusal(below).find("containers[1].position: container reaches below the floor"), std::string::npos);
   json twice = testing::shipped_scene();
+  const std::string copy = "fluid_blocks[" + std::to_string(twice["fluid_blocks"].size()) + "]";
   twice["fluid_blocks"].push_back(twice["fluid_blocks"][0]);
-  EXPECT_NE(refusal(twice).find("fluid_blocks[1]: block overlaps fluid_blocks[0]"), std::string::npos);
+  EXPECT_NE(refusal(twice).find(copy + ": block overlaps fluid_blocks[0]"), std::string::npos) << refusal(twice);
   for (const std::string& name : {std::string("pour\0er", 7), std::string("pour\rer"), std::string("a b"),
                                  std::string(65, 'x'), std::string()}) {
     json named = testing::shipped_scene();

@@ -20,6 +20,10 @@ inline constexpr std::size_t kJsonFileBytes = 16 * kMiB;
 inline constexpr std::size_t kCsvFileBytes = 64 * kMiB;
 // A PLY frame (binary; its vertex count is checked against its length): ~150 M particles.
 inline constexpr std::size_t kFrameFileBytes = 4096 * kMiB;
+// The step count a snapshot may carry (runs continued from snapshots add up).
+inline constexpr std::int64_t kSnapshotSteps = 1'000'000'000'000;
+// A container's angle in a snapshot, rad (rotations are not wrapped while running).
+inline constexpr double kSnapshotAngle = 100;
 // Time steps one command may run, and the last step an actions row may name.
 inline constexpr std::int64_t kSteps = 10'000'000;
 inline constexpr int kThreads = 256;

@@ -3,11 +3,11 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "engine/atomic_file.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant {
 
@@ -20,7 +20,7 @@ constexpr std::size_t kParticleBytes = 6 * sizeof(float) + sizeof(std::uint32_t)
 constexpr std::size_t kPoseBytes = 4 * sizeof(float);
 
 std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis (0xcbf29ce484222325)
   for (const char c : bytes) {
     h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;
@@ -125,6 +125,9 @@ State decode_snapshot(const Model& model, std::string_view bytes, const std::str
   if (fingerprint != scene_fingerprint(model.scene()))
     fail("scene fingerprint", "saved for another scene (fingerprint " + hex(fingerprint) + ", " + model.scene().source +
                                   " has " + hex(scene_fingerprint(model.scene())) + ")");
+  if (n > static_cast<std::uint64_t>(model.scene().solver.max_particles))
+    fail("particles", std::to_string(n) + " particles, more than the scene's solver.max_particles (" +
+                          std::to_string(model.scene().solver.max_particles) + ")");
   if (containers != model.containers().size())
     fail("containers", std::to_string(containers) + " container poses, the scene has " +
                            std::to_string(model.containers().size()));
@@ -132,13 +135,30 @@ State decode_snapshot(const Model& model, std::string_view bytes, const std::str
   State state;
   state.step = r.get<std::int64_t>();
   state.time = r.get<double>();
-  if (state.step < 0 || !std::isfinite(state.time)) fail("step", "negative step or non-finite time");
+  if (state.step < 0 || state.step > limits::kSnapshotSteps)
+    fail("step", "must be in [0, " + std::to_string(limits::kSnapshotSteps) + "] (got " + std::to_string(state.step) +
+                     ")");
+  if (!(std::isfinite(state.time) && state.time >= 0)) fail("time", "must be finite and not negative");
+  // Every step keeps particles inside the bounds, so a speed is at most the bounds'
+  // diagonal per time step; anything else would carry the solver (and Embree) far outside.
+  const Box& b = model.bounds();
+  const Vec3 lo = b.min, hi = b.max;
+  const double extent = std::sqrt(double(hi.x - lo.x) * (hi.x - lo.x) + double(hi.y - lo.y) * (hi.y - lo.y) +
+                                  double(hi.z - lo.z) * (hi.z - lo.z));
+  const double max_speed = extent / model.solver().time_step;
   const char* names[] = {"x", "y", "z", "vx", "vy", "vz"};
+  const double lower[] = {lo.x, lo.y, lo.z, -max_speed, -max_speed, -max_speed};
+  const double upper[] = {hi.x, hi.y, hi.z, max_speed, max_speed, max_speed};
   std::vector<float>* arrays[] = {&state.x, &state.y, &state.z, &state.vx, &state.vy, &state.vz};
   for (int a = 0; a < 6; ++a) {
     r.get_array(*arrays[a], n);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite((*arrays[a])[i])) fail(std::string(names[a]) + "[" + std::to_string(i) + "]", "not finite");
+    for (std::size_t i = 0; i < n; ++i) {
+      const float v = (*arrays[a])[i];
+      if (!(lower[a] <= v && v <= upper[a]))
+        fail(std::string(names[a]) + "[" + std::to_string(i) + "]",
+             "must be in [" + std::to_string(lower[a]) + ", " + std::to_string(upper[a]) + "] (got " +
+                 std::to_string(v) + ")");
+    }
   }
   r.get_array(state.id, n);
   std::vector<bool> seen(n, false);
@@ -150,10 +170,11 @@ State decode_snapshot(const Model& model, std::string_view bytes, const std::str
   state.container_poses.resize(containers);
   for (std::size_t c = 0; c < containers; ++c) {
     Pose& p = state.container_poses[c];
-    for (float* v : {&p.x, &p.y, &p.z, &p.theta}) {
-      *v = r.get<float>();
-      if (!std::isfinite(*v)) fail("pose[" + std::to_string(c) + "]", "not finite");
-    }
+    for (float* v : {&p.x, &p.y, &p.z, &p.theta}) *v = r.get<float>();
+    if (!(lo.x <= p.x && p.x <= hi.x && lo.y <= p.y && p.y <= hi.y && lo.z <= p.z && p.z <= hi.z))
+      fail("pose[" + std::to_string(c) + "]", "the container's position must be inside the world bounds");
+    if (!(std::abs(p.theta) <= limits::kSnapshotAngle))
+      fail("pose[" + std::to_string(c) + "]", "the angle must be within +-100 rad");
   }
   return state;
 }
@@ -163,11 +184,12 @@ void save_snapshot(const std::string& path, const Model& model, const State& sta
 }
 
 State load_snapshot(const std::string& path, const Model& model) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SnapshotError(path, "", "cannot open the file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return decode_snapshot(model, bytes.view(), path);
+  // No snapshot of this scene is longer than its solver.max_particles allows.
+  const double longest = kHeaderSize + kChecksumSize + kPoseBytes * model.containers().size() +
+                         kParticleBytes * static_cast<double>(model.scene().solver.max_particles);
+  const std::string bytes =
+      read_input_file(path, input_file_limit(static_cast<std::size_t>(longest)), "a snapshot of this scene");
+  return decode_snapshot(model, bytes, path);
 }
 
 }  // namespace decant

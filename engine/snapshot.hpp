@@ -35,13 +35,17 @@ inline constexpr char kSnapshotMagic[8] = {'D', 'E', 'C', 'A', 'N', 'T', 'S', 'S
 inline constexpr std::uint32_t kSnapshotVersion = 1;
 
 std::string encode_snapshot(const Model& model, const State& state);
-// Checks magic, version, the scene fingerprint, the sizes against the length (before
-// allocating anything), the checksum, finite values and ids 0..N-1 each once.
+// Checks magic, version, the scene fingerprint, the sizes against the length and the
+// scene's solver.max_particles (before allocating anything), the checksum, ids 0..N-1 each
+// once, and every value against what a step can produce (README, "Input limits"):
+// positions and container positions inside the world bounds, speeds at most the bounds'
+// diagonal per time step, angles within +-100 rad, 0 <= step <= 10^12, time finite.
 State decode_snapshot(const Model& model, std::string_view bytes, const std::string& source = "<memory>");
 
 // Written atomically. Throws std::runtime_error naming the path when it cannot be written.
 void save_snapshot(const std::string& path, const Model& model, const State& state);
-// Throws SnapshotError naming the path.
+// Throws SnapshotError naming the path, or InputFileError for a file that cannot be read
+// or is longer than a snapshot of solver.max_particles particles can be.
 State load_snapshot(const std::string& path, const Model& model);
 
 }  // namespace decant

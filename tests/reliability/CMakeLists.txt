@@ -10,6 +10,7 @@ decant_add_test(reliability_tests
   config_limits_test.cpp
   output_lock_test.cpp
   forged_model_test.cpp
+  snapshot_limits_test.cpp
 )
 target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
 add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_kinematic decant_random_forest

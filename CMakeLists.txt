@@ -12,7 +12,7 @@ endif()
 
 option(DECANT_WERROR "Treat compiler warnings as errors" OFF)
 option(DECANT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(DECANT_TSAN "Build with ThreadSanitizer (tests/tsan.supp lists the suppressions)" OFF)
+option(DECANT_TSAN "Build with ThreadSanitizer" OFF)
 option(DECANT_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; ASan + UBSan + coverage)" OFF)
 option(DECANT_BUILD_TESTS "Build the test suite" ON)
 option(DECANT_BUILD_BENCHMARKS "Build the benchmarks" ON)

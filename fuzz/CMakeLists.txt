@@ -16,9 +16,10 @@ decant_add_fuzzer(fuzz_forest_model decant_models)
 decant_add_fuzzer(fuzz_gp_model decant_models)
 decant_add_fuzzer(fuzz_experiment_config decant_planners)
 decant_add_fuzzer(fuzz_manifest decant_planners)
+decant_add_fuzzer(fuzz_snapshot decant_engine decant_models)
 
 # Writes the seeds made from the repository's data (fuzz/run_fuzzers.sh runs it).
 add_executable(fuzz_seeds fuzz_seeds.cpp)
 target_link_libraries(fuzz_seeds PRIVATE decant_options decant_engine decant_models decant_planners)
 add_custom_target(fuzzers DEPENDS fuzz_scene fuzz_actions fuzz_dataset_csv fuzz_ply_frame fuzz_forest_model fuzz_gp_model
-                  fuzz_experiment_config fuzz_manifest fuzz_seeds)
+                  fuzz_experiment_config fuzz_manifest fuzz_snapshot fuzz_seeds)

@@ -1,6 +1,6 @@
 // Fuzzing: writes the seed inputs that are not plain files of the repository, each made
 // from the repository's own data: a forest and a GP fitted on the recorded Pour
-// transitions, a tiny scene, a PLY frame of the small pouring scene, the default experiment
+// transitions, a tiny scene and a snapshot of it, a PLY frame of the small pouring scene, the default experiment
 // configuration and a manifest in the experiment's format.
 //   fuzz_seeds SOURCE_DIR OUT_DIR   (writes OUT_DIR/<target>/*)
 #include <cstdio>
@@ -10,6 +10,8 @@
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
 #include "engine/simulation.hpp"
+#include "engine/snapshot.hpp"
+#include "fuzz/tiny_scene.hpp"
 #include "models/gaussian_process.hpp"
 #include "models/random_forest.hpp"
 #include "planners/experiment.hpp"
@@ -46,17 +48,11 @@ int main(int argc, char** argv) {
   gp.fit(x.topRows(6), y.topRows(6));
   gp.save((folder("fuzz_gp_model") / "gp.model").string());
 
-  // A scene small enough that fuzz_scene steps it in milliseconds: two 6 cm glasses.
-  SceneDef tiny;
-  tiny.solver.particle_spacing = 0.01f;
-  tiny.solver.smoothing_radius = 0.018f;
-  tiny.solver.collision_distance = 0.002f;
-  tiny.solver.threads = 1;
-  tiny.bounds = {{-0.1f, -0.06f, 0.0f}, {0.2f, 0.06f, 0.15f}};
-  tiny.containers = {{"pourer", {0.06f, 0.06f, 0.06f}, 0.01f, {0.0f, 0.0f, 0.01f}, 0.0f, true},
-                     {"target", {0.06f, 0.06f, 0.04f}, 0.01f, {0.12f, 0.0f, 0.01f}, 0.0f, false}};
-  tiny.fluid_blocks = {{{-0.02f, -0.02f, 0.012f}, {0.02f, 0.02f, 0.052f}}};
+  const SceneDef tiny = fuzz::tiny_scene();
   write_file_atomically((folder("fuzz_scene") / "tiny.json").string(), scene_to_json(tiny));
+  Simulation tiny_sim(tiny, 1);
+  for (int k = 0; k < 3; ++k) tiny_sim.step({0.0f, 0.001f, 0.01f});
+  save_snapshot((folder("fuzz_snapshot") / "tiny.snapshot").string(), tiny_sim.model(), tiny_sim.state());
 
   Simulation sim(load_scene_file((source / "tests/planners/small_pour.json").string()), 1);
   sim.step({0.0f, 0.005f, 0.01f});

@@ -18,7 +18,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
 build=$(cd "$build" && pwd)
 all=(fuzz_scene fuzz_actions fuzz_dataset_csv fuzz_ply_frame fuzz_forest_model fuzz_gp_model
-     fuzz_experiment_config fuzz_manifest)
+     fuzz_experiment_config fuzz_manifest fuzz_snapshot)
 targets=("$@")
 ((${#targets[@]})) || targets=("${all[@]}")
 for t in "${targets[@]}" fuzz_seeds; do

@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "apps/experiment_figures.hpp"
 #include "apps/input_errors.hpp"
 #include "apps/mpi_team.hpp"
+#include "apps/output_paths.hpp"
 #include "apps/plugin_options.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
@@ -213,9 +215,10 @@ int plan_command(int argc, char** argv) {
                 "with --simulator: seconds one search may simulate (0: no limit, the default)", &budget_seconds)
         .option("config", "FILE", "experiment configuration (scene, skills, planner settings); default:\n"
                                   "DIR/config.json with --models, else the built-in defaults", &config_path)
-        .option("seed", "S", "seed of the parameter sampler (default 0)", &seed)
-        .option("threads", "T", "engine threads (default: the configuration's)", &threads)
-        .option("export", "DIR", "write the execution's frames and measure.csv to DIR", &export_dir)
+        .option("seed", "S", "seed of the parameter sampler (default 0)", &seed, 0, LLONG_MAX)
+        .option("threads", "T", "engine threads (default: the configuration's)", &threads, 0, limits::kThreads)
+        .option("export", "DIR", "write the execution's frames and measure.csv to DIR (locked while running)",
+                &export_dir)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Without --models each configured skill plans with its initial model (by default the\n"
                 "kinematic MovePourer model and the Pour prior); they have no MDEs, so add\n"
@@ -228,7 +231,6 @@ int plan_command(int argc, char** argv) {
                 "Example: decant plan --task water-in-box --goal 0.3 --models results/ --simulator");
     if (!args.parse(argc, argv)) return kExitOk;
     if (task_name.empty() || goal_text.empty()) throw UsageError("--task and --goal are required");
-    if (seed < 0) throw UsageError("--seed must not be negative");
     if (use_simulator && no_preconditions)
       throw UsageError("--simulator needs model preconditions: the control plans every edge with its cheap model");
     if (fit_simulator_mde && (!use_simulator || models_dir.empty()))
@@ -294,8 +296,12 @@ int plan_command(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", warning.c_str());
     if (!result.found) return kExitFailure;
 
+    std::optional<OutputLock> lock;
     std::optional<FrameExporter> exporter;
-    if (!export_dir.empty()) exporter.emplace(export_dir, sim.model(), 1);
+    if (!export_dir.empty()) {
+      lock.emplace(export_dir);
+      exporter.emplace(export_dir, sim.model(), 1);
+    }
     const auto observer = [&](const Simulation& s, const plugin::SkillStep&) {
       if (exporter) exporter->export_frame(s.state());
     };
@@ -318,7 +324,7 @@ int experiment_command(int argc, char** argv) {
     std::string config_path, out_dir = "experiment";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0;
-    long long seed = -1;
+    long long seed = 0;
     bool no_figures = false;
     ArgParser args("experiment",
                    "Runs the paper's protocol: plan and execute N_f goals with the prior models (D_f), fit the\n"
@@ -326,10 +332,12 @@ int experiment_command(int argc, char** argv) {
                    "then plan 50 test goals per task with model preconditions (\"ours\") and without\n"
                    "(\"control\"), execute every plan found, and print the Figure-4 table.");
     args.option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
-        .option("out", "DIR", "output folder (default: experiment); re-running with it resumes", &out_dir)
-        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
-        .option("seed", "S", "seed of all randomness (default 0)", &seed)
-        .option("threads", "T", "engine threads (default 2)", &threads)
+        .option("out", "DIR", "output folder (default: experiment; locked while running); re-running with it resumes",
+                &out_dir)
+        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds, 1,
+                planning::kMaxRounds)
+        .option("seed", "S", "seed of all randomness (default 0)", &seed, 0, LLONG_MAX)
+        .option("threads", "T", "engine threads (default 2; may change on resume)", &threads, 1, limits::kThreads)
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
@@ -340,12 +348,15 @@ int experiment_command(int argc, char** argv) {
                 "experiment ...' the goals are spread over N ranks; --threads is per rank.");
     if (!args.parse(argc, argv)) return kExitOk;
     planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads);
-    if (args.given("seed") && seed < 0) throw UsageError("--seed must not be negative");
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
 
     processes = std::make_unique<CommandTeam>();
+    // Held by the rank that writes, to the end (Figure 5 is written after the protocol); a
+    // second writer gets exit 2.
+    std::optional<OutputLock> lock;
+    if (processes->is_root()) lock.emplace(out_dir);
     const auto threads_per_rank = limit_threads(processes->team(), config.threads);
     ConsoleObserver console;
     const planning::ExperimentResults results = planning::run_experiment(
@@ -402,6 +413,8 @@ int study_command(int argc, char** argv) {
     const plugin::PluginRegistry registry = load_registry(plugins);
 
     processes = std::make_unique<CommandTeam>();
+    std::optional<OutputLock> lock;  // the writing rank's, as in 'experiment'
+    if (processes->is_root()) lock.emplace(out_dir);
     const auto threads_per_rank = limit_threads(processes->team(), study.experiment.threads);
     ConsoleObserver console;
     const planning::StudyResults results = planning::run_study(
@@ -459,6 +472,8 @@ int trade_off_command(int argc, char** argv) {
     const plugin::PluginRegistry registry = load_registry(plugins);
 
     processes = std::make_unique<CommandTeam>();
+    std::optional<OutputLock> lock;  // not while a study writes there, nor two trade-offs at once
+    if (processes->is_root()) lock.emplace(dir);
     const auto threads_per_rank = limit_threads(processes->team(), threads > 0 ? threads : 2);
     ConsoleObserver console;
     const planning::TradeOffResults results = planning::run_trade_off(

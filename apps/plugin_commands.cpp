@@ -1,6 +1,8 @@
 // `decant plugins` lists the skills and effect models the plugin host finds; `decant
 // run-skill` runs one skill closed-loop from a scene's initial state (or a snapshot) and prints
 // (s, params, s').
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,7 +13,9 @@
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
 #include "apps/input_errors.hpp"
+#include "apps/output_paths.hpp"
 #include "apps/plugin_options.hpp"
+#include "apps/scene_input.hpp"
 #include "engine/frames.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
@@ -107,9 +111,10 @@ int plugins_command(int argc, char** argv) {
     args.repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("json", "print one JSON object instead of the listing", &as_json)
         .epilog(std::string(kPluginSearchEpilog) +
-                "Libraries that fail to load are reported on stderr; the listing still succeeds (exit 0).");
+                "This listing is the place to see why a library fails: here every library that fails\n"
+                "to load, --plugin ones too, is reported on stderr and the listing still succeeds (exit 0).");
     if (!args.parse(argc, argv)) return kExitOk;
-    const PluginRegistry registry = load_registry(extra);
+    const PluginRegistry registry = load_registry(extra, RequestedPlugins::ReportOnly);
     if (!as_json) {
       print_listing(registry);
       return kExitOk;
@@ -170,13 +175,14 @@ int run_skill_command(int argc, char** argv) {
                   &skill_names)
         .repeated("param", "NAME=VALUE", "a parameter of the --skill before it; those not given are sampled",
                   &param_pairs)
-        .option("seed", "S", "seed of the skills' samplers for parameters not given (default 0)", &seed)
-        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads)
+        .option("seed", "S", "seed of the skills' samplers for parameters not given (default 0)", &seed, 0,
+                LLONG_MAX)
+        .option("threads", "T", "worker threads (default: the scene's solver.threads)", &threads, 0, limits::kThreads)
         .option("settle", "SECONDS", "first let the water settle this long, the pourer held still (default 0)",
                 &settle_seconds)
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv, as 'decant simulate' does",
                 &export_dir)
-        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every)
+        .option("export-every", "K", "export a frame every K steps (default 10)", &export_every, 1, limits::kSteps)
         .option("from-state", "FILE", "start from a snapshot of SCENE ('decant simulate --save-state FILE')",
                 &from_state)
         .option("save-state", "FILE", "write the state after the last skill to FILE: an exact snapshot",
@@ -195,11 +201,9 @@ int run_skill_command(int argc, char** argv) {
                 "Exit codes: 0 ok, 1 internal failure, 2 bad input (scene, skill, parameters, precondition).");
     if (!args.parse(argc, argv)) return kExitOk;
     if (skill_names.empty()) throw UsageError("--skill is required");
-    if (seed < 0) throw UsageError("--seed must not be negative");
-    if (threads < 0) throw UsageError("--threads must be positive");
-    if (export_every < 1) throw UsageError("--export-every must be at least 1");
     if (!std::isfinite(settle_seconds) || settle_seconds < 0 || settle_seconds > 3600)
       throw UsageError("--settle must be in [0, 3600] seconds");
+    if (!save_state.empty()) check_output_file(save_state, "--save-state");
     const std::vector<SkillGroup> groups = skill_groups(argc, argv);
 
     const PluginRegistry registry = load_registry(extra);
@@ -209,12 +213,14 @@ int run_skill_command(int argc, char** argv) {
       skills.push_back(&registry.skill(g.skill));
       given.push_back(parse_params(*skills.back(), g.params));
     }
-    Simulation sim(load_scene_file(scene_path), threads);
+    Simulation sim(load_scene(scene_path), threads);
     if (!from_state.empty()) sim.set_state(load_snapshot(from_state, sim.model()));
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
 
+    std::optional<OutputLock> lock;
     std::optional<FrameExporter> exporter;
     if (!export_dir.empty()) {
+      lock.emplace(export_dir);
       exporter.emplace(export_dir, sim.model(), export_every);
       exporter->maybe_export(sim.state());
     }

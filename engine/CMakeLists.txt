@@ -7,6 +7,8 @@ add_library(decant_engine
   csv.cpp
   embree_mesh.cpp
   frames.cpp
+  input_limits.cpp
+  output_lock.cpp
   measure.cpp
   model.cpp
   neighbour_search.cpp

@@ -21,6 +21,7 @@
 #include "planners/goal_runner.hpp"
 #include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
+#include "planners/simulator_model.hpp"
 
 namespace decant::planning {
 
@@ -68,6 +69,16 @@ class ConfigReader {
       out = v->get<int>();
       if (out < min_value) fail(at(key), "must be at least " + std::to_string(min_value));
     }
+  }
+  void boolean(const char* key, bool& out) {
+    if (const json* v = find(key)) {
+      if (!v->is_boolean()) fail(at(key), "expected true or false");
+      out = v->get<bool>();
+    }
+  }
+  void non_negative(const char* key, double& out) {
+    number(key, out);
+    if (!(out >= 0)) fail(at(key), "must not be negative");
   }
   void seed(const char* key, std::uint64_t& out) {
     if (const json* v = find(key)) {
@@ -156,6 +167,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     pr.integer("max_depth", s.max_depth, 1);
     pr.number("timeout_seconds", s.timeout_seconds);
     pr.number("duplicate_distance", s.duplicate_distance);
+    pr.non_negative("simulated_edge_cost", s.simulated_edge_cost);
+    if (const json* v = pr.find("simulation_budget_steps")) {
+      if (!v->is_number_integer() || v->get<std::int64_t>() < 0)
+        pr.fail("planner.simulation_budget_steps", "expected a non-negative integer");
+      s.simulation_budget_steps = v->get<std::int64_t>();
+    }
+    pr.non_negative("simulation_budget_seconds", s.simulation_budget_seconds);
     pr.finish();
   }
   if (const json* t = r.find("tasks")) {
@@ -176,6 +194,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     er.integer("settle_steps", c.execution.settle_steps, 0);
     er.finish();
   }
+  r.boolean("simulator", c.simulator);
   if (const json* p = r.find("plugins")) {
     if (!p->is_array()) r.fail("plugins", "expected an array of paths");
     for (const json& v : *p) {
@@ -221,7 +240,10 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"max_expansions", c.planner.max_expansions},
         {"max_depth", c.planner.max_depth},
         {"timeout_seconds", c.planner.timeout_seconds},
-        {"duplicate_distance", c.planner.duplicate_distance}}},
+        {"duplicate_distance", c.planner.duplicate_distance},
+        {"simulated_edge_cost", c.planner.simulated_edge_cost},
+        {"simulation_budget_steps", c.planner.simulation_budget_steps},
+        {"simulation_budget_seconds", c.planner.simulation_budget_seconds}}},
       {"tasks",
        {{"box_x", {c.regions.x_min, c.regions.x_max}},
         {"box_z", {c.regions.z_min, c.regions.z_max}},
@@ -231,6 +253,7 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"max_spill", c.box_limits.max_spill},
         {"pour_point", {c.pour_point.x, c.pour_point.z}}}},
       {"execution", {{"settle_steps", c.execution.settle_steps}}},
+      {"simulator", c.simulator},
       {"plugins", c.plugins},
   };
   return root.dump(2) + "\n";
@@ -263,6 +286,9 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
       ++row.goals;
       times.push_back(r->plan.seconds);
       expansions += r->plan.expansions;
+      row.simulator = row.simulator || r->plan.simulation.available;
+      row.mean_simulated_edges += r->plan.simulation.simulated_edges;
+      row.mean_simulated_steps += static_cast<double>(r->plan.simulation.steps);
       if (!r->plan.found) continue;
       ++row.plans_found;
       row.successes += r->execution.success;
@@ -272,6 +298,7 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.success_given_plan = row.plans_found ? static_cast<double>(row.successes) / row.plans_found : 0;
     row.mean_spill = row.plans_found ? spill / row.plans_found : 0;
     row.mean_expansions = row.goals ? expansions / row.goals : 0;
+    if (row.goals) row.mean_simulated_edges /= row.goals, row.mean_simulated_steps /= row.goals;
     row.median_plan_seconds = median(times);
     row.mean_plan_seconds = times.empty() ? 0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
     rows.push_back(row);
@@ -284,11 +311,11 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
 std::string format_summary(const std::vector<SummaryRow>& rows) {
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-5s %-16s %-8s %6s %6s %9s %9s %14s %8s %10s\n", "round", "task", "planner",
+  std::snprintf(line, sizeof line, "%-5s %-16s %-14s %6s %6s %9s %9s %14s %8s %10s\n", "round", "task", "planner",
                 "goals", "plans", "found %", "success", "success|plan %", "spill %", "plan s (med)");
   out << line;
   for (const SummaryRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-5d %-16s %-8s %6d %6d %9.1f %9d %14.1f %8.2f %10.3f\n", r.round,
+    std::snprintf(line, sizeof line, "%-5d %-16s %-14s %6d %6d %9.1f %9d %14.1f %8.2f %10.3f\n", r.round,
                   r.task.c_str(), r.planner.c_str(), r.goals, r.plans_found, 100 * r.plan_found_rate, r.successes,
                   100 * r.success_given_plan, 100 * r.mean_spill, r.median_plan_seconds);
     out << line;
@@ -396,7 +423,8 @@ class SeedExperiment {
                               model_dir(), round);
   }
 
-  void fit_mdes(int round) {
+  // With a simulator, the simulator's MDE too, on the same split.
+  void fit_mdes(int round, SimulatorModel* simulator) {
     // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
     std::map<std::string, std::vector<Transition>> by_skill;
     for (const GoalRecord& r : results_.records)
@@ -416,6 +444,16 @@ class SeedExperiment {
           ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
           std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
       results_.validation.push_back(v);
+      if (simulator) {
+        MdeValidation sv = models_.fit_simulator_mde(skill, train, validation, *simulator,
+                                                     fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(),
+                                                     round);
+        sv.round = round;
+        log("MDE " + skill + " (" + sv.model + "): " + std::to_string(sv.train) + " train, " +
+            std::to_string(sv.validation) + " validation (the reconstructible starts), MAE " +
+            std::to_string(sv.mean_absolute_error));
+        results_.validation.push_back(sv);
+      }
       if (!writes_) continue;
       write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
                             skill, train, &models_);
@@ -450,7 +488,7 @@ class SeedExperiment {
     for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
     text << "\n";
     for (const SummaryRow& r : results_.summary) {
-      const json row = {{"round", r.round},
+      json row = {{"round", r.round},
                         {"task", r.task},
                         {"planner", r.planner},
                         {"goals", r.goals},
@@ -465,6 +503,10 @@ class SeedExperiment {
         text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
       }
       text << "\n";
+      if (r.simulator) {  // the simulator's share of the work (JSON only: the CSV keeps its columns)
+        row["mean_simulated_edges"] = r.mean_simulated_edges;
+        row["mean_simulated_steps"] = r.mean_simulated_steps;
+      }
       rows.push_back(row);
     }
     json validation = json::array();
@@ -572,6 +614,9 @@ class Protocol {
     if (team_.is_root())
       for (auto& s : seeds_) s->prepare_directory();
     GoalRunner runner(config_, registry_);
+    // One simulator for every seed and goal: its cache of settled water is kept, and
+    // what it predicts does not depend on what it predicted before.
+    if (config_.simulator) simulator_ = std::make_shared<SimulatorModel>(load_scene_file(config_.scene), config_.threads);
     for (auto& s : seeds_) s->log("start state: " + describe(runner.start()));
     for (int round = 1; round <= config_.rounds; ++round) {
       for (auto& s : seeds_) s->log("round " + std::to_string(round));
@@ -586,14 +631,16 @@ class Protocol {
             {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
       for (auto& s : seeds_) {
         if (later) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
-        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round); });
+        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round, simulator_.get()); });
       }
-      // The same test goals and planner seeds for "ours" and "control".
-      stage(runner, round, "test",
-            {{"test", "ours", TaskKind::BoxAtLocation, true},
-             {"test", "control", TaskKind::BoxAtLocation, false},
-             {"test", "ours", TaskKind::WaterInBox, true},
-             {"test", "control", TaskKind::WaterInBox, false}});
+      // The same test goals and planner seeds for "ours", "control" (and "ours + simulator").
+      std::vector<PhaseSpec> tests;
+      for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
+        tests.push_back({"test", "ours", task, true, false});
+        tests.push_back({"test", "control", task, false, false});
+        if (simulator_) tests.push_back({"test", kSimulatorPlanner, task, true, true});
+      }
+      stage(runner, round, "test", tests);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (auto& s : seeds_) s->write_results(round, runner, seconds);
     }
@@ -614,6 +661,7 @@ class Protocol {
     std::string name, planner;
     TaskKind task;
     bool preconditions;
+    bool simulator = false;  // the simulator among every skill's models
   };
   static std::string tag_list(const std::vector<SeedFolder>& seeds) {
     std::string out;
@@ -635,8 +683,10 @@ class Protocol {
     std::vector<SeedExperiment*> owner;
     std::vector<Phase> phases;
     std::vector<GoalSet> sets;
+    std::vector<bool> with_simulator;
     for (auto& s : seeds_)
       for (const PhaseSpec& spec : specs) {
+        with_simulator.push_back(spec.simulator);
         Phase p{round, spec.name, spec.planner, spec.task, spec.preconditions, 0};
         p.count = spec.name == "collect_f" ? s->config().collect_f
                   : spec.name == "collect_mde" ? s->config().collect_mde
@@ -653,7 +703,8 @@ class Protocol {
         sets, label_ + "round " + std::to_string(round) + " " + stage,
         [&](std::size_t i, int k) {
           const SeedExperiment& seed = *owner[i];
-          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions),
+          const std::shared_ptr<EdgeSimulator> simulator = with_simulator[i] ? simulator_ : nullptr;
+          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions, simulator),
                             phases[i].goal(seed.config().seed, k), phases[i].preconditions);
         },
         team_, observer_,
@@ -673,6 +724,7 @@ class Protocol {
   const plugin::PluginRegistry& registry_;
   const ExperimentObserver& observer_;
   Team& team_;
+  std::shared_ptr<SimulatorModel> simulator_;  // with config.simulator only
   std::vector<std::unique_ptr<SeedExperiment>> seeds_;
   std::string label_;
 };

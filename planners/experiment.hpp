@@ -41,7 +41,14 @@ struct ExperimentConfig {
   PourPoint pour_point;
   ExecutionSettings execution;
   std::vector<std::string> plugins;  // extra plugin libraries or folders
+  // A third test planner, "ours + simulator" (kSimulatorPlanner): "ours" with the engine
+  // as every skill's model of last resort (planners/simulator_model.hpp). Off by default:
+  // it costs a simulator MDE fit per skill and seconds of simulation per search.
+  bool simulator = false;
 };
+
+// The name of the third planner in records, results and the study.
+inline constexpr const char* kSimulatorPlanner = "ours+simulator";
 
 // The paper's settings: beta = 1, d_max = 0.08 m for MovePourer and 0.3 for Pour.
 ExperimentConfig default_experiment_config();
@@ -54,7 +61,7 @@ std::string experiment_config_to_json(const ExperimentConfig& config);
 struct GoalRecord {
   int round = 1;
   std::string phase;    // "collect_f", "collect_mde", "test"
-  std::string planner;  // "prior-models", "ours", "control"
+  std::string planner;  // "prior-models", "ours", "control", "ours+simulator"
   int index = 0;
   TaskKind task = TaskKind::BoxAtLocation;
   std::vector<double> goal;
@@ -72,6 +79,9 @@ struct SummaryRow {
   double mean_expansions = 0;      // planning effort, over all goals
   double median_plan_seconds = 0;  // wall-clock, over all goals (timing.json, not results.json)
   double mean_plan_seconds = 0;
+  // With the simulator among the models: per goal, the edges and engine steps it simulated.
+  bool simulator = false;
+  double mean_simulated_edges = 0, mean_simulated_steps = 0;
 };
 
 // One held-out transition: its deviation d and what the MDE predicted for it.

@@ -7,7 +7,15 @@
 namespace decant::planning {
 
 plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle) {
-  const std::vector<std::string> tasks{"box-at-location", "water-in-box"}, planners{"ours", "control"};
+  const std::vector<std::string> tasks{"box-at-location", "water-in-box"};
+  std::vector<std::string> planners{"ours", "control"};
+  if (std::any_of(bars.begin(), bars.end(), [](const Figure4Bar& b) { return b.planner == kSimulatorPlanner; }))
+    planners.push_back(kSimulatorPlanner);
+  const auto label = [](const std::string& planner) {
+    return planner == "ours" ? std::string("ours (model preconditions)")
+           : planner == kSimulatorPlanner ? std::string("ours + simulator")
+                                          : planner;
+  };
   plot::Figure figure(1000, 560, title);
   figure.set_subtitle(subtitle);
   figure.set_shared_legend(true);
@@ -18,8 +26,7 @@ plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& tit
     p.y.max = 100;
     p.y.tick_step = 25;
     for (std::size_t k = 0; k < planners.size(); ++k) {
-      plot::Bars series{
-          k == 0 ? "ours (model preconditions)" : "control", plot::colour(static_cast<int>(k)), {}, {}, {}, "%.0f"};
+      plot::Bars series{label(planners[k]), plot::colour(static_cast<int>(k)), {}, {}, {}, "%.0f"};
       for (const std::string& task : tasks) {
         double value = plot::kAuto, low = plot::kAuto, high = plot::kAuto;
         for (const Figure4Bar& b : bars)

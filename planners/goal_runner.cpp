@@ -9,7 +9,7 @@ GoalRunner::GoalRunner(const ExperimentConfig& config, const plugin::PluginRegis
       sim_(load_scene_file(config.scene), config.threads),
       scene_(plugin::make_scene_info(sim_.model())) {
   for (int k = 0; k < 100; ++k) sim_.step();
-  start_state_ = sim_.state();
+  start_state_ = std::make_shared<const State>(sim_.state());
   start_ = sim_.high_level_state();
 }
 
@@ -24,9 +24,9 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
   PlannerSettings settings = config.planner;
   settings.use_preconditions = preconditions;
   settings.seed = seeds.planner;
-  record.plan = plan(*task, start_, skills, scene_, settings);
+  record.plan = plan(*task, start_, skills, scene_, settings, start_state_);
   if (record.plan.found) {
-    sim_.set_state(start_state_);
+    sim_.set_state(*start_state_);
     record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
     record.executed = true;
   }

@@ -21,7 +21,8 @@ class GoalRunner {
 
   // Samples the goal from `seeds` (regions, limits and planner settings from `config`),
   // plans it with `skills` (with or without model preconditions) and, if a plan was
-  // found, executes it from the start state. The record's round, phase, planner and
+  // found, executes it from the start state (the simulator model, if among `skills`,
+  // plans from that very engine state). The record's round, phase, planner and
   // index are the caller's to set.
   GoalRecord run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills, const GoalSeeds& seeds,
                  bool preconditions);
@@ -30,7 +31,7 @@ class GoalRunner {
   const plugin::PluginRegistry& registry_;
   Simulation sim_;
   decant_scene_info scene_;
-  State start_state_;
+  std::shared_ptr<const State> start_state_;  // the simulator continues from it exactly
   HighLevelState start_;
 };
 

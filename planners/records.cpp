@@ -31,7 +31,9 @@ json to_json(const GoalRecord& r) {
                      {"params", s.params},
                      {"predicted", to_json(s.predicted)},
                      {"deviation_mean", number_or_null(s.deviation_mean)},
-                     {"deviation_std", number_or_null(s.deviation_std)}});
+                     {"deviation_std", number_or_null(s.deviation_std)},
+                     {"simulated_from", simulated_from_name(s.simulated_from)}});
+  const SimulationStats& sim = r.plan.simulation;
   json transitions = json::array();
   for (const Transition& t : r.execution.transitions)
     transitions.push_back({{"skill", t.skill},
@@ -57,7 +59,16 @@ json to_json(const GoalRecord& r) {
             {"refused_by_skill", r.plan.refused_by_skill},
             {"seconds", r.plan.seconds},
             {"timed_out", r.plan.timed_out},
-            {"reason", r.plan.reason}}},
+            {"reason", r.plan.reason},
+            {"simulation",
+             {{"available", sim.available},
+              {"lazy_edges", sim.lazy_edges},
+              {"simulated_edges", sim.simulated_edges},
+              {"over_budget", sim.over_budget},
+              {"unrepresentable", sim.unrepresentable},
+              {"reconstructions", sim.reconstructions},
+              {"steps", sim.steps},
+              {"seconds", sim.seconds}}}}},
           {"executed", r.executed},
           {"execution",
            {{"transitions", transitions},
@@ -80,7 +91,8 @@ GoalRecord record_from_json(const json& j) {
   for (const json& s : p.at("steps"))
     r.plan.steps.push_back({s.at("skill").get<std::string>(), s.at("model").get<std::string>(),
                             s.at("params").get<std::vector<double>>(), state_from_json(s.at("predicted")),
-                            number_or_nan(s.at("deviation_mean")), number_or_nan(s.at("deviation_std"))});
+                            number_or_nan(s.at("deviation_mean")), number_or_nan(s.at("deviation_std")),
+                            parse_simulated_from(s.value("simulated_from", ""))});
   r.plan.expansions = p.at("expansions").get<int>();
   r.plan.generated = p.at("generated").get<int>();
   r.plan.refused_by_preconditions = p.at("refused_by_preconditions").get<int>();
@@ -89,6 +101,17 @@ GoalRecord record_from_json(const json& j) {
   r.plan.seconds = p.at("seconds").get<double>();
   r.plan.timed_out = p.at("timed_out").get<bool>();
   r.plan.reason = p.at("reason").get<std::string>();
+  if (const auto sim = p.find("simulation"); sim != p.end()) {  // absent in files written before it
+    SimulationStats& s = r.plan.simulation;
+    s.available = sim->at("available").get<bool>();
+    s.lazy_edges = sim->at("lazy_edges").get<int>();
+    s.simulated_edges = sim->at("simulated_edges").get<int>();
+    s.over_budget = sim->at("over_budget").get<int>();
+    s.unrepresentable = sim->at("unrepresentable").get<int>();
+    s.reconstructions = sim->at("reconstructions").get<int>();
+    s.steps = sim->at("steps").get<std::int64_t>();
+    s.seconds = sim->at("seconds").get<double>();
+  }
   r.executed = j.at("executed").get<bool>();
   const json& e = j.at("execution");
   for (const json& t : e.at("transitions"))

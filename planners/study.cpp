@@ -125,7 +125,13 @@ StudyDiagnostics pool_diagnostics(int round, const std::vector<ExperimentResults
     d.mde_coverage.push_back({skill, entry.first, estimate_rate(beta1, resamples, bootstrap_seed),
                               estimate_rate(beta2, resamples, bootstrap_seed)});
   }
-  for (const char* planner : {"ours", "control"}) {
+  std::vector<std::string> planners{"ours", "control"};
+  for (const ExperimentResults& e : experiments)
+    if (std::any_of(e.records.begin(), e.records.end(), [](const GoalRecord& r) { return r.planner == kSimulatorPlanner; })) {
+      planners.push_back(kSimulatorPlanner);
+      break;
+    }
+  for (const std::string& planner : planners) {
     PlanShapeSummary summary{planner};
     std::vector<double> moves, pours;
     for (const ExperimentResults& e : experiments) {
@@ -154,9 +160,10 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
   std::map<Key, std::vector<double>> times;
   std::map<Key, std::pair<double, int>> spill;  // sum over executed plans, executed plans
   std::map<Key, double> expansions;
-  // Paired: for each round and task, the (ours, control) outcomes of each goal of each seed.
-  using Outcome = std::pair<bool, bool>;  // found, succeeded
-  std::map<std::pair<int, std::string>, std::vector<std::map<int, std::pair<Outcome, Outcome>>>> pairs;
+  // Paired: for each round and task, each planner's (found, succeeded) on each goal of each seed.
+  using Outcome = std::pair<bool, bool>;
+  std::map<std::pair<int, std::string>, std::vector<std::map<int, std::map<std::string, Outcome>>>> pairs;
+  bool with_simulator = false;
   for (std::size_t s = 0; s < experiments.size(); ++s) {
     std::map<Key, SeedCounts> mine;
     for (const GoalRecord& r : experiments[s].records) {
@@ -175,8 +182,8 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       }
       auto& by_goal = pairs[{r.round, task_kind_name(r.task)}];
       by_goal.resize(experiments.size());
-      auto& pair = by_goal[s][r.index];
-      (r.planner == "ours" ? pair.first : pair.second) = {r.plan.found, succeeded};
+      by_goal[s][r.index][r.planner] = {r.plan.found, succeeded};
+      with_simulator = with_simulator || r.planner == kSimulatorPlanner;
     }
     for (auto& [key, c] : mine) {
       auto& list = counts[key];
@@ -206,24 +213,34 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
     row.mean_plan_seconds = mean_of(times[key]);
     out.rows.push_back(row);
   }
-  for (const auto& [key, per_seed] : pairs) {
+  std::vector<std::pair<std::string, std::string>> compared{{"ours", "control"}};
+  if (with_simulator) {
+    compared.emplace_back(kSimulatorPlanner, "control");
+    compared.emplace_back(kSimulatorPlanner, "ours");
+  }
+  for (const auto& [key, per_seed] : pairs)
+    for (const auto& [first, second] : compared)
     for (const char* metric : {"plan_found", "success", "success_both_planned"}) {
       PairedComparison c;
       std::tie(c.round, c.task) = key;
+      c.first = first;
+      c.second = second;
       c.metric = metric;
       std::vector<double> differences;
       for (const auto& goals : per_seed) {
         PairedCounts mine;
-        for (const auto& [index, pair] : goals) {
-          const auto& [ours, control] = pair;
+        for (const auto& [index, by_planner] : goals) {
+          const auto a_it = by_planner.find(first), b_it = by_planner.find(second);
+          if (a_it == by_planner.end() || b_it == by_planner.end()) continue;  // not (yet) run by both
+          const Outcome &one = a_it->second, &two = b_it->second;
           bool a = false, b = false;
           if (c.metric == "plan_found") {
-            a = ours.first, b = control.first;
+            a = one.first, b = two.first;
           } else if (c.metric == "success") {
-            a = ours.second, b = control.second;
+            a = one.second, b = two.second;
           } else {
-            if (!ours.first || !control.first) continue;
-            a = ours.second, b = control.second;
+            if (!one.first || !two.first) continue;
+            a = one.second, b = two.second;
           }
           (a && b ? mine.both : a ? mine.first_only : b ? mine.second_only : mine.neither) += 1;
         }
@@ -242,7 +259,6 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       c.bootstrap = bootstrap_mean_interval(differences, resamples, bootstrap_seed);
       out.comparisons.push_back(c);
     }
-  }
   std::set<int> rounds;
   for (const StudyRow& row : out.rows) rounds.insert(row.round);
   for (int round : rounds) out.diagnostics.push_back(pool_diagnostics(round, experiments, resamples, bootstrap_seed));
@@ -326,9 +342,10 @@ std::string study_csv(const StudyResults& r) {
   }
   for (const PairedComparison& c : r.comparisons) {
     const std::string discordant = std::to_string(c.counts.first_only) + "/" + std::to_string(c.counts.second_only);
-    line(c.round, c.task, "ours-control", c.metric + "_difference", c.difference, c.newcombe, "newcombe_paired",
+    const std::string compared = c.first + "-" + c.second;
+    line(c.round, c.task, compared, c.metric + "_difference", c.difference, c.newcombe, "newcombe_paired",
          discordant, std::to_string(c.counts.pairs()), c.seeds, c.mcnemar_p);
-    line(c.round, c.task, "ours-control", c.metric + "_difference_seed_mean", c.seed_mean, c.bootstrap,
+    line(c.round, c.task, compared, c.metric + "_difference_seed_mean", c.seed_mean, c.bootstrap,
          "bootstrap_over_seeds", "", "", c.seeds, kNaN);
   }
   for (const StudyDiagnostics& d : r.diagnostics) {
@@ -370,11 +387,13 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
   for (const PairedComparison& c : r.comparisons)
     paired.push_back({{"round", c.round},
                       {"task", c.task},
+                      {"first", c.first},
+                      {"second", c.second},
                       {"metric", c.metric},
                       {"pairs", c.counts.pairs()},
                       {"both", c.counts.both},
-                      {"ours_only", c.counts.first_only},
-                      {"control_only", c.counts.second_only},
+                      {"first_only", c.counts.first_only},
+                      {"second_only", c.counts.second_only},
                       {"neither", c.counts.neither},
                       {"difference", number(c.difference)},
                       {"newcombe", interval(c.newcombe)},
@@ -392,7 +411,9 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
           {"methods",
            {{"pooled", "Wilson score interval, 95%, over all goals of all seeds"},
             {"seed_mean", "percentile bootstrap over seeds of the mean of per-seed rates, 95%"},
-            {"paired_difference", "ours minus control on the same goals; Newcombe (1998) method 10, 95%"},
+            {"paired_difference",
+             "first minus second planner on the same goals (ours - control; with the simulator also "
+             "ours+simulator - control and ours+simulator - ours); Newcombe (1998) method 10, 95%"},
             {"paired_test", "exact McNemar test (two-sided binomial on the discordant pairs)"},
             {"diagnostics",
              "pooled over seeds: edges refused of edges checked by the model preconditions in the ours test "
@@ -536,30 +557,31 @@ std::string format_study(const StudyResults& r) {
                   100 * i.high);
     return std::string(text);
   };
-  std::snprintf(line, sizeof line, "%-5s %-16s %-8s %5s %6s  %-24s %-24s %7s\n", "round", "task", "planner", "seeds",
+  std::snprintf(line, sizeof line, "%-5s %-16s %-14s %5s %6s  %-24s %-24s %7s\n", "round", "task", "planner", "seeds",
                 "goals", "plan found % [95% CI]", "success|plan % [95% CI]", "spill %");
   out << line;
   for (const StudyRow& row : r.rows) {
     char spill[32] = "-";
     if (std::isfinite(row.mean_spill)) std::snprintf(spill, sizeof spill, "%.2f", 100 * row.mean_spill);
-    std::snprintf(line, sizeof line, "%-5d %-16s %-8s %5d %6d  %-24s %-24s %7s\n", row.round, row.task.c_str(),
+    std::snprintf(line, sizeof line, "%-5d %-16s %-14s %5d %6d  %-24s %-24s %7s\n", row.round, row.task.c_str(),
                   row.planner.c_str(), row.seeds, row.goals,
                   cell(row.plan_found.pooled, row.plan_found.wilson, false).c_str(),
                   cell(row.success_given_plan.pooled, row.success_given_plan.wilson, false).c_str(), spill);
     out << line;
   }
-  out << "\nours - control on the same goals, in percentage points: the pooled difference with\n"
+  out << "\nfirst - second planner on the same goals, in percentage points: the pooled difference with\n"
          "Newcombe's paired 95% CI and the exact McNemar p; the mean of per-seed differences with\n"
-         "a bootstrap 95% CI over seeds. ours/ctl: the pairs only ours / only control achieved.\n";
-  std::snprintf(line, sizeof line, "%-5s %-16s %-21s %6s %9s  %-26s %9s  %-26s\n", "round", "task", "metric", "pairs",
-                "ours/ctl", "difference [95% CI]", "McNemar p", "seed mean [95% CI]");
+         "a bootstrap 95% CI over seeds. 1st/2nd: the pairs only the first / only the second achieved.\n";
+  std::snprintf(line, sizeof line, "%-5s %-16s %-22s %-21s %6s %9s  %-26s %9s  %-26s\n", "round", "task", "compared",
+                "metric", "pairs", "1st/2nd", "difference [95% CI]", "McNemar p", "seed mean [95% CI]");
   out << line;
   for (const PairedComparison& c : r.comparisons) {
     const std::string discordant = std::to_string(c.counts.first_only) + "/" + std::to_string(c.counts.second_only);
     char p[32] = "-";
     if (c.counts.pairs() > 0) std::snprintf(p, sizeof p, "%.3g", c.mcnemar_p);
-    std::snprintf(line, sizeof line, "%-5d %-16s %-21s %6d %9s  %-26s %9s  %-26s\n", c.round, c.task.c_str(),
-                  c.metric.c_str(), c.counts.pairs(), discordant.c_str(), cell(c.difference, c.newcombe, true).c_str(),
+    const std::string compared = c.first + " - " + c.second;
+    std::snprintf(line, sizeof line, "%-5d %-16s %-22s %-21s %6d %9s  %-26s %9s  %-26s\n", c.round, c.task.c_str(),
+                  compared.c_str(), c.metric.c_str(), c.counts.pairs(), discordant.c_str(), cell(c.difference, c.newcombe, true).c_str(),
                   p, cell(c.seed_mean, c.bootstrap, true).c_str());
     out << line;
   }
@@ -655,15 +677,17 @@ std::string markdown_of(const json& study) {
        << " |\n";
   }
 
-  md << "\n**Ours - control on the same goals** (pooled over seeds, in percentage points, with Newcombe's paired "
+  md << "\n**Paired differences on the same goals** (pooled over seeds, in percentage points, with Newcombe's paired "
         "95% interval, method 10, and the exact McNemar p on the discordant pairs):\n\n"
-        "| round | task | measure | pairs | only ours | only control | ours - control (95% CI) | McNemar p |\n"
-        "|---:|---|---|---:|---:|---:|---:|---:|\n";
+        "| round | task | compared | measure | pairs | only the first | only the second | difference (95% CI) | "
+        "McNemar p |\n"
+        "|---:|---|---|---|---:|---:|---:|---:|---:|\n";
   for (const json& c : study.at("paired")) {
     const json& d = c.at("difference");
     md << "| " << c.at("round").get<int>() << " | " << task_title(c.at("task").get<std::string>()) << " | "
+       << c.at("first").get<std::string>() << " - " << c.at("second").get<std::string>() << " | "
        << metric_title(c.at("metric").get<std::string>()) << " | " << c.at("pairs").get<int>() << " | "
-       << c.at("ours_only").get<int>() << " | " << c.at("control_only").get<int>() << " | "
+       << c.at("first_only").get<int>() << " | " << c.at("second_only").get<int>() << " | "
        << with_interval(d.is_number() ? printed("%+.1f", 100 * d.get<double>()) : "-",
                         percent_interval(c.at("newcombe"), true))
        << " | " << p_value(c.at("mcnemar_p")) << " |\n";

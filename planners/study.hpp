@@ -54,13 +54,16 @@ struct StudyRow {
   double median_plan_seconds = kNaN, mean_plan_seconds = kNaN;  // wall-clock (timing.json only)
 };
 
-// "ours" minus "control" on the same goals (same goal, same sampler seed) of one round and task.
+// One planner minus another on the same goals (same goal, same sampler seed) of one round
+// and task: "ours" - "control", and with the third planner "ours+simulator" - "control"
+// and "ours+simulator" - "ours".
 struct PairedComparison {
   int round = 1;
   std::string task{};
+  std::string first = "ours", second = "control";
   std::string metric{};      // "plan_found", "success" (over all goals), "success_both_planned"
-  PairedCounts counts{};     // first: ours, second: control
-  double difference = kNaN;  // ours' rate minus control's
+  PairedCounts counts{};     // first_only: only `first` achieved it
+  double difference = kNaN;  // first's rate minus second's
   Interval newcombe{};       // Newcombe's method 10
   double mcnemar_p = kNaN;   // exact
   int seeds = 0;             // seeds with at least one pair
@@ -88,7 +91,7 @@ struct StudyDiagnostics {
   int round = 1;
   std::vector<RefusedEdges> refused_edges;
   std::vector<MdeCoverage> mde_coverage;
-  std::vector<PlanShapeSummary> plan_shapes;  // "ours", then "control"
+  std::vector<PlanShapeSummary> plan_shapes;  // "ours", "control" (then "ours+simulator", if run)
 };
 
 struct StudyResults {

@@ -15,6 +15,7 @@
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
+#include "planners/records.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
@@ -128,6 +129,64 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   fs::remove_all(resumed);
 }
 
+TEST(Experiment, TheSimulatorSwitchAddsAThirdPlannerOnTheSameGoals) {
+  const ExperimentConfig config = load_experiment_config("tests/planners/small_simulator.json");
+  ASSERT_TRUE(config.simulator);
+  const fs::path dir = testing::temporary_directory("experiment-simulator");
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  ASSERT_EQ(results.summary.size(), 6u);  // 2 tasks x (control, ours, ours+simulator)
+  int simulated_steps = 0;
+  for (const SummaryRow& r : results.summary) {
+    EXPECT_EQ(r.goals, config.test_goals);
+    EXPECT_EQ(r.simulator, r.planner == kSimulatorPlanner) << r.planner;
+    if (r.simulator) simulated_steps += static_cast<int>(r.mean_simulated_steps);
+  }
+  EXPECT_GT(simulated_steps, 0);
+  // The same goals as "ours"; plans the simulator took part in say where it started from.
+  int simulated_plan_steps = 0;
+  for (const GoalRecord& r : results.records) {
+    if (r.planner != kSimulatorPlanner) continue;
+    EXPECT_TRUE(r.plan.simulation.available);
+    const auto ours = std::find_if(results.records.begin(), results.records.end(), [&](const GoalRecord& o) {
+      return o.planner == "ours" && o.task == r.task && o.index == r.index;
+    });
+    ASSERT_NE(ours, results.records.end());
+    EXPECT_EQ(ours->goal, r.goal);
+    EXPECT_FALSE(ours->plan.simulation.available);
+    for (const PlanStep& s : r.plan.steps) {
+      EXPECT_EQ(s.model == "simulator", s.simulated_from != SimulatedFrom::None);
+      simulated_plan_steps += s.model == "simulator";
+    }
+  }
+  EXPECT_GT(simulated_plan_steps, 0);
+  // The progress files keep what the simulator did.
+  const std::vector<GoalRecord> saved =
+      load_records(dir / "progress" / "round_1_test_box-at-location_ours+simulator.json");
+  ASSERT_EQ(saved.size(), 2u);
+  for (const GoalRecord& r : saved) {
+    const auto& original = *std::find_if(results.records.begin(), results.records.end(), [&](const GoalRecord& o) {
+      return o.planner == kSimulatorPlanner && o.task == r.task && o.index == r.index;
+    });
+    EXPECT_EQ(r.plan.simulation.steps, original.plan.simulation.steps);
+    EXPECT_EQ(r.plan.simulation.simulated_edges, original.plan.simulation.simulated_edges);
+    ASSERT_EQ(r.plan.steps.size(), original.plan.steps.size());
+    for (std::size_t k = 0; k < r.plan.steps.size(); ++k)
+      EXPECT_EQ(r.plan.steps[k].simulated_from, original.plan.steps[k].simulated_from);
+  }
+  // The simulator's MDE is fitted on the D_MDE split and named in the manifest.
+  const auto simulator_mde = std::find_if(results.validation.begin(), results.validation.end(),
+                                          [](const MdeValidation& v) { return v.model == "simulator"; });
+  ASSERT_NE(simulator_mde, results.validation.end());
+  EXPECT_EQ(simulator_mde->skill, "move_pourer");
+  EXPECT_GE(simulator_mde->train, 2);
+  const auto manifest = nlohmann::json::parse(file_text(dir / "models/manifest.json"));
+  EXPECT_TRUE(manifest["skills"]["move_pourer"].contains("simulator_deviation_file"));
+  const auto rows = nlohmann::json::parse(file_text(dir / "results.json"))["summary"];
+  for (const auto& row : rows)
+    EXPECT_EQ(row.contains("mean_simulated_steps"), row["planner"] == kSimulatorPlanner) << row.dump();
+  fs::remove_all(dir);
+}
+
 TEST(Experiment, ConfigurationFilesAreValidatedFieldByField) {
   EXPECT_THROW(parse_experiment_config(R"({"colect_f": 3})", "c.json"), std::invalid_argument);
   try {
@@ -140,6 +199,19 @@ TEST(Experiment, ConfigurationFilesAreValidatedFieldByField) {
   EXPECT_EQ(c.rounds, 2);
   EXPECT_EQ(c.skills[1].d_max, 0.25);
   EXPECT_EQ(c.skills[0].d_max, 0.08);
+  // The simulator's switch and budgets.
+  const ExperimentConfig sim = parse_experiment_config(
+      R"({"simulator": true, "planner": {"simulation_budget_steps": 300, "simulated_edge_cost": 2}})", "c");
+  EXPECT_TRUE(sim.simulator);
+  EXPECT_EQ(sim.planner.simulation_budget_steps, 300);
+  EXPECT_EQ(sim.planner.simulated_edge_cost, 2);
+  EXPECT_EQ(sim.planner.simulation_budget_seconds, 0);
+  EXPECT_FALSE(default_experiment_config().simulator);
+  for (const char* bad : {R"({"simulator": 1})", R"({"planner": {"simulation_budget_steps": -1}})",
+                          R"({"planner": {"simulation_budget_seconds": -0.5}})"})
+    EXPECT_THROW(parse_experiment_config(bad, "c.json"), std::invalid_argument) << bad;
+  EXPECT_EQ(experiment_config_to_json(parse_experiment_config(experiment_config_to_json(sim), "again")),
+            experiment_config_to_json(sim));
   // Round trip.
   EXPECT_EQ(experiment_config_to_json(parse_experiment_config(experiment_config_to_json(c), "again")),
             experiment_config_to_json(c));

@@ -106,6 +106,23 @@ TEST(Mpi, TwoAndThreeRanksWriteTheSerialRunsFiles) {
   fs::remove_all(serial);
 }
 
+// The third planner, "ours + simulator": one simulator per rank, reused over goals, gives
+// the serial run's files.
+TEST(Mpi, TheSimulatorPlannerWritesTheSerialRunsFiles) {
+  const std::string args = " experiment --config tests/planners/small_simulator.json --no-figures --threads 1 --out ";
+  const fs::path serial = testing::temporary_directory("mpi-simulator-serial");
+  const auto one = run_command(testing::decant_binary() + args + serial.string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  ASSERT_NE(file_text(serial / "results.json").find("ours+simulator"), std::string::npos);
+  const fs::path dir = testing::temporary_directory("mpi-simulator-ranks");
+  const auto two = run_command(mpirun(2) + testing::decant_binary() + args + dir.string());
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  for (const char* file : {"results.json", "results.csv", "mde_validation.json", "models/manifest.json"})
+    EXPECT_EQ(file_text(dir / file), file_text(serial / file)) << file;
+  fs::remove_all(dir);
+  fs::remove_all(serial);
+}
+
 TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
   const fs::path serial = serial_study("mpi-serial-kill", kOneRound);
   const fs::path dir = testing::temporary_directory("mpi-killed");

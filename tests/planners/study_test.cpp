@@ -143,6 +143,55 @@ TEST(Study, AggregatesTwoSeedsAsWorkedOutByHand) {
   EXPECT_NE(table.find(" 87.5 [ 52.9,  97.8]"), std::string::npos) << table;
 }
 
+const PairedComparison& pair_of(const StudyResults& r, const std::string& first, const std::string& second,
+                                const std::string& task, const std::string& metric) {
+  for (const PairedComparison& c : r.comparisons)
+    if (c.first == first && c.second == second && c.task == task && c.metric == metric) return c;
+  throw std::runtime_error("no comparison " + first + " - " + second + " " + task + " " + metric);
+}
+
+TEST(Study, TheThirdPlannerIsComparedWithControlAndWithOurs) {
+  std::vector<ExperimentResults> seeds = {
+      seed_records({1, 1, 0, -1}, {1, 0, 0, 1}, {1, -1}, {0, 1}),
+      seed_records({1, 1, 1, 0}, {1, 1, -1, 0}, {-1, -1}, {1, -1}),
+  };
+  EXPECT_EQ(aggregate_study({0, 1}, seeds, 500, 7).comparisons.size(), 6u);  // without it: ours - control only
+  // "ours+simulator" does on every box goal what control did, and succeeds on every water goal.
+  const std::vector<std::vector<int>> box_control = {{1, 0, 0, 1}, {1, 1, -1, 0}};
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    for (int k = 0; k < 4; ++k) seeds[s].records.push_back(record("box-at-location", kSimulatorPlanner, k, box_control[s][k]));
+    for (int k = 0; k < 2; ++k) seeds[s].records.push_back(record("water-in-box", kSimulatorPlanner, k, 1));
+  }
+  const StudyResults r = aggregate_study({0, 1}, seeds, 500, 7);
+  EXPECT_EQ(r.rows.size(), 6u);
+  EXPECT_EQ(r.comparisons.size(), 18u);  // 2 tasks x 3 comparisons x 3 measures
+  EXPECT_EQ(row_of(r, "water-in-box", kSimulatorPlanner).plan_found.count, 4);
+  // Against control on the box goals: the same outcomes, no discordant pair.
+  const PairedComparison& same = pair_of(r, kSimulatorPlanner, "control", "box-at-location", "success");
+  EXPECT_EQ(same.counts.first_only + same.counts.second_only, 0);
+  EXPECT_DOUBLE_EQ(same.difference, 0.0);
+  // Against ours: control's side of ours - control (success: 1 only control, 2 only ours).
+  const PairedComparison& vs_ours = pair_of(r, kSimulatorPlanner, "ours", "box-at-location", "success");
+  EXPECT_EQ(vs_ours.counts.first_only, 1);
+  EXPECT_EQ(vs_ours.counts.second_only, 2);
+  EXPECT_DOUBLE_EQ(vs_ours.difference, -1.0 / 8);
+  // Water, plan found: 4 of 4 against ours' 1 of 4.
+  const PairedComparison& water = pair_of(r, kSimulatorPlanner, "ours", "water-in-box", "plan_found");
+  EXPECT_DOUBLE_EQ(water.difference, 0.75);
+  EXPECT_EQ(water.counts.first_only, 3);
+  // ours - control is unchanged by the third planner.
+  EXPECT_DOUBLE_EQ(pair_of(r, "ours", "control", "box-at-location", "success").difference, 1.0 / 8);
+  StudyConfig config;
+  config.experiment = default_experiment_config();
+  config.seeds = {0, 1};
+  const std::string md = study_markdown(study_json_text(config, r));
+  EXPECT_NE(md.find("| 1 | BoxAtLocation | ours+simulator - ours | success, all goals | 8 | 1 | 2 | -12.5"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1 | WaterInBox | ours+simulator | 100.0%"), std::string::npos) << md;
+  EXPECT_NE(format_study(r).find("ours+simulator - control"), std::string::npos);
+}
+
 TEST(Study, PoolsTheSceneDiagnosticsAndWritesTheTablesAsMarkdownFromStudyJson) {
   std::vector<ExperimentResults> seeds = {
       seed_records({1, 1, 0, -1}, {1, 0, 0, 1}, {1, -1}, {0, 1}),
@@ -205,8 +254,8 @@ TEST(Study, PoolsTheSceneDiagnosticsAndWritesTheTablesAsMarkdownFromStudyJson) {
            "**2 seeds** (0-1), 1 round",
            "| 1 | BoxAtLocation | ours | 87.5% (52.9-97.8) | 7 / 8 | 71.4% (35.9-91.8) | 5 / 7 | 0.00% |",
            "| 1 | WaterInBox | ours | 25.0% (4.6-69.9) | 1 / 4 | 100.0% (20.7-100.0) | 1 / 1 | 0.00% |",
-           "| 1 | BoxAtLocation | success, all goals | 8 | 2 | 1 | +12.5 (-30.3 to +49.6) | 1.000 |",
-           "| 1 | WaterInBox | plan found | 4 | 0 | 2 | -50.0 (-78.9 to +13.5) | 0.500 |",
+           "| 1 | BoxAtLocation | ours - control | success, all goals | 8 | 2 | 1 | +12.5 (-30.3 to +49.6) | 1.000 |",
+           "| 1 | WaterInBox | ours - control | plan found | 4 | 0 | 2 | -50.0 (-78.9 to +13.5) | 0.500 |",
            "| 1 | BoxAtLocation | move_pourer | 10 / 16 | 62.5% | 70.0% (40.0-100.0) |",
            "| 1 | move_pourer | kinematic_move_pourer | 3 | 33.3% (6.1-79.2) | 66.7% (20.8-93.9) |",
            "| 1 | ours | 8 | 3 | 0.433 (0.198-0.669) | 0.500 | 1 | 0.300 (0.300-0.300) | 0.300 |",

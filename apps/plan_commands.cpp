@@ -165,15 +165,20 @@ struct ConsoleObserver {
   planning::ExperimentObserver observer;
 };
 
+const char* const kAllowUnfittedHelp =
+    "go on when a model or MDE cannot be fitted (too few transitions, constant data);\n"
+    "results.json lists them (default: an error naming the skill and round)";
+
 // The experiment's configuration with the command line's overrides.
 planning::ExperimentConfig experiment_config(const ArgParser& args, const std::string& config_path, int rounds,
-                                             int threads) {
+                                             int threads, bool allow_unfitted) {
   planning::ExperimentConfig config =
       config_path.empty() ? planning::default_experiment_config() : planning::load_experiment_config(config_path);
   if (args.given("rounds") && rounds < 1) throw UsageError("--rounds must be at least 1");
   if (args.given("threads") && threads < 1) throw UsageError("--threads must be at least 1");
   if (rounds > 0) config.rounds = rounds;
   if (threads > 0) config.threads = threads;
+  if (allow_unfitted) config.allow_unfitted = true;
   return config;
 }
 
@@ -302,7 +307,7 @@ int experiment_command(int argc, char** argv) {
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0;
     long long seed = -1;
-    bool no_figures = false;
+    bool no_figures = false, allow_unfitted = false;
     ArgParser args("experiment",
                    "Runs the paper's protocol: plan and execute N_f goals with the prior models (D_f), fit the\n"
                    "Pour forest, plan and execute N_MDE goals (D_MDE, 10% held out), fit a GP MDE per skill,\n"
@@ -314,6 +319,7 @@ int experiment_command(int argc, char** argv) {
         .option("seed", "S", "seed of all randomness (default 0)", &seed)
         .option("threads", "T", "engine threads (default 2)", &threads)
         .flag("no-figures", "skip rendering the Figure-5 filmstrips", &no_figures)
+        .flag("allow-unfitted", kAllowUnfittedHelp, &allow_unfitted)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: config.json, log.txt, datasets/*.csv, models/ (manifest.json and model\n"
                 "files), mde_validation.json, results.json and results.csv (byte-identical for the same\n"
@@ -322,7 +328,7 @@ int experiment_command(int argc, char** argv) {
                 "settings continues after the last finished goal. Under 'mpirun -n N decant\n"
                 "experiment ...' the goals are spread over N ranks; --threads is per rank.");
     if (!args.parse(argc, argv)) return kExitOk;
-    planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads);
+    planning::ExperimentConfig config = experiment_config(args, config_path, rounds, threads, allow_unfitted);
     if (args.given("seed") && seed < 0) throw UsageError("--seed must not be negative");
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
@@ -341,6 +347,9 @@ int experiment_command(int argc, char** argv) {
       std::printf("MDE round %d %s (%s): %d train / %d held out, |mu - d| %.4f, d inside mu +- sigma %.0f%%\n",
                   v.round, v.skill.c_str(), v.model.c_str(), v.train, v.validation, v.mean_absolute_error,
                   100 * v.within_one_sigma);
+    for (const planning::UnfittedModel& u : results.unfitted)
+      std::printf("not fitted: round %d, skill %s, %s (%s): %s\n", u.round, u.skill.c_str(), u.kind.c_str(),
+                  u.model.c_str(), u.reason.c_str());
     if (!no_figures) write_figure5(config, registry, results, out_dir);
     std::printf("experiment took %.0f s; outputs in %s\n", results.seconds, out_dir.c_str());
     return kExitOk;
@@ -354,6 +363,7 @@ int study_command(int argc, char** argv) {
     std::string config_path, out_dir = "study", seeds_text = "0-9";
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0, resamples = 10000;
+    bool allow_unfitted = false;
     ArgParser args("study",
                    "Runs the paper's experiment for several seeds, each in OUT/seed_S/ exactly as 'decant\n"
                    "experiment' leaves it (resumable, inspectable), then pools them: per round, task and\n"
@@ -366,6 +376,7 @@ int study_command(int argc, char** argv) {
         .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
         .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads)
         .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .flag("allow-unfitted", kAllowUnfittedHelp, &allow_unfitted)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: seed_S/ (one experiment per seed, with its diagnostics), study.json\n"
                 "and study.csv (every estimate with its interval, and the seeds' diagnostics pooled;\n"
@@ -378,7 +389,7 @@ int study_command(int argc, char** argv) {
     if (!args.parse(argc, argv)) return kExitOk;
     if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
     planning::StudyConfig study;
-    study.experiment = experiment_config(args, config_path, rounds, threads);
+    study.experiment = experiment_config(args, config_path, rounds, threads, allow_unfitted);
     study.seeds = planning::parse_seed_list(seeds_text);
     study.bootstrap_resamples = resamples;
     plugins.insert(plugins.begin(), study.experiment.plugins.begin(), study.experiment.plugins.end());

@@ -195,6 +195,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     er.finish();
   }
   r.boolean("simulator", c.simulator);
+  r.boolean("allow_unfitted", c.allow_unfitted);
   if (const json* p = r.find("plugins")) {
     if (!p->is_array()) r.fail("plugins", "expected an array of paths");
     for (const json& v : *p) {
@@ -254,6 +255,7 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"pour_point", {c.pour_point.x, c.pour_point.z}}}},
       {"execution", {{"settle_steps", c.execution.settle_steps}}},
       {"simulator", c.simulator},
+      {"allow_unfitted", c.allow_unfitted},
       {"plugins", c.plugins},
   };
   return root.dump(2) + "\n";
@@ -386,9 +388,17 @@ class SeedExperiment {
       std::ifstream in(config_path);
       std::stringstream previous;
       previous << in.rdbuf();
-      if (previous.str() != config_json)
+      // allow_unfitted decides only whether to go on past a model that cannot be fitted:
+      // a run stopped by one continues with it set.
+      const auto settings = [](const std::string& text) {
+        json j = json::parse(text, nullptr, false);
+        if (j.is_object()) j.erase("allow_unfitted");
+        return j;
+      };
+      if (settings(previous.str()) != settings(config_json))
         throw std::invalid_argument((dir_ / "config.json").string() +
                                     ": this directory holds an experiment with other settings; use another --out");
+      if (previous.str() != config_json) write_file_atomically(config_path.string(), config_json);
       log("resuming in " + dir_.string());
     } else {
       write_file_atomically(config_path.string(), config_json);
@@ -419,8 +429,23 @@ class SeedExperiment {
   }
 
   void fit_effect_models(int round) {
-    models_.fit_effect_models(learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels),
-                              model_dir(), round);
+    for (const UnfittedModel& u : models_.fit_effect_models(
+             learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels), model_dir(), round))
+      not_fitted(u);
+  }
+
+  // A model the data could not fit: an error naming it, unless allow_unfitted (then a log
+  // line and an entry of results.json's `unfitted`).
+  void not_fitted(const UnfittedModel& u) {
+    const std::string what = u.kind == "MDE" ? "the MDE of skill '" + u.skill + "' (of " + u.model + "'s deviations)"
+                                             : "the effect model " + u.model + " of skill '" + u.skill + "'";
+    const std::string line = "round " + std::to_string(u.round) + ": " + what + " cannot be fitted: " + u.reason;
+    if (!config_.allow_unfitted)
+      throw std::invalid_argument((tag_.empty() ? "" : tag_ + ": ") + line + ". Collect more data (" +
+                                  (u.kind == "MDE" ? "collect_mde" : "collect_f") +
+                                  ") or set \"allow_unfitted\": true (--allow-unfitted) to go on without it");
+    log(line + (u.kind == "MDE" ? "; \"ours\" refuses this model's edges" : "; the skill keeps its prior model"));
+    results_.unfitted.push_back(u);
   }
 
   // With a simulator, the simulator's MDE too, on the same split.
@@ -430,6 +455,11 @@ class SeedExperiment {
     for (const GoalRecord& r : results_.records)
       if (r.phase == "collect_mde")
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    for (const SkillConfig& s : config_.skills)
+      if (!by_skill.count(s.name)) {  // a configured skill no D_MDE goal executed
+        not_fitted({round, s.name, "MDE", models_.model_name(s.name), 0, "0 training transitions (at least 2 are needed)"});
+        if (simulator) not_fitted({round, s.name, "MDE", SimulatorModel::kName, 0, "0 training transitions (at least 2 are needed)"});
+      }
     for (auto& [skill, transitions] : by_skill) {
       std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
       std::shuffle(transitions.begin(), transitions.end(), rng);
@@ -439,6 +469,7 @@ class SeedExperiment {
       MdeValidation v =
           models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(), round);
       v.round = round;
+      if (!v.unfitted.empty()) not_fitted({round, skill, "MDE", v.model, v.train, v.unfitted});
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
           std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
           ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
@@ -449,6 +480,7 @@ class SeedExperiment {
                                                      fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(),
                                                      round);
         sv.round = round;
+        if (!sv.unfitted.empty()) not_fitted({round, skill, "MDE", sv.model, sv.train, sv.unfitted});
         log("MDE " + skill + " (" + sv.model + "): " + std::to_string(sv.train) + " train, " +
             std::to_string(sv.validation) + " validation (the reconstructible starts), MAE " +
             std::to_string(sv.mean_absolute_error));
@@ -461,6 +493,26 @@ class SeedExperiment {
                             skill, validation, &models_);
     }
     if (writes_) models_.write_manifest(dir_ / "models" / "manifest.json", round);
+  }
+
+  // A warning (log.txt, results.json) for each configured skill none of the phase's
+  // searches could use: its precondition never held for the parameters it sampled.
+  void check_skills_used(const Phase& phase, const std::vector<GoalRecord>& records) {
+    int expanded = 0;
+    std::map<std::string, int> checked;
+    for (const GoalRecord& r : records) {
+      expanded += r.plan.expansions > 0;
+      for (const auto& [skill, n] : r.plan.checked_by_skill) checked[skill] += n;
+    }
+    if (expanded == 0) return;
+    for (const SkillConfig& s : config_.skills) {
+      if (checked[s.name] > 0) continue;
+      log("warning: " + phase.label() + ": skill '" + s.name + "' was never usable: in " + std::to_string(expanded) +
+          " searches no parameters it sampled passed its precondition");
+      results_.unused_skills.push_back({phase.round, phase.name, phase.planner,
+                                        phase.name == "test" ? task_kind_name(phase.task) : "", s.name,
+                                        static_cast<int>(records.size())});
+    }
   }
 
   // The transitions of a finished collection phase, one CSV per skill.
@@ -521,7 +573,23 @@ class SeedExperiment {
                             {"coverage_beta1", v.coverage_beta1},
                             {"coverage_beta2", v.coverage_beta2},
                             {"mean_deviation", v.mean_deviation}});
-    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start.as_array()}};
+    json unfitted = json::array();
+    for (const UnfittedModel& u : results_.unfitted)
+      unfitted.push_back(
+          {{"round", u.round}, {"skill", u.skill}, {"kind", u.kind}, {"model", u.model}, {"rows", u.rows}, {"reason", u.reason}});
+    json unused = json::array();
+    for (const UnusedSkill& u : results_.unused_skills)
+      unused.push_back({{"round", u.round},
+                        {"phase", u.phase},
+                        {"planner", u.planner},
+                        {"task", u.task},
+                        {"skill", u.skill},
+                        {"goals", u.goals}});
+    const json root = {{"summary", rows},
+                       {"mde_validation", validation},
+                       {"unfitted", unfitted},
+                       {"unused_skills", unused},
+                       {"start_state", start.as_array()}};
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
     write_file_atomically((dir_ / "results.csv").string(), text.str());
     write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
@@ -714,6 +782,7 @@ class Protocol {
         });
     for (std::size_t i = 0; i < sets.size(); ++i) {
       owner[i]->log(phases[i].label() + ": " + summary_of(sets[i].records));
+      owner[i]->check_skills_used(phases[i], sets[i].records);
       auto& all = owner[i]->results().records;
       all.insert(all.end(), sets[i].records.begin(), sets[i].records.end());
       if (phases[i].name != "test") owner[i]->write_dataset(phases[i], sets[i].records);

@@ -45,6 +45,9 @@ struct ExperimentConfig {
   // as every skill's model of last resort (planners/simulator_model.hpp). Off by default:
   // it costs a simulator MDE fit per skill and seconds of simulation per search.
   bool simulator = false;
+  // A model or MDE that cannot be fitted (fewer than two distinct transitions)
+  // stops the experiment unless this is set; then the results list it (`unfitted`).
+  bool allow_unfitted = false;
 };
 
 // The name of the third planner in records, results and the study.
@@ -100,11 +103,34 @@ struct MdeValidation {
   // a calibrated Gaussian gives 84% and 98%.
   double coverage_beta1 = 0, coverage_beta2 = 0;
   std::vector<HeldOutDeviation> held_out;
+  std::string unfitted;  // why no MDE was fitted ("" when one was)
+};
+
+// A model the data could not fit: its skill keeps its prior model, or has no MDE (so
+// "ours" refuses every edge of that skill's model).
+struct UnfittedModel {
+  int round = 1;
+  std::string skill;
+  std::string kind;   // "effect model" or "MDE"
+  std::string model;  // the effect model's type; for an MDE, the model whose deviations it estimates
+  int rows = 0;       // the transitions it had
+  std::string reason;
+};
+
+// A configured skill that no search of a phase could use: none of its sampled parameters
+// passed its precondition in any expansion (so it was never part of any plan).
+struct UnusedSkill {
+  int round = 1;
+  std::string phase, planner, task;  // task: "" for collection phases (both tasks)
+  std::string skill;
+  int goals = 0;  // the phase's goals, all of which expanded without it
 };
 
 struct ExperimentResults {
   std::vector<SummaryRow> summary;
   std::vector<MdeValidation> validation;
+  std::vector<UnfittedModel> unfitted;
+  std::vector<UnusedSkill> unused_skills;
   std::vector<GoalRecord> records;  // every goal of every phase
   HighLevelState start;             // where every goal started: the scene's water settled
   double target_rim_z = 0;          // the top of the target's walls (pour heights start there)

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -13,6 +14,13 @@ namespace decant::planning {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+namespace {
+// The same data point twice: the same start, parameters and outcome.
+bool same_row(const Transition& a, const Transition& b) {
+  return a.s.as_array() == b.s.as_array() && a.params == b.params && a.s_next.as_array() == b.s_next.as_array();
+}
+}  // namespace
 
 ModelSet::ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry& registry)
     : config_(config), registry_(registry) {
@@ -54,12 +62,24 @@ void ModelSet::use_initial_models() {
   }
 }
 
-void ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transition>>& data, std::uint64_t seed,
-                                 const fs::path& dir, int round) {
+std::vector<UnfittedModel> ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transition>>& data,
+                                                       std::uint64_t seed, const fs::path& dir, int round) {
+  std::vector<UnfittedModel> unfitted;
   for (Slot& s : slots_) {
     if (!registry_.model_type(s.config.model).needs_fit()) continue;
     auto it = data.find(s.config.name);
-    if (it == data.end() || it->second.size() < 2) continue;  // keep the initial model
+    const int rows_given = it == data.end() ? 0 : static_cast<int>(it->second.size());
+    std::string why;
+    if (rows_given < 2) {
+      why = std::to_string(rows_given) + " transitions (at least 2 are needed)";
+    } else if (std::all_of(it->second.begin(), it->second.end(),
+                           [&](const Transition& t) { return same_row(t, it->second.front()); })) {
+      why = "its " + std::to_string(rows_given) + " transitions are one and the same (at least 2 distinct are needed)";
+    }
+    if (!why.empty()) {  // keep the initial model
+      unfitted.push_back({round, s.config.name, "effect model", s.config.model, rows_given, why});
+      continue;
+    }
     plugin::Transitions rows;
     rows.num_params = static_cast<std::uint32_t>(registry_.skill(s.config.name).num_params());
     for (const Transition& t : it->second) rows.add(t.s, t.params, t.s_next);
@@ -72,6 +92,7 @@ void ModelSet::fit_effect_models(const std::map<std::string, std::vector<Transit
     }
     s.effect = model;
   }
+  return unfitted;
 }
 
 HighLevelState ModelSet::predict(const std::string& skill, const Transition& t) const {
@@ -134,7 +155,21 @@ MdeValidation ModelSet::fit_deviation_estimator(const std::string& skill, const 
   v.model = model_name;
   v.train = static_cast<int>(train.size());
   v.validation = static_cast<int>(validation.size());
-  if (train.size() < 2) return v;  // too little data: no precondition can be learned
+  // Too little data, or nothing to learn: no precondition.
+  if (train.size() < 2) {
+    v.unfitted = std::to_string(train.size()) + " training transitions (at least 2 are needed)";
+    return v;
+  }
+  // A constant deviation is something to learn (the simulator exact everywhere); one
+  // transition repeated is not.
+  bool distinct = false;
+  for (std::size_t k = 1; k < train.size(); ++k)
+    distinct = distinct || !same_row(train[k], train[0]) || train_d[k] != train_d[0];
+  if (!distinct) {
+    v.unfitted = "its " + std::to_string(train.size()) +
+                 " training transitions are one and the same (at least 2 distinct are needed)";
+    return v;
+  }
   plugin::Transitions rows;
   rows.num_params = static_cast<std::uint32_t>(registry_.skill(skill).num_params());
   for (std::size_t k = 0; k < train.size(); ++k) rows.add(train[k].s, train[k].params, train[k].s_next, train_d[k]);

@@ -23,12 +23,14 @@ class ModelSet {
 
   // Before any data: a learned skill uses its initial model, the others their model.
   void use_initial_models();
-  // Fits every skill's model that needs data on that skill's transitions (at least two),
-  // saves it under dir/round_<r>/ (unless dir is empty) and uses it from now on.
-  void fit_effect_models(const std::map<std::string, std::vector<Transition>>& data, std::uint64_t seed,
+  // Fits every skill's model that needs data on that skill's transitions (at least two
+  // distinct ones), saves it under dir/round_<r>/ (unless dir is empty)
+  // and uses it from now on. Returns the models the data could not fit (they keep theirs).
+  std::vector<UnfittedModel> fit_effect_models(const std::map<std::string, std::vector<Transition>>& data, std::uint64_t seed,
                          const std::filesystem::path& dir, int round);
   // Fits the skill's MDE on the deviations of its current model over `train`, saves it
-  // (unless dir is empty) and reports its error on `validation`.
+  // (unless dir is empty) and reports its error on `validation`. With fewer than two
+  // distinct training transitions no MDE is fitted, and `unfitted` says why.
   MdeValidation fit_mde(const std::string& skill, const std::vector<Transition>& train,
                         const std::vector<Transition>& validation, std::uint64_t seed,
                         const std::filesystem::path& dir, int round);
@@ -51,6 +53,8 @@ class ModelSet {
   // fitted, when MDEs are asked for).
   std::vector<SkillEntry> entries(bool with_deviation_estimators,
                                   std::shared_ptr<EdgeSimulator> simulator = nullptr) const;
+  // The type name of the skill's current effect model.
+  std::string model_name(const std::string& skill) const { return slot(skill).effect->type().name(); }
   // M(s, params) of the skill's current model for one transition.
   HighLevelState predict(const std::string& skill, const Transition& t) const;
   // d(s', M(s, params)) of the skill's current model on one transition.

@@ -44,6 +44,7 @@ ExperimentConfig small_config() {
   c.mde_options = R"({"nu":2.5,"restarts":1})";
   for (SkillConfig& s : c.skills)
     if (s.name == "pour") s.model_options = R"({"trees":10,"max_depth":8})";
+  c.allow_unfitted = true;  // so few D_MDE goals execute no Pour: its MDE cannot be fitted
   return c;
 }
 
@@ -184,6 +185,96 @@ TEST(Experiment, TheSimulatorSwitchAddsAThirdPlannerOnTheSameGoals) {
   const auto rows = nlohmann::json::parse(file_text(dir / "results.json"))["summary"];
   for (const auto& row : rows)
     EXPECT_EQ(row.contains("mean_simulated_steps"), row["planner"] == kSimulatorPlanner) << row.dump();
+  fs::remove_all(dir);
+}
+
+// A transition of `skill` from s with mid-range parameters to s_next.
+Transition transition(const std::string& skill, const HighLevelState& s, const HighLevelState& s_next) {
+  Transition t{skill, {}, s, s_next};
+  for (const auto& p : registry().skill(skill).params()) t.params.push_back(0.5 * (p.lower + p.upper));
+  return t;
+}
+
+TEST(Experiment, ModelsTheDataCannotFitSayWhy) {
+  const ExperimentConfig config = small_config();
+  ModelSet models(config, registry());
+  models.use_initial_models();
+  // One Pour transition, then one repeated three times: the forest keeps the prior.
+  const HighLevelState a{0.2, 0.3, 0.5, 0.9, 0.0}, b{0.2, 0.3, 0.0, 0.4, 0.5};
+  std::vector<UnfittedModel> u = models.fit_effect_models({{"pour", {transition("pour", a, b)}}}, 1, {}, 2);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_EQ(u[0].skill, "pour");
+  EXPECT_EQ(u[0].kind, "effect model");
+  EXPECT_EQ(u[0].rows, 1);
+  EXPECT_EQ(u[0].round, 2);
+  const HighLevelState c{0.1, 0.4, 0.6, 0.8, 0.1};
+  u = models.fit_effect_models({{"pour", std::vector<Transition>(3, transition("pour", a, b))}}, 1, {}, 1);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_NE(u[0].reason.find("one and the same"), std::string::npos) << u[0].reason;
+  EXPECT_EQ(u[0].rows, 3);
+  EXPECT_EQ(models.model_name("pour"), "pour_prior");
+  u = models.fit_effect_models({{"pour", {transition("pour", a, b), transition("pour", c, b)}}}, 1, {}, 1);
+  EXPECT_TRUE(u.empty());
+  EXPECT_EQ(models.model_name("pour"), "random_forest");
+  // The kinematic model exact on every transition: every deviation is 0, which an MDE can
+  // learn (the simulator's MDE meets this); the same transition repeated it cannot.
+  std::vector<Transition> exact;
+  for (const HighLevelState& s : {a, c, HighLevelState{0.3, 0.2, 0.1, 1.0, 0.0}}) {
+    Transition t = transition("move_pourer", s, s);
+    t.s_next = models.predict("move_pourer", t);
+    exact.push_back(t);
+  }
+  EXPECT_EQ(models.fit_mde("move_pourer", exact, {}, 1, {}, 1).unfitted, "");
+  const MdeValidation repeated =
+      models.fit_mde("move_pourer", std::vector<Transition>(4, exact[0]), {}, 1, {}, 1);
+  EXPECT_NE(repeated.unfitted.find("4 training transitions are one and the same"), std::string::npos)
+      << repeated.unfitted;
+  EXPECT_NE(models.fit_mde("move_pourer", {exact[0]}, {}, 1, {}, 1).unfitted.find("1 training transitions"),
+            std::string::npos);
+}
+
+TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
+  ExperimentConfig config = small_config();
+  config.allow_unfitted = false;
+  const fs::path dir = testing::temporary_directory("experiment-unfitted");
+  try {  // the 4 D_MDE goals of the small config execute no Pour
+    run_experiment(config, dir.string(), registry());
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    for (const char* part : {"round 1", "skill 'pour'", "0 training transitions", "allow_unfitted"})
+      EXPECT_NE(what.find(part), std::string::npos) << part << " not in: " << what;
+  }
+  EXPECT_FALSE(fs::exists(dir / "results.json"));
+  // The same folder continues with it allowed (its collected goals are kept).
+  config.allow_unfitted = true;
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  // No Pour in D_MDE, and one MovePourer transition to train on (the other held out).
+  ASSERT_EQ(results.unfitted.size(), 2u);
+  EXPECT_EQ(results.unfitted[0].skill, "pour");
+  EXPECT_EQ(results.unfitted[0].kind, "MDE");
+  EXPECT_EQ(results.unfitted[0].rows, 0);
+  EXPECT_EQ(results.unfitted[1].skill, "move_pourer");
+  EXPECT_EQ(results.unfitted[1].rows, 1);
+  const auto listed = nlohmann::json::parse(file_text(dir / "results.json"))["unfitted"];
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[0]["skill"], "pour");
+  EXPECT_EQ(listed[0]["round"], 1);
+  EXPECT_EQ(listed[1]["model"], "kinematic_move_pourer");
+  EXPECT_NE(file_text(dir / "log.txt").find("cannot be fitted"), std::string::npos);
+  // Without a MovePourer MDE "ours" refuses every move, so its pourer never reaches the pour
+  // region and Pour is never usable in its WaterInBox searches; control moves there.
+  const auto unused = [&](const std::string& planner, const std::string& task) {
+    return std::any_of(results.unused_skills.begin(), results.unused_skills.end(), [&](const UnusedSkill& u) {
+      return u.phase == "test" && u.planner == planner && u.task == task && u.skill == "pour";
+    });
+  };
+  EXPECT_TRUE(unused("ours", "water-in-box"));
+  EXPECT_FALSE(unused("control", "water-in-box"));
+  EXPECT_FALSE(std::any_of(results.unused_skills.begin(), results.unused_skills.end(),
+                           [](const UnusedSkill& u) { return u.skill == "move_pourer"; }));
+  EXPECT_NE(file_text(dir / "results.json").find("\"unused_skills\""), std::string::npos);
+  EXPECT_NE(file_text(dir / "log.txt").find("skill 'pour' was never usable"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -83,6 +83,7 @@ SMALL = {
     "mde_model": "mean_deviation_mde",
     "skills": {"pour": {"model_options": {"trees": 10, "max_depth": 8}}},
     "planner": {"samples_per_skill": 20, "max_expansions": 20}, "execution": {"settle_steps": 10},
+    "allow_unfitted": True,  # so few D_MDE goals may execute no Pour: its MDE cannot be fitted
 }
 
 

@@ -286,6 +286,7 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     double spill = 0, expansions = 0;
     for (const GoalRecord* r : group) {
       ++row.goals;
+      row.errors += !r->error.empty();
       times.push_back(r->plan.seconds);
       expansions += r->plan.expansions;
       row.simulator = row.simulator || r->plan.simulation.available;
@@ -534,7 +535,7 @@ class SeedExperiment {
     const std::vector<std::string> columns{"round",      "task",       "planner",
                                            "goals",      "plans_found", "plan_found_rate",
                                            "successes",  "success_given_plan", "mean_spill",
-                                           "mean_expansions"};
+                                           "mean_expansions", "errors"};
     json rows = json::array();
     std::ostringstream text;  // results.csv: the same rows, one line each
     for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
@@ -549,7 +550,8 @@ class SeedExperiment {
                         {"successes", r.successes},
                         {"success_given_plan", r.success_given_plan},
                         {"mean_spill", r.mean_spill},
-                        {"mean_expansions", r.mean_expansions}};
+                        {"mean_expansions", r.mean_expansions},
+                        {"errors", r.errors}};
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const json& v = row.at(columns[c]);
         text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());

@@ -71,12 +71,16 @@ struct GoalRecord {
   PlanResult plan;
   bool executed = false;
   Execution execution;
+  // A skill or model that threw while the goal was planned or executed: the goal failed
+  // ("planning: ..." or "execution: ..."), and the run went on.
+  std::string error;
 };
 
 struct SummaryRow {
   int round = 1;
   std::string task, planner;
   int goals = 0, plans_found = 0, successes = 0;
+  int errors = 0;  // goals failed because a skill or model threw
   double plan_found_rate = 0, success_given_plan = 0;
   double mean_spill = 0;           // over executed plans, share of all water
   double mean_expansions = 0;      // planning effort, over all goals

@@ -10,13 +10,14 @@
 namespace decant::planning {
 
 std::string summary_of(const std::vector<GoalRecord>& records) {
-  int found = 0, success = 0;
+  int found = 0, success = 0, errors = 0;
   for (const GoalRecord& r : records) {
     found += r.plan.found;
     success += r.executed && r.execution.success;
+    errors += !r.error.empty();
   }
   return std::to_string(found) + "/" + std::to_string(records.size()) + " plans, " + std::to_string(success) +
-         " succeeded";
+         " succeeded" + (errors ? ", " + std::to_string(errors) + " failed with an error" : "");
 }
 
 void load_goal_sets(std::vector<GoalSet>& sets, Team& team) {

@@ -24,11 +24,26 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
   PlannerSettings settings = config.planner;
   settings.use_preconditions = preconditions;
   settings.seed = seeds.planner;
-  record.plan = plan(*task, start_, skills, scene_, settings, start_state_);
+  try {
+    record.plan = plan(*task, start_, skills, scene_, settings, start_state_);
+  } catch (const std::exception& e) {
+    record.plan = {};
+    record.plan.reason = "error";
+    record.error = std::string("planning: ") + e.what();
+    return record;
+  }
   if (record.plan.found) {
     sim_.set_state(*start_state_);
-    record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
     record.executed = true;
+    try {
+      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
+    } catch (const std::exception& e) {
+      record.execution = {};
+      record.execution.final_state = sim_.high_level_state();
+      record.execution.aborted = true;
+      record.error = std::string("execution: ") + e.what();
+      record.execution.note = record.error;
+    }
   }
   return record;
 }

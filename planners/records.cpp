@@ -75,7 +75,8 @@ json to_json(const GoalRecord& r) {
             {"final_state", to_json(r.execution.final_state)},
             {"success", r.execution.success},
             {"aborted", r.execution.aborted},
-            {"note", r.execution.note}}}};
+            {"note", r.execution.note}}},
+          {"error", r.error}};
 }
 
 GoalRecord record_from_json(const json& j) {
@@ -123,6 +124,7 @@ GoalRecord record_from_json(const json& j) {
   r.execution.success = e.at("success").get<bool>();
   r.execution.aborted = e.at("aborted").get<bool>();
   r.execution.note = e.at("note").get<std::string>();
+  r.error = j.value("error", "");
   return r;
 }
 

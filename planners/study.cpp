@@ -80,7 +80,7 @@ namespace {
 
 // Counts of one seed's goals of one round, task and planner.
 struct SeedCounts {
-  int goals = 0, found = 0, successes = 0;
+  int goals = 0, found = 0, successes = 0, errors = 0;
 };
 
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
@@ -172,6 +172,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       SeedCounts& c = mine[key];
       const bool succeeded = r.plan.found && r.executed && r.execution.success;
       ++c.goals;
+      c.errors += !r.error.empty();
       c.found += r.plan.found;
       c.successes += succeeded;
       times[key].push_back(r.plan.seconds);
@@ -199,6 +200,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
       if (c.goals == 0) continue;  // this seed has not run the row
       ++row.seeds;
       row.goals += c.goals;
+      row.errors += c.errors;
       found.emplace_back(c.found, c.goals);
       given_plan.emplace_back(c.successes, c.found);
       overall.emplace_back(c.successes, c.goals);
@@ -339,6 +341,8 @@ std::string study_csv(const StudyResults& r) {
     }
     line(row.round, row.task, row.planner, "mean_spill", row.mean_spill, {}, "", "", "", row.seeds, kNaN);
     line(row.round, row.task, row.planner, "mean_expansions", row.mean_expansions, {}, "", "", "", row.seeds, kNaN);
+    line(row.round, row.task, row.planner, "errors", row.errors, {}, "", std::to_string(row.errors),
+         std::to_string(row.goals), row.seeds, kNaN);
   }
   for (const PairedComparison& c : r.comparisons) {
     const std::string discordant = std::to_string(c.counts.first_only) + "/" + std::to_string(c.counts.second_only);
@@ -382,7 +386,8 @@ json study_json(const StudyConfig& config, const StudyResults& r) {
                     {"success_given_plan", to_json(row.success_given_plan)},
                     {"success", to_json(row.success)},
                     {"mean_spill", number(row.mean_spill)},
-                    {"mean_expansions", number(row.mean_expansions)}});
+                    {"mean_expansions", number(row.mean_expansions)},
+                    {"errors", row.errors}});
   json paired = json::array();
   for (const PairedComparison& c : r.comparisons)
     paired.push_back({{"round", c.round},

@@ -46,6 +46,7 @@ struct StudyRow {
   int round = 1;
   std::string task{}, planner{};
   int seeds = 0, goals = 0;
+  int errors = 0;                                               // goals failed because a skill or model threw
   RateEstimate plan_found{};                                    // plans found / goals
   RateEstimate success_given_plan{};                            // successes / plans found
   RateEstimate success{};                                       // successes / goals

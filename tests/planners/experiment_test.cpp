@@ -14,6 +14,8 @@
 #include "engine/simulation.hpp"
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
+#include "planners/goal_runner.hpp"
+#include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
 #include "tests/engine/test_support.hpp"
@@ -275,6 +277,55 @@ TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
                            [](const UnusedSkill& u) { return u.skill == "move_pourer"; }));
   EXPECT_NE(file_text(dir / "results.json").find("\"unused_skills\""), std::string::npos);
   EXPECT_NE(file_text(dir / "log.txt").find("skill 'pour' was never usable"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A simulator model that fails as a faulty skill or model would.
+class ThrowingSimulator final : public EdgeSimulator {
+ public:
+  Outcome simulate(const plugin::Skill&, const State&, std::span<const double>) override {
+    throw std::runtime_error("the controller divided by zero");
+  }
+  std::optional<State> reconstruct(const HighLevelState&) override { return std::nullopt; }
+};
+
+TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
+  const ExperimentConfig config = small_config();
+  ModelSet models(config, registry());
+  models.use_initial_models();
+  GoalRunner runner(config, registry());
+  // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.
+  const GoalSeeds goal = test_goal(config.seed, TaskKind::BoxAtLocation, 0);
+  const GoalRecord failed = runner.run(config, models.entries(true, std::make_shared<ThrowingSimulator>()), goal, true);
+  EXPECT_EQ(failed.error, "planning: the controller divided by zero");
+  EXPECT_FALSE(failed.plan.found);
+  EXPECT_FALSE(failed.executed);
+  EXPECT_EQ(failed.goal.size(), 2u);  // the goal is still recorded
+  // The runner goes on: the same goal planned without preconditions is found and executed.
+  const GoalRecord next = runner.run(config, models.entries(false), goal, false);
+  EXPECT_TRUE(next.error.empty());
+  EXPECT_TRUE(next.plan.found);
+  EXPECT_TRUE(next.executed);
+  // The error survives the progress file.
+  EXPECT_EQ(record_from_json(to_json(failed)).error, failed.error);
+  EXPECT_EQ(record_from_json(to_json(next)).error, "");
+}
+
+TEST(Experiment, ResultsCountTheGoalsThatFailedWithAnError) {
+  const ExperimentConfig config = small_config();
+  const fs::path dir = testing::temporary_directory("experiment-errors");
+  run_experiment(config, dir.string(), registry());
+  // As if goal 1 of a test phase had thrown: the results, made again, count it.
+  const fs::path progress = dir / "progress" / "round_1_test_water-in-box_control.json";
+  nlohmann::json records = nlohmann::json::parse(file_text(progress));
+  records["records"][1]["error"] = "execution: the skill threw";
+  std::ofstream(progress) << records.dump();
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  for (const SummaryRow& r : results.summary)
+    EXPECT_EQ(r.errors, r.task == "water-in-box" && r.planner == "control" ? 1 : 0) << r.task << " " << r.planner;
+  const std::string csv = file_text(dir / "results.csv");
+  EXPECT_NE(csv.find(",errors\n"), std::string::npos);
+  EXPECT_NE(csv.find("water-in-box,control,2,"), std::string::npos);
   fs::remove_all(dir);
 }
 

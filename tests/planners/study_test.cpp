@@ -162,8 +162,11 @@ TEST(Study, TheThirdPlannerIsComparedWithControlAndWithOurs) {
     for (int k = 0; k < 4; ++k) seeds[s].records.push_back(record("box-at-location", kSimulatorPlanner, k, box_control[s][k]));
     for (int k = 0; k < 2; ++k) seeds[s].records.push_back(record("water-in-box", kSimulatorPlanner, k, 1));
   }
+  seeds[1].records.back().error = "planning: a model threw";  // a failed goal, counted per row
   const StudyResults r = aggregate_study({0, 1}, seeds, 500, 7);
   EXPECT_EQ(r.rows.size(), 6u);
+  EXPECT_EQ(row_of(r, "water-in-box", kSimulatorPlanner).errors, 1);
+  EXPECT_EQ(row_of(r, "water-in-box", "ours").errors, 0);
   EXPECT_EQ(r.comparisons.size(), 18u);  // 2 tasks x 3 comparisons x 3 measures
   EXPECT_EQ(row_of(r, "water-in-box", kSimulatorPlanner).plan_found.count, 4);
   // Against control on the box goals: the same outcomes, no discordant pair.

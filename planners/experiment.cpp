@@ -458,8 +458,9 @@ class SeedExperiment {
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
     for (const SkillConfig& s : config_.skills)
       if (!by_skill.count(s.name)) {  // a configured skill no D_MDE goal executed
-        not_fitted({round, s.name, "MDE", models_.model_name(s.name), 0, "0 training transitions (at least 2 are needed)"});
-        if (simulator) not_fitted({round, s.name, "MDE", SimulatorModel::kName, 0, "0 training transitions (at least 2 are needed)"});
+        const std::string none = "0 training transitions (at least 2 are needed)";
+        not_fitted({round, s.name, "MDE", models_.model_name(s.name), 0, none});
+        if (simulator) not_fitted({round, s.name, "MDE", SimulatorModel::kName, 0, none});
       }
     for (auto& [skill, transitions] : by_skill) {
       std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
@@ -577,8 +578,12 @@ class SeedExperiment {
                             {"mean_deviation", v.mean_deviation}});
     json unfitted = json::array();
     for (const UnfittedModel& u : results_.unfitted)
-      unfitted.push_back(
-          {{"round", u.round}, {"skill", u.skill}, {"kind", u.kind}, {"model", u.model}, {"rows", u.rows}, {"reason", u.reason}});
+      unfitted.push_back({{"round", u.round},
+                          {"skill", u.skill},
+                          {"kind", u.kind},
+                          {"model", u.model},
+                          {"rows", u.rows},
+                          {"reason", u.reason}});
     json unused = json::array();
     for (const UnusedSkill& u : results_.unused_skills)
       unused.push_back({{"round", u.round},
@@ -686,7 +691,8 @@ class Protocol {
     GoalRunner runner(config_, registry_);
     // One simulator for every seed and goal: its cache of settled water is kept, and
     // what it predicts does not depend on what it predicted before.
-    if (config_.simulator) simulator_ = std::make_shared<SimulatorModel>(load_scene_file(config_.scene), config_.threads);
+    if (config_.simulator)
+      simulator_ = std::make_shared<SimulatorModel>(load_scene_file(config_.scene), config_.threads);
     for (auto& s : seeds_) s->log("start state: " + describe(runner.start()));
     for (int round = 1; round <= config_.rounds; ++round) {
       for (auto& s : seeds_) s->log("round " + std::to_string(round));

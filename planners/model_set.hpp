@@ -26,8 +26,8 @@ class ModelSet {
   // Fits every skill's model that needs data on that skill's transitions (at least two
   // distinct ones), saves it under dir/round_<r>/ (unless dir is empty)
   // and uses it from now on. Returns the models the data could not fit (they keep theirs).
-  std::vector<UnfittedModel> fit_effect_models(const std::map<std::string, std::vector<Transition>>& data, std::uint64_t seed,
-                         const std::filesystem::path& dir, int round);
+  std::vector<UnfittedModel> fit_effect_models(const std::map<std::string, std::vector<Transition>>& data,
+                                              std::uint64_t seed, const std::filesystem::path& dir, int round);
   // Fits the skill's MDE on the deviations of its current model over `train`, saves it
   // (unless dir is empty) and reports its error on `validation`. With fewer than two
   // distinct training transitions no MDE is fitted, and `unfitted` says why.

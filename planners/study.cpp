@@ -127,7 +127,8 @@ StudyDiagnostics pool_diagnostics(int round, const std::vector<ExperimentResults
   }
   std::vector<std::string> planners{"ours", "control"};
   for (const ExperimentResults& e : experiments)
-    if (std::any_of(e.records.begin(), e.records.end(), [](const GoalRecord& r) { return r.planner == kSimulatorPlanner; })) {
+    if (std::any_of(e.records.begin(), e.records.end(),
+                    [](const GoalRecord& r) { return r.planner == kSimulatorPlanner; })) {
       planners.push_back(kSimulatorPlanner);
       break;
     }
@@ -222,45 +223,45 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
   }
   for (const auto& [key, per_seed] : pairs)
     for (const auto& [first, second] : compared)
-    for (const char* metric : {"plan_found", "success", "success_both_planned"}) {
-      PairedComparison c;
-      std::tie(c.round, c.task) = key;
-      c.first = first;
-      c.second = second;
-      c.metric = metric;
-      std::vector<double> differences;
-      for (const auto& goals : per_seed) {
-        PairedCounts mine;
-        for (const auto& [index, by_planner] : goals) {
-          const auto a_it = by_planner.find(first), b_it = by_planner.find(second);
-          if (a_it == by_planner.end() || b_it == by_planner.end()) continue;  // not (yet) run by both
-          const Outcome &one = a_it->second, &two = b_it->second;
-          bool a = false, b = false;
-          if (c.metric == "plan_found") {
-            a = one.first, b = two.first;
-          } else if (c.metric == "success") {
-            a = one.second, b = two.second;
-          } else {
-            if (!one.first || !two.first) continue;
-            a = one.second, b = two.second;
+      for (const char* metric : {"plan_found", "success", "success_both_planned"}) {
+        PairedComparison c;
+        std::tie(c.round, c.task) = key;
+        c.first = first;
+        c.second = second;
+        c.metric = metric;
+        std::vector<double> differences;
+        for (const auto& goals : per_seed) {
+          PairedCounts mine;
+          for (const auto& [index, by_planner] : goals) {
+            const auto a_it = by_planner.find(first), b_it = by_planner.find(second);
+            if (a_it == by_planner.end() || b_it == by_planner.end()) continue;  // not (yet) run by both
+            const Outcome &one = a_it->second, &two = b_it->second;
+            bool a = false, b = false;
+            if (c.metric == "plan_found") {
+              a = one.first, b = two.first;
+            } else if (c.metric == "success") {
+              a = one.second, b = two.second;
+            } else {
+              if (!one.first || !two.first) continue;
+              a = one.second, b = two.second;
+            }
+            (a && b ? mine.both : a ? mine.first_only : b ? mine.second_only : mine.neither) += 1;
           }
-          (a && b ? mine.both : a ? mine.first_only : b ? mine.second_only : mine.neither) += 1;
+          if (mine.pairs() == 0) continue;
+          differences.push_back(mine.difference());
+          c.counts.both += mine.both;
+          c.counts.first_only += mine.first_only;
+          c.counts.second_only += mine.second_only;
+          c.counts.neither += mine.neither;
         }
-        if (mine.pairs() == 0) continue;
-        differences.push_back(mine.difference());
-        c.counts.both += mine.both;
-        c.counts.first_only += mine.first_only;
-        c.counts.second_only += mine.second_only;
-        c.counts.neither += mine.neither;
+        c.difference = c.counts.difference();
+        c.newcombe = newcombe_paired_interval(c.counts);
+        c.mcnemar_p = mcnemar_exact_p(c.counts.first_only, c.counts.second_only);
+        c.seeds = static_cast<int>(differences.size());
+        c.seed_mean = mean_of(differences);
+        c.bootstrap = bootstrap_mean_interval(differences, resamples, bootstrap_seed);
+        out.comparisons.push_back(c);
       }
-      c.difference = c.counts.difference();
-      c.newcombe = newcombe_paired_interval(c.counts);
-      c.mcnemar_p = mcnemar_exact_p(c.counts.first_only, c.counts.second_only);
-      c.seeds = static_cast<int>(differences.size());
-      c.seed_mean = mean_of(differences);
-      c.bootstrap = bootstrap_mean_interval(differences, resamples, bootstrap_seed);
-      out.comparisons.push_back(c);
-    }
   std::set<int> rounds;
   for (const StudyRow& row : out.rows) rounds.insert(row.round);
   for (int round : rounds) out.diagnostics.push_back(pool_diagnostics(round, experiments, resamples, bootstrap_seed));
@@ -586,7 +587,8 @@ std::string format_study(const StudyResults& r) {
     if (c.counts.pairs() > 0) std::snprintf(p, sizeof p, "%.3g", c.mcnemar_p);
     const std::string compared = c.first + " - " + c.second;
     std::snprintf(line, sizeof line, "%-5d %-16s %-22s %-21s %6d %9s  %-26s %9s  %-26s\n", c.round, c.task.c_str(),
-                  compared.c_str(), c.metric.c_str(), c.counts.pairs(), discordant.c_str(), cell(c.difference, c.newcombe, true).c_str(),
+                  compared.c_str(), c.metric.c_str(), c.counts.pairs(), discordant.c_str(),
+                  cell(c.difference, c.newcombe, true).c_str(),
                   p, cell(c.seed_mean, c.bootstrap, true).c_str());
     out << line;
   }

@@ -159,7 +159,8 @@ TEST(Study, TheThirdPlannerIsComparedWithControlAndWithOurs) {
   // "ours+simulator" does on every box goal what control did, and succeeds on every water goal.
   const std::vector<std::vector<int>> box_control = {{1, 0, 0, 1}, {1, 1, -1, 0}};
   for (std::size_t s = 0; s < seeds.size(); ++s) {
-    for (int k = 0; k < 4; ++k) seeds[s].records.push_back(record("box-at-location", kSimulatorPlanner, k, box_control[s][k]));
+    for (int k = 0; k < 4; ++k)
+      seeds[s].records.push_back(record("box-at-location", kSimulatorPlanner, k, box_control[s][k]));
     for (int k = 0; k < 2; ++k) seeds[s].records.push_back(record("water-in-box", kSimulatorPlanner, k, 1));
   }
   seeds[1].records.back().error = "planning: a model threw";  // a failed goal, counted per row

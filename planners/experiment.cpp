@@ -26,6 +26,7 @@
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
 #include "planners/skill_selection.hpp"
+#include "planners/simulator_model.hpp"
 
 namespace decant::planning {
 
@@ -78,6 +79,12 @@ class ConfigReader {
       if (wide < lo || wide > hi)
         fail(at(key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + v->dump() + ")");
       out = static_cast<int>(wide);
+    }
+  }
+  void boolean(const char* key, bool& out) {
+    if (const json* v = find(key)) {
+      if (!v->is_boolean()) fail(at(key), "expected true or false");
+      out = v->get<bool>();
     }
   }
   void seed(const char* key, std::uint64_t& out) {
@@ -193,6 +200,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     // Every expansion keeps samples_per_skill children per skill: bound the search's memory.
     if (static_cast<double>(s.samples_per_skill) * s.max_expansions > 1e7)
       pr.fail("planner", "samples_per_skill x max_expansions must be at most 10 million edges per plan");
+    pr.number("simulated_edge_cost", s.simulated_edge_cost, 0, 1e6);
+    if (const json* v = pr.find("simulation_budget_steps")) {
+      if (!v->is_number_integer() || v->get<std::int64_t>() < 0 || v->get<std::int64_t>() > 1'000'000'000'000)
+        pr.fail("planner.simulation_budget_steps", "expected an integer in 0..10^12");
+      s.simulation_budget_steps = v->get<std::int64_t>();
+    }
+    pr.number("simulation_budget_seconds", s.simulation_budget_seconds, 0, 7 * 86400.0);
     pr.finish();
   }
   if (const json* t = r.find("tasks")) {
@@ -215,6 +229,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     er.integer("settle_steps", c.execution.settle_steps, 0, 100'000);
     er.finish();
   }
+  r.boolean("simulator", c.simulator);
+  r.boolean("allow_unfitted", c.allow_unfitted);
   if (const json* p = r.find("plugins")) {
     if (!p->is_array()) r.fail("plugins", "expected an array of paths");
     for (const json& v : *p) {
@@ -263,7 +279,10 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"max_expansions", c.planner.max_expansions},
         {"max_depth", c.planner.max_depth},
         {"timeout_seconds", c.planner.timeout_seconds},
-        {"duplicate_distance", c.planner.duplicate_distance}}},
+        {"duplicate_distance", c.planner.duplicate_distance},
+        {"simulated_edge_cost", c.planner.simulated_edge_cost},
+        {"simulation_budget_steps", c.planner.simulation_budget_steps},
+        {"simulation_budget_seconds", c.planner.simulation_budget_seconds}}},
       {"tasks",
        {{"box_x", {c.regions.x_min, c.regions.x_max}},
         {"box_z", {c.regions.z_min, c.regions.z_max}},
@@ -273,6 +292,8 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"max_spill", c.box_limits.max_spill},
         {"pour_point", {c.pour_point.x, c.pour_point.z}}}},
       {"execution", {{"settle_steps", c.execution.settle_steps}}},
+      {"simulator", c.simulator},
+      {"allow_unfitted", c.allow_unfitted},
       {"plugins", c.plugins},
   };
   return root.dump(2) + "\n";
@@ -303,8 +324,12 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     double spill = 0, expansions = 0;
     for (const GoalRecord* r : group) {
       ++row.goals;
+      row.errors += !r->error.empty();
       times.push_back(r->plan.seconds);
       expansions += r->plan.expansions;
+      row.simulator = row.simulator || r->plan.simulation.available;
+      row.mean_simulated_edges += r->plan.simulation.simulated_edges;
+      row.mean_simulated_steps += static_cast<double>(r->plan.simulation.steps);
       if (!r->plan.found) continue;
       ++row.plans_found;
       row.successes += r->execution.success;
@@ -314,6 +339,7 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
     row.success_given_plan = row.plans_found ? static_cast<double>(row.successes) / row.plans_found : 0;
     row.mean_spill = row.plans_found ? spill / row.plans_found : 0;
     row.mean_expansions = row.goals ? expansions / row.goals : 0;
+    if (row.goals) row.mean_simulated_edges /= row.goals, row.mean_simulated_steps /= row.goals;
     row.median_plan_seconds = median(times);
     row.mean_plan_seconds = times.empty() ? 0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
     rows.push_back(row);
@@ -326,11 +352,11 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
 std::string format_summary(const std::vector<SummaryRow>& rows) {
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-5s %-16s %-8s %6s %6s %9s %9s %14s %8s %10s\n", "round", "task", "planner",
+  std::snprintf(line, sizeof line, "%-5s %-16s %-14s %6s %6s %9s %9s %14s %8s %10s\n", "round", "task", "planner",
                 "goals", "plans", "found %", "success", "success|plan %", "spill %", "plan s (med)");
   out << line;
   for (const SummaryRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-5d %-16s %-8s %6d %6d %9.1f %9d %14.1f %8.2f %10.3f\n", r.round,
+    std::snprintf(line, sizeof line, "%-5d %-16s %-14s %6d %6d %9.1f %9d %14.1f %8.2f %10.3f\n", r.round,
                   r.task.c_str(), r.planner.c_str(), r.goals, r.plans_found, 100 * r.plan_found_rate, r.successes,
                   100 * r.success_given_plan, 100 * r.mean_spill, r.median_plan_seconds);
     out << line;
@@ -406,14 +432,19 @@ class SeedExperiment {
       std::stringstream text;
       text << in.rdbuf();
       // The thread count cannot change results (the engine is bitwise the same on any),
-      // so a resumed run may use another one; every other setting must match.
+      // so a resumed run may use another one; allow_unfitted decides only whether to go on
+      // past a model that cannot be fitted (a run stopped by one continues with it set).
+      // Every other setting must match.
       json previous = json::parse(text.str(), nullptr, false), current = json::parse(config_json);
       const json previous_threads = previous.is_object() ? previous["threads"] : json();
-      if (previous.is_object()) previous.erase("threads");
-      current.erase("threads");
+      for (const char* free : {"threads", "allow_unfitted"}) {
+        if (previous.is_object()) previous.erase(free);
+        current.erase(free);
+      }
       if (previous != current)
         throw std::invalid_argument((dir_ / "config.json").string() +
                                     ": this directory holds an experiment with other settings; use another --out");
+      if (text.str() != config_json) write_file_atomically(config_path.string(), config_json);
       log("resuming in " + dir_.string());
       if (previous_threads != json(config_.threads))
         log("threads: " + previous_threads.dump() + " in config.json, " + std::to_string(config_.threads) +
@@ -446,16 +477,38 @@ class SeedExperiment {
   }
 
   void fit_effect_models(int round) {
-    models_.fit_effect_models(learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels),
-                              model_dir(), round);
+    for (const UnfittedModel& u : models_.fit_effect_models(
+             learning_data(), fitting_seed(config_.seed, round, FitPurpose::EffectModels), model_dir(), round))
+      not_fitted(u);
   }
 
-  void fit_mdes(int round) {
+  // A model the data could not fit: an error naming it, unless allow_unfitted (then a log
+  // line and an entry of results.json's `unfitted`).
+  void not_fitted(const UnfittedModel& u) {
+    const std::string what = u.kind == "MDE" ? "the MDE of skill '" + u.skill + "' (of " + u.model + "'s deviations)"
+                                             : "the effect model " + u.model + " of skill '" + u.skill + "'";
+    const std::string line = "round " + std::to_string(u.round) + ": " + what + " cannot be fitted: " + u.reason;
+    if (!config_.allow_unfitted)
+      throw std::invalid_argument((tag_.empty() ? "" : tag_ + ": ") + line + ". Collect more data (" +
+                                  (u.kind == "MDE" ? "collect_mde" : "collect_f") +
+                                  ") or set \"allow_unfitted\": true (--allow-unfitted) to go on without it");
+    log(line + (u.kind == "MDE" ? "; \"ours\" refuses this model's edges" : "; the skill keeps its prior model"));
+    results_.unfitted.push_back(u);
+  }
+
+  // With a simulator, the simulator's MDE too, on the same split.
+  void fit_mdes(int round, SimulatorModel* simulator) {
     // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
     std::map<std::string, std::vector<Transition>> by_skill;
     for (const GoalRecord& r : results_.records)
       if (r.phase == "collect_mde")
         for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    for (const SkillConfig& s : config_.skills)
+      if (!by_skill.count(s.name)) {  // a configured skill no D_MDE goal executed
+        const std::string none = "0 training transitions (at least 2 are needed)";
+        not_fitted({round, s.name, "MDE", models_.model_name(s.name), 0, none});
+        if (simulator) not_fitted({round, s.name, "MDE", SimulatorModel::kName, 0, none});
+      }
     for (auto& [skill, transitions] : by_skill) {
       std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
       std::shuffle(transitions.begin(), transitions.end(), rng);
@@ -465,11 +518,23 @@ class SeedExperiment {
       MdeValidation v =
           models_.fit_mde(skill, train, validation, fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(), round);
       v.round = round;
+      if (!v.unfitted.empty()) not_fitted({round, skill, "MDE", v.model, v.train, v.unfitted});
       log("MDE " + skill + " (" + v.model + "): " + std::to_string(v.train) + " train, " +
           std::to_string(v.validation) + " validation, MAE " + std::to_string(v.mean_absolute_error) +
           ", within 1 sigma " + std::to_string(v.within_one_sigma) + ", below mu + sigma " +
           std::to_string(v.coverage_beta1) + ", below mu + 2 sigma " + std::to_string(v.coverage_beta2));
       results_.validation.push_back(v);
+      if (simulator) {
+        MdeValidation sv = models_.fit_simulator_mde(skill, train, validation, *simulator,
+                                                     fitting_seed(config_.seed, round, FitPurpose::Mdes), model_dir(),
+                                                     round);
+        sv.round = round;
+        if (!sv.unfitted.empty()) not_fitted({round, skill, "MDE", sv.model, sv.train, sv.unfitted});
+        log("MDE " + skill + " (" + sv.model + "): " + std::to_string(sv.train) + " train, " +
+            std::to_string(sv.validation) + " validation (the reconstructible starts), MAE " +
+            std::to_string(sv.mean_absolute_error));
+        results_.validation.push_back(sv);
+      }
       if (!writes_) continue;
       write_transitions_csv(dir_ / "datasets" / ("round_" + std::to_string(round) + "_mde_train_" + skill + ".csv"),
                             skill, train, &models_);
@@ -477,6 +542,26 @@ class SeedExperiment {
                             skill, validation, &models_);
     }
     if (writes_) models_.write_manifest(dir_ / "models" / "manifest.json", round);
+  }
+
+  // A warning (log.txt, results.json) for each configured skill none of the phase's
+  // searches could use: its precondition never held for the parameters it sampled.
+  void check_skills_used(const Phase& phase, const std::vector<GoalRecord>& records) {
+    int expanded = 0;
+    std::map<std::string, int> checked;
+    for (const GoalRecord& r : records) {
+      expanded += r.plan.expansions > 0;
+      for (const auto& [skill, n] : r.plan.checked_by_skill) checked[skill] += n;
+    }
+    if (expanded == 0) return;
+    for (const SkillConfig& s : config_.skills) {
+      if (checked[s.name] > 0) continue;
+      log("warning: " + phase.label() + ": skill '" + s.name + "' was never usable: in " + std::to_string(expanded) +
+          " searches no parameters it sampled passed its precondition");
+      results_.unused_skills.push_back({phase.round, phase.name, phase.planner,
+                                        phase.name == "test" ? task_kind_name(phase.task) : "", s.name,
+                                        static_cast<int>(records.size())});
+    }
   }
 
   // The transitions of a finished collection phase, one CSV per skill.
@@ -498,13 +583,13 @@ class SeedExperiment {
     const std::vector<std::string> columns{"round",      "task",       "planner",
                                            "goals",      "plans_found", "plan_found_rate",
                                            "successes",  "success_given_plan", "mean_spill",
-                                           "mean_expansions"};
+                                           "mean_expansions", "errors"};
     json rows = json::array();
     std::ostringstream text;  // results.csv: the same rows, one line each
     for (std::size_t c = 0; c < columns.size(); ++c) text << (c ? "," : "") << columns[c];
     text << "\n";
     for (const SummaryRow& r : results_.summary) {
-      const json row = {{"round", r.round},
+      json row = {{"round", r.round},
                         {"task", r.task},
                         {"planner", r.planner},
                         {"goals", r.goals},
@@ -513,12 +598,17 @@ class SeedExperiment {
                         {"successes", r.successes},
                         {"success_given_plan", r.success_given_plan},
                         {"mean_spill", r.mean_spill},
-                        {"mean_expansions", r.mean_expansions}};
+                        {"mean_expansions", r.mean_expansions},
+                        {"errors", r.errors}};
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const json& v = row.at(columns[c]);
         text << (c ? "," : "") << (v.is_string() ? v.get<std::string>() : v.dump());
       }
       text << "\n";
+      if (r.simulator) {  // the simulator's share of the work (JSON only: the CSV keeps its columns)
+        row["mean_simulated_edges"] = r.mean_simulated_edges;
+        row["mean_simulated_steps"] = r.mean_simulated_steps;
+      }
       rows.push_back(row);
     }
     json validation = json::array();
@@ -533,7 +623,27 @@ class SeedExperiment {
                             {"coverage_beta1", v.coverage_beta1},
                             {"coverage_beta2", v.coverage_beta2},
                             {"mean_deviation", v.mean_deviation}});
-    const json root = {{"summary", rows}, {"mde_validation", validation}, {"start_state", start.as_array()}};
+    json unfitted = json::array();
+    for (const UnfittedModel& u : results_.unfitted)
+      unfitted.push_back({{"round", u.round},
+                          {"skill", u.skill},
+                          {"kind", u.kind},
+                          {"model", u.model},
+                          {"rows", u.rows},
+                          {"reason", u.reason}});
+    json unused = json::array();
+    for (const UnusedSkill& u : results_.unused_skills)
+      unused.push_back({{"round", u.round},
+                        {"phase", u.phase},
+                        {"planner", u.planner},
+                        {"task", u.task},
+                        {"skill", u.skill},
+                        {"goals", u.goals}});
+    const json root = {{"summary", rows},
+                       {"mde_validation", validation},
+                       {"unfitted", unfitted},
+                       {"unused_skills", unused},
+                       {"start_state", start.as_array()}};
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
     write_file_atomically((dir_ / "results.csv").string(), text.str());
     write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
@@ -627,6 +737,10 @@ class Protocol {
     if (team_.is_root())
       for (auto& s : seeds_) s->prepare_directory();
     GoalRunner runner(config_, registry_);
+    // One simulator for every seed and goal: its cache of settled water is kept, and
+    // what it predicts does not depend on what it predicted before.
+    if (config_.simulator)
+      simulator_ = std::make_shared<SimulatorModel>(load_scene_file(config_.scene), config_.threads);
     for (auto& s : seeds_) s->log("start state: " + describe(runner.start()));
     for (int round = 1; round <= config_.rounds; ++round) {
       for (auto& s : seeds_) s->log("round " + std::to_string(round));
@@ -641,14 +755,16 @@ class Protocol {
             {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
       for (auto& s : seeds_) {
         if (later) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
-        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round); });
+        s->timed(round, "fit MDEs", [&] { s->fit_mdes(round, simulator_.get()); });
       }
-      // The same test goals and planner seeds for "ours" and "control".
-      stage(runner, round, "test",
-            {{"test", "ours", TaskKind::BoxAtLocation, true},
-             {"test", "control", TaskKind::BoxAtLocation, false},
-             {"test", "ours", TaskKind::WaterInBox, true},
-             {"test", "control", TaskKind::WaterInBox, false}});
+      // The same test goals and planner seeds for "ours", "control" (and "ours + simulator").
+      std::vector<PhaseSpec> tests;
+      for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
+        tests.push_back({"test", "ours", task, true, false});
+        tests.push_back({"test", "control", task, false, false});
+        if (simulator_) tests.push_back({"test", kSimulatorPlanner, task, true, true});
+      }
+      stage(runner, round, "test", tests);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (auto& s : seeds_) s->write_results(round, runner, seconds);
     }
@@ -669,6 +785,7 @@ class Protocol {
     std::string name, planner;
     TaskKind task;
     bool preconditions;
+    bool simulator = false;  // the simulator among every skill's models
   };
   static std::string tag_list(const std::vector<SeedFolder>& seeds) {
     std::string out;
@@ -690,8 +807,10 @@ class Protocol {
     std::vector<SeedExperiment*> owner;
     std::vector<Phase> phases;
     std::vector<GoalSet> sets;
+    std::vector<bool> with_simulator;
     for (auto& s : seeds_)
       for (const PhaseSpec& spec : specs) {
+        with_simulator.push_back(spec.simulator);
         Phase p{round, spec.name, spec.planner, spec.task, spec.preconditions, 0};
         p.count = spec.name == "collect_f" ? s->config().collect_f
                   : spec.name == "collect_mde" ? s->config().collect_mde
@@ -708,7 +827,8 @@ class Protocol {
         sets, label_ + "round " + std::to_string(round) + " " + stage,
         [&](std::size_t i, int k) {
           const SeedExperiment& seed = *owner[i];
-          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions),
+          const std::shared_ptr<EdgeSimulator> simulator = with_simulator[i] ? simulator_ : nullptr;
+          return runner.run(seed.config(), seed.models().entries(phases[i].preconditions, simulator),
                             phases[i].goal(seed.config().seed, k), phases[i].preconditions);
         },
         team_, observer_,
@@ -718,6 +838,7 @@ class Protocol {
         });
     for (std::size_t i = 0; i < sets.size(); ++i) {
       owner[i]->log(phases[i].label() + ": " + summary_of(sets[i].records));
+      owner[i]->check_skills_used(phases[i], sets[i].records);
       auto& all = owner[i]->results().records;
       all.insert(all.end(), sets[i].records.begin(), sets[i].records.end());
       if (phases[i].name != "test") owner[i]->write_dataset(phases[i], sets[i].records);
@@ -728,6 +849,7 @@ class Protocol {
   const plugin::PluginRegistry& registry_;
   const ExperimentObserver& observer_;
   Team& team_;
+  std::shared_ptr<SimulatorModel> simulator_;  // with config.simulator only
   std::vector<std::unique_ptr<SeedExperiment>> seeds_;
   std::string label_;
 };

@@ -41,10 +41,19 @@ struct ExperimentConfig {
   PourPoint pour_point;
   ExecutionSettings execution;
   std::vector<std::string> plugins;  // extra plugin libraries or folders
+  // A third test planner, "ours + simulator" (kSimulatorPlanner): "ours" with the engine
+  // as every skill's model of last resort (planners/simulator_model.hpp). Off by default:
+  // it costs a simulator MDE fit per skill and seconds of simulation per search.
+  bool simulator = false;
+  // A model or MDE that cannot be fitted (fewer than two distinct transitions)
+  // stops the experiment unless this is set; then the results list it (`unfitted`).
+  bool allow_unfitted = false;
 };
 
 // Rounds an experiment may run (configuration and --rounds).
 inline constexpr int kMaxRounds = 100;
+// The name of the third planner in records, results and the study.
+inline constexpr const char* kSimulatorPlanner = "ours+simulator";
 
 // The paper's settings: beta = 1, d_max = 0.08 m for MovePourer and 0.3 for Pour.
 ExperimentConfig default_experiment_config();
@@ -58,24 +67,31 @@ std::string experiment_config_to_json(const ExperimentConfig& config);
 struct GoalRecord {
   int round = 1;
   std::string phase;    // "collect_f", "collect_mde", "test"
-  std::string planner;  // "prior-models", "ours", "control"
+  std::string planner;  // "prior-models", "ours", "control", "ours+simulator"
   int index = 0;
   TaskKind task = TaskKind::BoxAtLocation;
   std::vector<double> goal;
   PlanResult plan;
   bool executed = false;
   Execution execution;
+  // A skill or model that threw while the goal was planned or executed: the goal failed
+  // ("planning: ..." or "execution: ..."), and the run went on.
+  std::string error;
 };
 
 struct SummaryRow {
   int round = 1;
   std::string task, planner;
   int goals = 0, plans_found = 0, successes = 0;
+  int errors = 0;  // goals failed because a skill or model threw
   double plan_found_rate = 0, success_given_plan = 0;
   double mean_spill = 0;           // over executed plans, share of all water
   double mean_expansions = 0;      // planning effort, over all goals
   double median_plan_seconds = 0;  // wall-clock, over all goals (timing.json, not results.json)
   double mean_plan_seconds = 0;
+  // With the simulator among the models: per goal, the edges and engine steps it simulated.
+  bool simulator = false;
+  double mean_simulated_edges = 0, mean_simulated_steps = 0;
 };
 
 // One held-out transition: its deviation d and what the MDE predicted for it.
@@ -94,11 +110,34 @@ struct MdeValidation {
   // a calibrated Gaussian gives 84% and 98%.
   double coverage_beta1 = 0, coverage_beta2 = 0;
   std::vector<HeldOutDeviation> held_out;
+  std::string unfitted;  // why no MDE was fitted ("" when one was)
+};
+
+// A model the data could not fit: its skill keeps its prior model, or has no MDE (so
+// "ours" refuses every edge of that skill's model).
+struct UnfittedModel {
+  int round = 1;
+  std::string skill;
+  std::string kind;   // "effect model" or "MDE"
+  std::string model;  // the effect model's type; for an MDE, the model whose deviations it estimates
+  int rows = 0;       // the transitions it had
+  std::string reason;
+};
+
+// A configured skill that no search of a phase could use: none of its sampled parameters
+// passed its precondition in any expansion (so it was never part of any plan).
+struct UnusedSkill {
+  int round = 1;
+  std::string phase, planner, task;  // task: "" for collection phases (both tasks)
+  std::string skill;
+  int goals = 0;  // the phase's goals, all of which expanded without it
 };
 
 struct ExperimentResults {
   std::vector<SummaryRow> summary;
   std::vector<MdeValidation> validation;
+  std::vector<UnfittedModel> unfitted;
+  std::vector<UnusedSkill> unused_skills;
   std::vector<GoalRecord> records;  // every goal of every phase
   HighLevelState start;             // where every goal started: the scene's water settled
   double target_rim_z = 0;          // the top of the target's walls (pour heights start there)

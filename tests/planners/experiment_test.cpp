@@ -14,7 +14,10 @@
 #include "engine/simulation.hpp"
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
+#include "planners/goal_runner.hpp"
+#include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
+#include "planners/records.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
@@ -43,6 +46,7 @@ ExperimentConfig small_config() {
   c.mde_options = R"({"nu":2.5,"restarts":1})";
   for (SkillConfig& s : c.skills)
     if (s.name == "pour") s.model_options = R"({"trees":10,"max_depth":8})";
+  c.allow_unfitted = true;  // so few D_MDE goals execute no Pour: its MDE cannot be fitted
   return c;
 }
 
@@ -128,6 +132,203 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   fs::remove_all(resumed);
 }
 
+TEST(Experiment, TheSimulatorSwitchAddsAThirdPlannerOnTheSameGoals) {
+  const ExperimentConfig config = load_experiment_config("tests/planners/small_simulator.json");
+  ASSERT_TRUE(config.simulator);
+  const fs::path dir = testing::temporary_directory("experiment-simulator");
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  ASSERT_EQ(results.summary.size(), 6u);  // 2 tasks x (control, ours, ours+simulator)
+  int simulated_steps = 0;
+  for (const SummaryRow& r : results.summary) {
+    EXPECT_EQ(r.goals, config.test_goals);
+    EXPECT_EQ(r.simulator, r.planner == kSimulatorPlanner) << r.planner;
+    if (r.simulator) simulated_steps += static_cast<int>(r.mean_simulated_steps);
+  }
+  EXPECT_GT(simulated_steps, 0);
+  // The same goals as "ours"; plans the simulator took part in say where it started from.
+  int simulated_plan_steps = 0;
+  for (const GoalRecord& r : results.records) {
+    if (r.planner != kSimulatorPlanner) continue;
+    EXPECT_TRUE(r.plan.simulation.available);
+    const auto ours = std::find_if(results.records.begin(), results.records.end(), [&](const GoalRecord& o) {
+      return o.planner == "ours" && o.task == r.task && o.index == r.index;
+    });
+    ASSERT_NE(ours, results.records.end());
+    EXPECT_EQ(ours->goal, r.goal);
+    EXPECT_FALSE(ours->plan.simulation.available);
+    for (const PlanStep& s : r.plan.steps) {
+      EXPECT_EQ(s.model == "simulator", s.simulated_from != SimulatedFrom::None);
+      simulated_plan_steps += s.model == "simulator";
+    }
+  }
+  EXPECT_GT(simulated_plan_steps, 0);
+  // The progress files keep what the simulator did.
+  const std::vector<GoalRecord> saved =
+      load_records(dir / "progress" / "round_1_test_box-at-location_ours+simulator.json");
+  ASSERT_EQ(saved.size(), 2u);
+  for (const GoalRecord& r : saved) {
+    const auto& original = *std::find_if(results.records.begin(), results.records.end(), [&](const GoalRecord& o) {
+      return o.planner == kSimulatorPlanner && o.task == r.task && o.index == r.index;
+    });
+    EXPECT_EQ(r.plan.simulation.steps, original.plan.simulation.steps);
+    EXPECT_EQ(r.plan.simulation.simulated_edges, original.plan.simulation.simulated_edges);
+    ASSERT_EQ(r.plan.steps.size(), original.plan.steps.size());
+    for (std::size_t k = 0; k < r.plan.steps.size(); ++k)
+      EXPECT_EQ(r.plan.steps[k].simulated_from, original.plan.steps[k].simulated_from);
+  }
+  // The simulator's MDE is fitted on the D_MDE split and named in the manifest.
+  const auto simulator_mde = std::find_if(results.validation.begin(), results.validation.end(),
+                                          [](const MdeValidation& v) { return v.model == "simulator"; });
+  ASSERT_NE(simulator_mde, results.validation.end());
+  EXPECT_EQ(simulator_mde->skill, "move_pourer");
+  EXPECT_GE(simulator_mde->train, 2);
+  const auto manifest = nlohmann::json::parse(file_text(dir / "models/manifest.json"));
+  EXPECT_TRUE(manifest["skills"]["move_pourer"].contains("simulator_deviation_file"));
+  const auto rows = nlohmann::json::parse(file_text(dir / "results.json"))["summary"];
+  for (const auto& row : rows)
+    EXPECT_EQ(row.contains("mean_simulated_steps"), row["planner"] == kSimulatorPlanner) << row.dump();
+  fs::remove_all(dir);
+}
+
+// A transition of `skill` from s with mid-range parameters to s_next.
+Transition transition(const std::string& skill, const HighLevelState& s, const HighLevelState& s_next) {
+  Transition t{skill, {}, s, s_next};
+  for (const auto& p : registry().skill(skill).params()) t.params.push_back(0.5 * (p.lower + p.upper));
+  return t;
+}
+
+TEST(Experiment, ModelsTheDataCannotFitSayWhy) {
+  const ExperimentConfig config = small_config();
+  ModelSet models(config, registry());
+  models.use_initial_models();
+  // One Pour transition, then one repeated three times: the forest keeps the prior.
+  const HighLevelState a{0.2, 0.3, 0.5, 0.9, 0.0}, b{0.2, 0.3, 0.0, 0.4, 0.5};
+  std::vector<UnfittedModel> u = models.fit_effect_models({{"pour", {transition("pour", a, b)}}}, 1, {}, 2);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_EQ(u[0].skill, "pour");
+  EXPECT_EQ(u[0].kind, "effect model");
+  EXPECT_EQ(u[0].rows, 1);
+  EXPECT_EQ(u[0].round, 2);
+  const HighLevelState c{0.1, 0.4, 0.6, 0.8, 0.1};
+  u = models.fit_effect_models({{"pour", std::vector<Transition>(3, transition("pour", a, b))}}, 1, {}, 1);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_NE(u[0].reason.find("one and the same"), std::string::npos) << u[0].reason;
+  EXPECT_EQ(u[0].rows, 3);
+  EXPECT_EQ(models.model_name("pour"), "pour_prior");
+  u = models.fit_effect_models({{"pour", {transition("pour", a, b), transition("pour", c, b)}}}, 1, {}, 1);
+  EXPECT_TRUE(u.empty());
+  EXPECT_EQ(models.model_name("pour"), "random_forest");
+  // The kinematic model exact on every transition: every deviation is 0, which an MDE can
+  // learn (the simulator's MDE meets this); the same transition repeated it cannot.
+  std::vector<Transition> exact;
+  for (const HighLevelState& s : {a, c, HighLevelState{0.3, 0.2, 0.1, 1.0, 0.0}}) {
+    Transition t = transition("move_pourer", s, s);
+    t.s_next = models.predict("move_pourer", t);
+    exact.push_back(t);
+  }
+  EXPECT_EQ(models.fit_mde("move_pourer", exact, {}, 1, {}, 1).unfitted, "");
+  const MdeValidation repeated =
+      models.fit_mde("move_pourer", std::vector<Transition>(4, exact[0]), {}, 1, {}, 1);
+  EXPECT_NE(repeated.unfitted.find("4 training transitions are one and the same"), std::string::npos)
+      << repeated.unfitted;
+  EXPECT_NE(models.fit_mde("move_pourer", {exact[0]}, {}, 1, {}, 1).unfitted.find("1 training transitions"),
+            std::string::npos);
+}
+
+TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
+  ExperimentConfig config = small_config();
+  config.allow_unfitted = false;
+  const fs::path dir = testing::temporary_directory("experiment-unfitted");
+  try {  // the 4 D_MDE goals of the small config execute no Pour
+    run_experiment(config, dir.string(), registry());
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    for (const char* part : {"round 1", "skill 'pour'", "0 training transitions", "allow_unfitted"})
+      EXPECT_NE(what.find(part), std::string::npos) << part << " not in: " << what;
+  }
+  EXPECT_FALSE(fs::exists(dir / "results.json"));
+  // The same folder continues with it allowed (its collected goals are kept).
+  config.allow_unfitted = true;
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  // No Pour in D_MDE, and one MovePourer transition to train on (the other held out).
+  ASSERT_EQ(results.unfitted.size(), 2u);
+  EXPECT_EQ(results.unfitted[0].skill, "pour");
+  EXPECT_EQ(results.unfitted[0].kind, "MDE");
+  EXPECT_EQ(results.unfitted[0].rows, 0);
+  EXPECT_EQ(results.unfitted[1].skill, "move_pourer");
+  EXPECT_EQ(results.unfitted[1].rows, 1);
+  const auto listed = nlohmann::json::parse(file_text(dir / "results.json"))["unfitted"];
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[0]["skill"], "pour");
+  EXPECT_EQ(listed[0]["round"], 1);
+  EXPECT_EQ(listed[1]["model"], "kinematic_move_pourer");
+  EXPECT_NE(file_text(dir / "log.txt").find("cannot be fitted"), std::string::npos);
+  // Without a MovePourer MDE "ours" refuses every move, so its pourer never reaches the pour
+  // region and Pour is never usable in its WaterInBox searches; control moves there.
+  const auto unused = [&](const std::string& planner, const std::string& task) {
+    return std::any_of(results.unused_skills.begin(), results.unused_skills.end(), [&](const UnusedSkill& u) {
+      return u.phase == "test" && u.planner == planner && u.task == task && u.skill == "pour";
+    });
+  };
+  EXPECT_TRUE(unused("ours", "water-in-box"));
+  EXPECT_FALSE(unused("control", "water-in-box"));
+  EXPECT_FALSE(std::any_of(results.unused_skills.begin(), results.unused_skills.end(),
+                           [](const UnusedSkill& u) { return u.skill == "move_pourer"; }));
+  EXPECT_NE(file_text(dir / "results.json").find("\"unused_skills\""), std::string::npos);
+  EXPECT_NE(file_text(dir / "log.txt").find("skill 'pour' was never usable"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A simulator model that fails as a faulty skill or model would.
+class ThrowingSimulator final : public EdgeSimulator {
+ public:
+  Outcome simulate(const plugin::Skill&, const State&, std::span<const double>) override {
+    throw std::runtime_error("the controller divided by zero");
+  }
+  std::optional<State> reconstruct(const HighLevelState&) override { return std::nullopt; }
+};
+
+TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
+  const ExperimentConfig config = small_config();
+  ModelSet models(config, registry());
+  models.use_initial_models();
+  GoalRunner runner(config, registry());
+  // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.
+  const GoalSeeds goal = test_goal(config.seed, TaskKind::BoxAtLocation, 0);
+  const GoalRecord failed = runner.run(config, models.entries(true, std::make_shared<ThrowingSimulator>()), goal, true);
+  EXPECT_EQ(failed.error, "planning: the controller divided by zero");
+  EXPECT_FALSE(failed.plan.found);
+  EXPECT_FALSE(failed.executed);
+  EXPECT_EQ(failed.goal.size(), 2u);  // the goal is still recorded
+  // The runner goes on: the same goal planned without preconditions is found and executed.
+  const GoalRecord next = runner.run(config, models.entries(false), goal, false);
+  EXPECT_TRUE(next.error.empty());
+  EXPECT_TRUE(next.plan.found);
+  EXPECT_TRUE(next.executed);
+  // The error survives the progress file.
+  EXPECT_EQ(record_from_json(to_json(failed)).error, failed.error);
+  EXPECT_EQ(record_from_json(to_json(next)).error, "");
+}
+
+TEST(Experiment, ResultsCountTheGoalsThatFailedWithAnError) {
+  const ExperimentConfig config = small_config();
+  const fs::path dir = testing::temporary_directory("experiment-errors");
+  run_experiment(config, dir.string(), registry());
+  // As if goal 1 of a test phase had thrown: the results, made again, count it.
+  const fs::path progress = dir / "progress" / "round_1_test_water-in-box_control.json";
+  nlohmann::json records = nlohmann::json::parse(file_text(progress));
+  records["records"][1]["error"] = "execution: the skill threw";
+  std::ofstream(progress) << records.dump();
+  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  for (const SummaryRow& r : results.summary)
+    EXPECT_EQ(r.errors, r.task == "water-in-box" && r.planner == "control" ? 1 : 0) << r.task << " " << r.planner;
+  const std::string csv = file_text(dir / "results.csv");
+  EXPECT_NE(csv.find(",errors\n"), std::string::npos);
+  EXPECT_NE(csv.find("water-in-box,control,2,"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Experiment, ConfigurationFilesAreValidatedFieldByField) {
   EXPECT_THROW(parse_experiment_config(R"({"colect_f": 3})", "c.json"), std::invalid_argument);
   try {
@@ -140,6 +341,19 @@ TEST(Experiment, ConfigurationFilesAreValidatedFieldByField) {
   EXPECT_EQ(c.rounds, 2);
   EXPECT_EQ(c.skills[1].d_max, 0.25);
   EXPECT_EQ(c.skills[0].d_max, 0.08);
+  // The simulator's switch and budgets.
+  const ExperimentConfig sim = parse_experiment_config(
+      R"({"simulator": true, "planner": {"simulation_budget_steps": 300, "simulated_edge_cost": 2}})", "c");
+  EXPECT_TRUE(sim.simulator);
+  EXPECT_EQ(sim.planner.simulation_budget_steps, 300);
+  EXPECT_EQ(sim.planner.simulated_edge_cost, 2);
+  EXPECT_EQ(sim.planner.simulation_budget_seconds, 0);
+  EXPECT_FALSE(default_experiment_config().simulator);
+  for (const char* bad : {R"({"simulator": 1})", R"({"planner": {"simulation_budget_steps": -1}})",
+                          R"({"planner": {"simulation_budget_seconds": -0.5}})"})
+    EXPECT_THROW(parse_experiment_config(bad, "c.json"), std::invalid_argument) << bad;
+  EXPECT_EQ(experiment_config_to_json(parse_experiment_config(experiment_config_to_json(sim), "again")),
+            experiment_config_to_json(sim));
   // Round trip.
   EXPECT_EQ(experiment_config_to_json(parse_experiment_config(experiment_config_to_json(c), "again")),
             experiment_config_to_json(c));

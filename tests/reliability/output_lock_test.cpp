@@ -96,6 +96,7 @@ TEST(OutputLock, AResumedExperimentMayChangeOnlyTheThreadCount) {
   config.planner.samples_per_skill = 10;
   config.planner.max_expansions = 10;
   config.execution.settle_steps = 5;
+  config.allow_unfitted = true;  // so few goals fit no model: this test is about resuming
   config.mde_options = R"({"nu":2.5,"restarts":0})";
   for (planning::SkillConfig& s : config.skills)
     if (s.name == "pour") s.model_options = R"({"trees":5,"max_depth":4})";

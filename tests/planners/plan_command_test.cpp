@@ -3,9 +3,9 @@
 // and the simulator's options are refused where they cannot apply.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,18 +44,25 @@ TEST(PlanCommand, WithTheSimulatorAPlanOfExactEdgesExecutesAsPredicted) {
   const std::vector<std::string> measured = lines_after(r.out, "measured: ");
   ASSERT_FALSE(steps.empty()) << r.out;
   EXPECT_EQ(steps, measured) << r.out;
-  const std::regex step(R"(\d+\. move_pourer\(.*\) with simulator, .*\(from the exact engine state\))");
+  // Plain string checks, not <regex>: GCC 12's sanitizer builds warn inside std::regex.
+  const auto simulated_exactly = [](const std::string& line) {
+    const std::string tail = "(from the exact engine state)";
+    return line.find(". move_pourer(") != std::string::npos && line.find(") with simulator, ") != std::string::npos &&
+           line.size() >= tail.size() && line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
+  };
   int simulated_steps = 0;
-  for (const std::string& line : lines_after(r.out, ""))
-    simulated_steps += std::regex_match(line, step);
+  for (const std::string& line : lines_after(r.out, "")) simulated_steps += simulated_exactly(line);
   EXPECT_EQ(simulated_steps, static_cast<int>(steps.size())) << r.out;
-  const std::regex stats(R"(simulator: \d+ edges queued, ([1-9]\d*) simulated \(([1-9]\d*) steps, .*)");
-  std::smatch m;
   const std::vector<std::string> summary = lines_after(r.out, "simulator: ");
   ASSERT_EQ(summary.size(), 1u) << r.out;
-  const std::string line = "simulator: " + summary[0];
-  ASSERT_TRUE(std::regex_match(line, m, stats)) << line;
-  EXPECT_GE(std::stoi(m[1]), static_cast<int>(steps.size()));
+  int queued = 0, simulated = 0;
+  long long simulated_engine_steps = 0;
+  ASSERT_EQ(std::sscanf(summary[0].c_str(), "%d edges queued, %d simulated (%lld steps,", &queued, &simulated,
+                        &simulated_engine_steps),
+            3)
+      << summary[0];
+  EXPECT_GE(simulated, static_cast<int>(steps.size()));
+  EXPECT_GT(simulated_engine_steps, 0);
   EXPECT_NE(r.out.find("outcome: SUCCESS"), std::string::npos) << r.out;
 }
 

@@ -204,8 +204,10 @@ int plan_command(int argc, char** argv) {
     int threads = 0;
     ArgParser args("plan", "Plans one goal with the registry's skills and models, prints the plan, executes it in\n"
                            "the engine and prints the outcome (judged on the measured state).");
-    args.option("task", "NAME", "box-at-location or water-in-box", &task_name)
-        .option("goal", "VALUES", "x,z for box-at-location (m); the share V for water-in-box (e.g. 0.3)", &goal_text)
+    args.option("task", "NAME", "a registered task (see 'decant plugins'): box-at-location, water-in-box or\n"
+                                "a plugin's; its options from the configuration's tasks.options", &task_name)
+        .option("goal", "VALUES", "the task's goal values, comma-separated: x,z for box-at-location (m); the\n"
+                                  "share V for water-in-box (e.g. 0.3)", &goal_text)
         .option("models", "DIR", "an experiment's output folder: use its fitted models and MDEs and\n"
                                  "its configuration DIR/config.json", &models_dir)
         .flag("no-preconditions", "plan without model preconditions (the paper's control)", &no_preconditions)
@@ -257,10 +259,6 @@ int plan_command(int argc, char** argv) {
     if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
-    const planning::TaskKind kind = planning::parse_task_kind(task_name);
-    const auto task = planning::make_task(kind, parse_goal(goal_text), config.pour_point,
-                                          kind == planning::TaskKind::BoxAtLocation ? config.box_limits
-                                                                                    : config.water_limits);
     planning::ModelSet models(config, registry);
     models.use_initial_models();
     const std::filesystem::path manifest = models_path / "models" / "manifest.json";
@@ -286,14 +284,16 @@ int plan_command(int argc, char** argv) {
     for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState start = sim.high_level_state();
-    std::printf("task: %s\nstart: %s\n", task->describe().c_str(), format_state(start).c_str());
+    const planning::TaskSet tasks(registry, scene, config.tasks, config.source);
+    const planning::Task task = tasks.with_goal(task_name, parse_goal(goal_text));
+    std::printf("task: %s\nstart: %s\n", task.describe().c_str(), format_state(start).c_str());
     planning::PlannerSettings settings = config.planner;
     settings.use_preconditions = preconditions;
     settings.seed = static_cast<std::uint64_t>(seed);
     if (budget_steps >= 0) settings.simulation_budget_steps = budget_steps;
     if (budget_seconds >= 0) settings.simulation_budget_seconds = budget_seconds;
     // The simulator continues exactly from the start's engine state.
-    const planning::PlanResult result = planning::plan(*task, start, entries, scene, settings,
+    const planning::PlanResult result = planning::plan(task, start, entries, scene, settings,
                                                        simulator ? std::make_shared<const State>(sim.state()) : nullptr);
     print_plan(result);
     print_simulation(result.simulation);
@@ -310,7 +310,7 @@ int plan_command(int argc, char** argv) {
     const auto observer = [&](const Simulation& s, const plugin::SkillStep&) {
       if (exporter) exporter->export_frame(s.state());
     };
-    const planning::Execution run = planning::execute_plan(sim, registry, result.steps, *task, scene,
+    const planning::Execution run = planning::execute_plan(sim, registry, result.steps, task, scene,
                                                            config.execution, observer);
     for (std::size_t k = 0; k < run.transitions.size(); ++k) {
       const planning::Transition& t = run.transitions[k];

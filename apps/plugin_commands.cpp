@@ -50,6 +50,14 @@ json model_json(const ModelType& m) {
           {"skill", m.skill()}, {"cost", m.cost()},       {"needs_fit", m.needs_fit()}};
 }
 
+json task_json(const plugin::TaskType& t) {
+  json goal = json::array();
+  for (const plugin::ParamSpec& p : t.goal_params())
+    goal.push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}, {"description", p.description}});
+  return {{"name", t.name()}, {"version", t.version()}, {"description", t.description()},
+          {"library", t.library()}, {"goal", goal}};
+}
+
 void print_listing(const PluginRegistry& registry) {
   for (const std::string& library : registry.libraries()) {
     std::printf("%s\n", library.c_str());
@@ -67,9 +75,18 @@ void print_listing(const PluginRegistry& registry) {
                   m.name().c_str(), m.version().c_str(), m.skill().c_str(), m.description().c_str(), m.cost(),
                   m.needs_fit() ? "needs fit or load" : "analytic (usable at once)");
     }
+    for (const plugin::TaskType& t : registry.task_types()) {
+      if (t.library() != library) continue;
+      std::printf("  task %s %s: %s\n    goal", t.name().c_str(), t.version().c_str(), t.description().c_str());
+      for (std::size_t k = 0; k < t.goal_params().size(); ++k)
+        std::printf("%s %s in [%g, %g]", k ? ";" : "", t.goal_params()[k].name.c_str(), t.goal_params()[k].lower,
+                    t.goal_params()[k].upper);
+      std::printf("\n");
+    }
   }
-  std::printf("%zu skills, %zu model types from %zu libraries; %zu load errors\n", registry.skills().size(),
-              registry.model_types().size(), registry.libraries().size(), registry.errors().size());
+  std::printf("%zu skills, %zu model types, %zu tasks from %zu libraries; %zu load errors\n",
+              registry.skills().size(), registry.model_types().size(), registry.task_types().size(),
+              registry.libraries().size(), registry.errors().size());
 }
 
 // "name=value" pairs into the skill's parameter order; unnamed ones stay unset.
@@ -106,8 +123,9 @@ int plugins_command(int argc, char** argv) {
   return run_guarded("plugins", [&] {
     std::vector<std::string> extra;
     bool as_json = false;
-    ArgParser args("plugins", "Lists every skill and effect model found as a plugin: library, version,\n"
-                              "parameters with bounds and step limits, models by kind and skill served.");
+    ArgParser args("plugins", "Lists every skill, effect model and task found as a plugin: library, version,\n"
+                              "parameters with bounds and step limits, models by kind and skill served,\n"
+                              "tasks with their goal parameters.");
     args.repeated("plugin", "PATH", kPluginOptionHelp, &extra)
         .flag("json", "print one JSON object instead of the listing", &as_json)
         .epilog(std::string(kPluginSearchEpilog) +
@@ -120,9 +138,10 @@ int plugins_command(int argc, char** argv) {
       return kExitOk;
     }
     json out = {{"libraries", registry.libraries()}, {"skills", json::array()}, {"models", json::array()},
-                {"errors", json::array()}};
+                {"tasks", json::array()}, {"errors", json::array()}};
     for (const Skill& s : registry.skills()) out["skills"].push_back(skill_json(s));
     for (const ModelType& m : registry.model_types()) out["models"].push_back(model_json(m));
+    for (const plugin::TaskType& t : registry.task_types()) out["tasks"].push_back(task_json(t));
     for (const plugin::LoadError& e : registry.errors())
       out["errors"].push_back({{"library", e.library}, {"reason", e.reason}});
     std::cout << out.dump(2) << "\n";

@@ -376,7 +376,7 @@ void write_plan_shapes(const DiagnosticsInputs& in, const fs::path& dir) {
   for (const GoalRecord& r : *in.records) {
     if (r.phase != "test" || r.round != in.round || r.planner != "ours") continue;
     for (const auto& [skill, checked] : r.plan.checked_by_skill) {
-      json& entry = refused[task_kind_name(r.task)][skill];
+      json& entry = refused[r.task][skill];
       if (entry.is_null()) entry = {{"checked", 0}, {"refused", 0}};
       entry["checked"] = entry["checked"].get<int>() + checked;
       const auto it = r.plan.refused_by_skill.find(skill);

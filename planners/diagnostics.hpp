@@ -90,6 +90,12 @@ double target_rim(const decant_scene_info& scene);
 
 // --- One call per round ------------------------------------------------------------------
 
+// The goal box of the built-in box-at-location task (plugins/tasks/), drawn with the
+// deviations: its options "x" and "z", these defaults when not set.
+struct GoalRegions {
+  double x_min = 0.0, x_max = 0.5, z_min = 0.03, z_max = 0.63;
+};
+
 struct DiagnosticsInputs {
   int round = 1;
   const std::vector<GoalRecord>* records = nullptr;       // every goal so far

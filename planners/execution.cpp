@@ -1,5 +1,7 @@
 #include "planners/execution.hpp"
 
+#include "engine/plugin/scene_info.hpp"
+
 namespace decant::planning {
 
 Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
@@ -23,7 +25,9 @@ Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, 
     if (observer) observer(sim, {static_cast<std::uint32_t>(k), {}, true});
   }
   result.final_state = sim.high_level_state();
-  result.success = !result.aborted && task.is_goal(result.final_state);
+  plugin::ObservationBuffer measured(sim.model());
+  result.success = !result.aborted &&
+                   task.reached(result.final_state, measured.update(sim.state(), sim.measure(), result.final_state));
   return result;
 }
 

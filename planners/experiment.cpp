@@ -11,6 +11,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -210,18 +211,27 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     pr.finish();
   }
   if (const json* t = r.find("tasks")) {
+    // Names of registered tasks and each one's options (checked by the task when the
+    // experiment makes it, before any goal).
     ConfigReader tr(*t, "tasks", source);
-    tr.pair("box_x", c.regions.x_min, c.regions.x_max, -100, 100);
-    tr.pair("box_z", c.regions.z_min, c.regions.z_max, -100, 100);
-    tr.pair("water_share", c.regions.share_min, c.regions.share_max, 0, 1);
-    tr.number("box_tolerance", c.box_limits.tolerance, 0, 10);
-    tr.number("water_tolerance", c.water_limits.tolerance, 0, 1);
-    if (!(c.box_limits.tolerance > 0)) tr.fail(tr.at("box_tolerance"), "must be positive");
-    if (!(c.water_limits.tolerance > 0)) tr.fail(tr.at("water_tolerance"), "must be positive");
-    double spill = c.box_limits.max_spill;
-    tr.number("max_spill", spill, 0, 1);
-    c.box_limits.max_spill = c.water_limits.max_spill = spill;
-    tr.pair("pour_point", c.pour_point.x, c.pour_point.z, -100, 100, false);
+    for (auto [key, names] : {std::pair{"test", &c.tasks.test}, std::pair{"collect_f", &c.tasks.collect_f},
+                              std::pair{"collect_mde", &c.tasks.collect_mde}})
+      if (const json* v = tr.find(key)) {
+        if (!v->is_array() || v->empty()) tr.fail(tr.at(key), "expected a non-empty array of task names");
+        names->clear();
+        for (const json& name : *v) {
+          if (!name.is_string() || name.get<std::string>().empty())
+            tr.fail(tr.at(key), "expected a non-empty array of task names");
+          names->push_back(name.get<std::string>());
+        }
+      }
+    if (const json* o = tr.find("options")) {
+      if (!o->is_object()) tr.fail(tr.at("options"), "expected an object: task name -> its options");
+      for (auto it = o->begin(); it != o->end(); ++it) {
+        if (!it->is_object()) tr.fail("tasks.options." + it.key(), "expected a JSON object of task options");
+        c.tasks.options[it.key()] = it->dump();
+      }
+    }
     tr.finish();
   }
   if (const json* e = r.find("execution")) {
@@ -239,6 +249,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     }
   }
   r.finish();
+  c.source = source;
   return c;
 }
 
@@ -261,6 +272,10 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
                       {"beta", s.beta},
                       {"d_max", s.d_max}};
   mark_dropped_defaults(skills, c.skills);
+  json options = json::object();
+  for (const auto& [name, text] : c.tasks.options) options[name] = json::parse(text);
+  const json tasks = {
+      {"test", c.tasks.test}, {"collect_f", c.tasks.collect_f}, {"collect_mde", c.tasks.collect_mde}, {"options", options}};
   const json root = {
       {"scene", c.scene},
       {"rounds", c.rounds},
@@ -283,14 +298,7 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
         {"simulated_edge_cost", c.planner.simulated_edge_cost},
         {"simulation_budget_steps", c.planner.simulation_budget_steps},
         {"simulation_budget_seconds", c.planner.simulation_budget_seconds}}},
-      {"tasks",
-       {{"box_x", {c.regions.x_min, c.regions.x_max}},
-        {"box_z", {c.regions.z_min, c.regions.z_max}},
-        {"water_share", {c.regions.share_min, c.regions.share_max}},
-        {"box_tolerance", c.box_limits.tolerance},
-        {"water_tolerance", c.water_limits.tolerance},
-        {"max_spill", c.box_limits.max_spill},
-        {"pour_point", {c.pour_point.x, c.pour_point.z}}}},
+      {"tasks", tasks},
       {"execution", {{"settle_steps", c.execution.settle_steps}}},
       {"simulator", c.simulator},
       {"allow_unfitted", c.allow_unfitted},
@@ -313,7 +321,7 @@ double median(std::vector<double> v) {
 std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
   std::map<std::tuple<int, std::string, std::string>, std::vector<const GoalRecord*>> groups;
   for (const GoalRecord& r : records)
-    if (r.phase == "test") groups[{r.round, task_kind_name(r.task), r.planner}].push_back(&r);
+    if (r.phase == "test") groups[{r.round, r.task, r.planner}].push_back(&r);
   std::vector<SummaryRow> rows;
   for (const auto& [key, group] : groups) {
     SummaryRow row;
@@ -368,6 +376,18 @@ std::string format_summary(const std::vector<SummaryRow>& rows) {
 
 namespace {
 
+// The box-at-location goal box the figures draw: its options "x" and "z" (the task has
+// checked them), else the task's defaults.
+GoalRegions goal_box(const TaskSettings& tasks) {
+  GoalRegions box;
+  const auto options = tasks.options.find("box-at-location");
+  if (options == tasks.options.end()) return box;
+  const json o = json::parse(options->second);
+  if (o.contains("x")) std::tie(box.x_min, box.x_max) = std::pair(o["x"][0].get<double>(), o["x"][1].get<double>());
+  if (o.contains("z")) std::tie(box.z_min, box.z_max) = std::pair(o["z"][0].get<double>(), o["z"][1].get<double>());
+  return box;
+}
+
 std::string describe(const HighLevelState& s) {
   char text[160];
   std::snprintf(text, sizeof text, "x %.3f z %.3f theta %.3f w_cc %.3f w_tc %.3f", s.x, s.z, s.theta, s.w_cc, s.w_tc);
@@ -379,20 +399,22 @@ struct Phase {
   int round = 1;
   std::string name;     // "collect_f", "collect_mde", "test"
   std::string planner;  // "prior-models", "ours", "control"
-  TaskKind task = TaskKind::BoxAtLocation;  // of a test phase (collection phases choose per goal)
+  std::string task;  // of a test phase (collection phases choose per goal)
   bool preconditions = false;
   int count = 0;
 
   std::string file() const {
     const std::string r = "round_" + std::to_string(round) + "_";
-    return name == "test" ? r + "test_" + task_kind_name(task) + "_" + planner : r + name;
+    return name == "test" ? r + "test_" + task + "_" + planner : r + name;
   }
   std::string label() const {
     const std::string r = "round " + std::to_string(round) + " ";
-    return name == "test" ? r + "test " + task_kind_name(task) + " (" + planner + ")" : r + name;
+    return name == "test" ? r + "test " + task + " (" + planner + ")" : r + name;
   }
-  GoalSeeds goal(std::uint64_t seed, int k) const {
-    return name == "test" ? test_goal(seed, task, k) : collection_goal(seed, round, name, k);
+  GoalSeeds goal(const ExperimentConfig& config, int k) const {
+    return name == "test" ? test_goal(config.seed, task, k)
+                          : collection_goal(config.seed, round, name, k,
+                                            name == "collect_f" ? config.tasks.collect_f : config.tasks.collect_mde);
   }
 };
 
@@ -544,23 +566,34 @@ class SeedExperiment {
     if (writes_) models_.write_manifest(dir_ / "models" / "manifest.json", round);
   }
 
-  // A warning (log.txt, results.json) for each configured skill none of the phase's
-  // searches could use: its precondition never held for the parameters it sampled.
+  // A warning (log.txt, results.json) per task of the phase for each configured skill its
+  // searches sampled but could never use (no sampled parameters passed the skill's own
+  // precondition) while some of its goals found no plan. A skill the goals were all
+  // reached without is no warning: the task did not need it.
   void check_skills_used(const Phase& phase, const std::vector<GoalRecord>& records) {
-    int expanded = 0;
-    std::map<std::string, int> checked;
+    struct Use {
+      int goals = 0, no_plan = 0;
+      std::map<std::string, int> sampled, passed;
+    };
+    std::map<std::string, Use> by_task;
     for (const GoalRecord& r : records) {
-      expanded += r.plan.expansions > 0;
-      for (const auto& [skill, n] : r.plan.checked_by_skill) checked[skill] += n;
+      if (r.plan.expansions == 0) continue;  // a start that is a goal, or an error before the search
+      Use& u = by_task[r.task];
+      ++u.goals;
+      u.no_plan += !r.plan.found;
+      for (const auto& [skill, n] : r.plan.sampled_by_skill) u.sampled[skill] += n;
+      for (const auto& [skill, n] : r.plan.passed_by_skill) u.passed[skill] += n;
     }
-    if (expanded == 0) return;
-    for (const SkillConfig& s : config_.skills) {
-      if (checked[s.name] > 0) continue;
-      log("warning: " + phase.label() + ": skill '" + s.name + "' was never usable: in " + std::to_string(expanded) +
-          " searches no parameters it sampled passed its precondition");
-      results_.unused_skills.push_back({phase.round, phase.name, phase.planner,
-                                        phase.name == "test" ? task_kind_name(phase.task) : "", s.name,
-                                        static_cast<int>(records.size())});
+    for (auto& [task, u] : by_task) {
+      if (u.no_plan == 0) continue;
+      for (const SkillConfig& s : config_.skills) {
+        if (u.sampled[s.name] == 0 || u.passed[s.name] > 0) continue;
+        log("warning: " + phase.label() + ": " + task + ": skill '" + s.name + "' was never usable: none of its " +
+            std::to_string(u.sampled[s.name]) + " sampled parameter vectors in " + std::to_string(u.goals) +
+            " searches passed its precondition, and " + std::to_string(u.no_plan) + " of them found no plan");
+        results_.unused_skills.push_back(
+            {phase.round, phase.name, phase.planner, task, s.name, u.goals, u.sampled[s.name], u.no_plan});
+      }
     }
   }
 
@@ -638,7 +671,9 @@ class SeedExperiment {
                         {"planner", u.planner},
                         {"task", u.task},
                         {"skill", u.skill},
-                        {"goals", u.goals}});
+                        {"goals", u.goals},
+                        {"sampled", u.sampled},
+                        {"no_plan", u.no_plan}});
     const json root = {{"summary", rows},
                        {"mde_validation", validation},
                        {"unfitted", unfitted},
@@ -659,7 +694,7 @@ class SeedExperiment {
     write_figure4(results_.summary, round, (dir_ / "figure4.png").string());
     write_diagnostics({round, &results_.records, &results_.validation, &runner.scene(), start,
                        [&](const Transition& t) { return models_.predict(t.skill, t); }, skill_d_max("move_pourer"),
-                       config_.regions},
+                       goal_box(config_.tasks)},
                       dir_);
   }
 
@@ -734,9 +769,9 @@ class Protocol {
 
   std::vector<ExperimentResults> run() {
     const auto t0 = std::chrono::steady_clock::now();
+    GoalRunner runner(config_, registry_);  // makes the tasks: bad options fail before the folder is touched
     if (team_.is_root())
       for (auto& s : seeds_) s->prepare_directory();
-    GoalRunner runner(config_, registry_);
     // One simulator for every seed and goal: its cache of settled water is kept, and
     // what it predicts does not depend on what it predicted before.
     if (config_.simulator)
@@ -746,20 +781,20 @@ class Protocol {
       for (auto& s : seeds_) s->log("round " + std::to_string(round));
       if (round == 1) {
         for (auto& s : seeds_) s->use_initial_models();
-        stage(runner, round, "collect_f", {{"collect_f", "prior-models", TaskKind::WaterInBox, false}});
+        stage(runner, round, "collect_f", {{"collect_f", "prior-models", "", false}});
         for (auto& s : seeds_) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
       }
       // D_MDE: planned with the updated models; from round 2 on with the last MDEs.
       const bool later = round > 1;
       stage(runner, round, "collect_mde",
-            {{"collect_mde", later ? "ours" : "prior-models", TaskKind::BoxAtLocation, later}});
+            {{"collect_mde", later ? "ours" : "prior-models", "", later}});
       for (auto& s : seeds_) {
         if (later) s->timed(round, "fit effect models", [&] { s->fit_effect_models(round); });
         s->timed(round, "fit MDEs", [&] { s->fit_mdes(round, simulator_.get()); });
       }
       // The same test goals and planner seeds for "ours", "control" (and "ours + simulator").
       std::vector<PhaseSpec> tests;
-      for (TaskKind task : {TaskKind::BoxAtLocation, TaskKind::WaterInBox}) {
+      for (const std::string& task : config_.tasks.test) {
         tests.push_back({"test", "ours", task, true, false});
         tests.push_back({"test", "control", task, false, false});
         if (simulator_) tests.push_back({"test", kSimulatorPlanner, task, true, true});
@@ -783,7 +818,7 @@ class Protocol {
  private:
   struct PhaseSpec {
     std::string name, planner;
-    TaskKind task;
+    std::string task;  // of a test phase
     bool preconditions;
     bool simulator = false;  // the simulator among every skill's models
   };
@@ -829,7 +864,7 @@ class Protocol {
           const SeedExperiment& seed = *owner[i];
           const std::shared_ptr<EdgeSimulator> simulator = with_simulator[i] ? simulator_ : nullptr;
           return runner.run(seed.config(), seed.models().entries(phases[i].preconditions, simulator),
-                            phases[i].goal(seed.config().seed, k), phases[i].preconditions);
+                            phases[i].goal(seed.config(), k), phases[i].preconditions);
         },
         team_, observer_,
         [&](std::size_t i) {  // name the phase and seed when the stage holds several

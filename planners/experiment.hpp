@@ -28,17 +28,15 @@ struct ExperimentConfig {
   int rounds = 1;
   std::uint64_t seed = 0;
   int threads = 2;
-  int collect_f = 20;      // N_f goals (WaterInBox: the data the Pour model learns from)
-  int collect_mde = 100;   // N_MDE goals, alternating BoxAtLocation and WaterInBox
+  int collect_f = 20;      // N_f goals (of tasks.collect_f: the data the Pour model learns from)
+  int collect_mde = 100;   // N_MDE goals (of tasks.collect_mde, in turn)
   double validation_fraction = 0.1;
-  int test_goals = 50;     // per task, planned with and without preconditions
+  int test_goals = 50;     // per test task, planned with and without preconditions
   std::vector<SkillConfig> skills;
   std::string mde_model = "gaussian_process_mde";
   std::string mde_options = "{}";
   PlannerSettings planner;
-  GoalRegions regions;
-  TaskLimits box_limits, water_limits;
-  PourPoint pour_point;
+  TaskSettings tasks;
   ExecutionSettings execution;
   std::vector<std::string> plugins;  // extra plugin libraries or folders
   // A third test planner, "ours + simulator" (kSimulatorPlanner): "ours" with the engine
@@ -48,6 +46,8 @@ struct ExperimentConfig {
   // A model or MDE that cannot be fitted (fewer than two distinct transitions)
   // stops the experiment unless this is set; then the results list it (`unfitted`).
   bool allow_unfitted = false;
+  // Where the configuration came from, for messages (not part of it).
+  std::string source = "the experiment configuration";
 };
 
 // Rounds an experiment may run (configuration and --rounds).
@@ -69,7 +69,7 @@ struct GoalRecord {
   std::string phase;    // "collect_f", "collect_mde", "test"
   std::string planner;  // "prior-models", "ours", "control", "ours+simulator"
   int index = 0;
-  TaskKind task = TaskKind::BoxAtLocation;
+  std::string task;     // the registered task's name
   std::vector<double> goal;
   PlanResult plan;
   bool executed = false;
@@ -124,13 +124,17 @@ struct UnfittedModel {
   std::string reason;
 };
 
-// A configured skill that no search of a phase could use: none of its sampled parameters
-// passed its precondition in any expansion (so it was never part of any plan).
+// A configured skill that the searches for one task in a phase could not use while they
+// needed something: it was sampled but none of its parameters passed its own precondition,
+// and some of these goals found no plan. (A skill the goals were reached without is no
+// warning: the task did not need it.)
 struct UnusedSkill {
   int round = 1;
-  std::string phase, planner, task;  // task: "" for collection phases (both tasks)
+  std::string phase, planner, task;
   std::string skill;
-  int goals = 0;  // the phase's goals, all of which expanded without it
+  int goals = 0;     // the phase's goals of this task, all of which expanded without it
+  int sampled = 0;   // its parameter vectors sampled over them
+  int no_plan = 0;   // of the goals, those that found no plan
 };
 
 struct ExperimentResults {

@@ -7,7 +7,9 @@
 namespace decant::planning {
 
 plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle) {
-  const std::vector<std::string> tasks{"box-at-location", "water-in-box"};
+  std::vector<std::string> tasks;  // in the order of the bars (the summary's: by name)
+  for (const Figure4Bar& b : bars)
+    if (std::find(tasks.begin(), tasks.end(), b.task) == tasks.end()) tasks.push_back(b.task);
   std::vector<std::string> planners{"ours", "control"};
   if (std::any_of(bars.begin(), bars.end(), [](const Figure4Bar& b) { return b.planner == kSimulatorPlanner; }))
     planners.push_back(kSimulatorPlanner);
@@ -21,7 +23,7 @@ plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& tit
   figure.set_shared_legend(true);
   for (int panel = 0; panel < 2; ++panel) {
     plot::Panel& p = figure.add_panel(panel == 0 ? "Plan found (%)" : "Success given a plan (%)");
-    p.x.categories = {"BoxAtLocation", "WaterInBox"};
+    for (const std::string& task : tasks) p.x.categories.push_back(task_title(task));
     p.y.min = 0;
     p.y.max = 100;
     p.y.tick_step = 25;

@@ -11,21 +11,27 @@ GoalRunner::GoalRunner(const ExperimentConfig& config, const plugin::PluginRegis
   for (int k = 0; k < 100; ++k) sim_.step();
   start_state_ = std::make_shared<const State>(sim_.state());
   start_ = sim_.high_level_state();
+  tasks(config);
+}
+
+const TaskSet& GoalRunner::tasks(const ExperimentConfig& config) {
+  for (const auto& [settings, set] : task_sets_)
+    if (settings == config.tasks) return *set;
+  task_sets_.emplace_back(config.tasks, std::make_unique<TaskSet>(registry_, scene_, config.tasks, config.source));
+  return *task_sets_.back().second;
 }
 
 GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills,
                            const GoalSeeds& seeds, bool preconditions) {
-  const std::unique_ptr<Task> task =
-      sample_goal(seeds, config.regions, config.pour_point,
-                  seeds.task == TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
+  const Task task = sample_goal(seeds, tasks(config));
   GoalRecord record;
   record.task = seeds.task;
-  for (int v = 0; v < task->goal_size(); ++v) record.goal.push_back(task->goal_value(v));
+  record.goal = task.goal();
   PlannerSettings settings = config.planner;
   settings.use_preconditions = preconditions;
   settings.seed = seeds.planner;
   try {
-    record.plan = plan(*task, start_, skills, scene_, settings, start_state_);
+    record.plan = plan(task, start_, skills, scene_, settings, start_state_);
   } catch (const std::exception& e) {
     record.plan = {};
     record.plan.reason = "error";
@@ -36,7 +42,7 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
     sim_.set_state(*start_state_);
     record.executed = true;
     try {
-      record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
+      record.execution = execute_plan(sim_, registry_, record.plan.steps, task, scene_, config.execution);
     } catch (const std::exception& e) {
       record.execution = {};
       record.execution.final_state = sim_.high_level_state();

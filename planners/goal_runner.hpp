@@ -9,17 +9,19 @@
 #include "planners/experiment.hpp"
 #include "planners/goal_seeds.hpp"
 #include "planners/planner.hpp"
+#include "planners/task.hpp"
 
 namespace decant::planning {
 
 class GoalRunner {
  public:
-  // Loads config.scene with config.threads engine threads and settles it (100 steps).
+  // Loads config.scene with config.threads engine threads and settles it (100 steps);
+  // makes config's tasks (std::invalid_argument for unknown tasks or bad options).
   GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
   const HighLevelState& start() const { return start_; }
   const decant_scene_info& scene() const { return scene_; }
 
-  // Samples the goal from `seeds` (regions, limits and planner settings from `config`),
+  // Samples the goal from `seeds` (the task's options and planner settings from `config`),
   // plans it with `skills` (with or without model preconditions) and, if a plan was
   // found, executes it from the start state (the simulator model, if among `skills`,
   // plans from that very engine state). A skill or model that throws fails the goal:
@@ -27,6 +29,8 @@ class GoalRunner {
   // index are the caller's to set.
   GoalRecord run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills, const GoalSeeds& seeds,
                  bool preconditions);
+  // The task instances of config.tasks (made once per distinct settings).
+  const TaskSet& tasks(const ExperimentConfig& config);
 
  private:
   const plugin::PluginRegistry& registry_;
@@ -34,6 +38,7 @@ class GoalRunner {
   decant_scene_info scene_;
   std::shared_ptr<const State> start_state_;  // the simulator continues from it exactly
   HighLevelState start_;
+  std::vector<std::pair<TaskSettings, std::unique_ptr<TaskSet>>> task_sets_;
 };
 
 }  // namespace decant::planning

@@ -21,7 +21,8 @@ std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_
   return z;
 }
 
-GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k) {
+GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k,
+                          const std::vector<std::string>& tasks) {
   std::uint64_t code = 0;
   if (phase == "collect_f")
     code = 1;
@@ -31,22 +32,29 @@ GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phas
     throw std::invalid_argument("collection_goal: unknown phase '" + phase + "'");
   const auto r = static_cast<std::uint64_t>(round), index = static_cast<std::uint64_t>(k);
   GoalSeeds g;
-  g.task = code == 1 || k % 2 ? TaskKind::WaterInBox : TaskKind::BoxAtLocation;
+  if (tasks.empty()) throw std::invalid_argument("collection_goal: no task for phase '" + phase + "'");
+  g.task = tasks[static_cast<std::size_t>(k) % tasks.size()];
   g.goal = derive_seed(seed, {kCollection, r, code, index, kGoal});
   g.planner = derive_seed(seed, {kCollection, r, code, index, kPlanner});
   return g;
 }
 
-GoalSeeds test_goal(std::uint64_t seed, TaskKind task, int k) {
-  const std::uint64_t code = task == TaskKind::BoxAtLocation ? 1 : 2, index = static_cast<std::uint64_t>(k);
+namespace {
+std::uint64_t task_code(const std::string& task) {
+  if (task == "box-at-location") return 1;
+  if (task == "water-in-box") return 2;
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
+  for (unsigned char c : task) h = (h ^ c) * 0x100000001b3ull;
+  return h | (1ull << 63);
+}
+}  // namespace
+
+GoalSeeds test_goal(std::uint64_t seed, const std::string& task, int k) {
+  const std::uint64_t code = task_code(task), index = static_cast<std::uint64_t>(k);
   return {task, derive_seed(seed, {kTest, code, index, kGoal}), derive_seed(seed, {kTest, code, index, kPlanner})};
 }
 
-std::unique_ptr<Task> sample_goal(const GoalSeeds& g, const GoalRegions& regions, const PourPoint& pour_point,
-                                  const TaskLimits& limits) {
-  std::mt19937_64 rng(g.goal);
-  return sample_task(g.task, regions, pour_point, limits, rng);
-}
+Task sample_goal(const GoalSeeds& g, const TaskSet& tasks) { return tasks.sampled(g.task, g.goal); }
 
 std::uint64_t fitting_seed(std::uint64_t seed, int round, FitPurpose purpose) {
   return derive_seed(seed, {kFitting, static_cast<std::uint64_t>(round), static_cast<std::uint64_t>(purpose)});

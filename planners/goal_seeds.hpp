@@ -6,8 +6,8 @@
 
 #include <cstdint>
 #include <initializer_list>
-#include <memory>
 #include <string>
+#include <vector>
 
 #include "planners/task.hpp"
 
@@ -17,20 +17,23 @@ namespace decant::planning {
 std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts);
 
 struct GoalSeeds {
-  TaskKind task = TaskKind::BoxAtLocation;
+  std::string task;           // a registered task's name
   std::uint64_t goal = 0;     // samples the goal (x_d, z_d) or V
   std::uint64_t planner = 0;  // seeds the planner's parameter sampler
 };
 
-// Goal k of a collection phase ("collect_f": WaterInBox goals, the data the Pour model
-// learns from; "collect_mde": BoxAtLocation and WaterInBox alternately) in `round`.
-GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k);
+// Goal k of a collection phase ("collect_f" or "collect_mde") in `round`: of the task
+// tasks[k % tasks.size()] (by default D_f is all WaterInBox, the data the Pour model
+// learns from, and D_MDE alternates BoxAtLocation and WaterInBox).
+GoalSeeds collection_goal(std::uint64_t seed, int round, const std::string& phase, int k,
+                          const std::vector<std::string>& tasks);
 // Test goal k of `task`: the same in every round and for both planners ("ours", "control").
-GoalSeeds test_goal(std::uint64_t seed, TaskKind task, int k);
+// The paper's two tasks keep the codes 1 and 2 (so their goals are those of earlier
+// releases); any other task's code is a 64-bit FNV-1a hash of its name with the top bit set.
+GoalSeeds test_goal(std::uint64_t seed, const std::string& task, int k);
 
-// The goal's task, its parameters drawn from `regions` with the goal seed.
-std::unique_ptr<Task> sample_goal(const GoalSeeds& g, const GoalRegions& regions, const PourPoint& pour_point,
-                                  const TaskLimits& limits);
+// The goal's task, its goal drawn by the task with the goal seed.
+Task sample_goal(const GoalSeeds& g, const TaskSet& tasks);
 
 // Seeds of the fits and the MDE train/validation split of `round`.
 enum class FitPurpose : std::uint64_t { EffectModels = 1, MdeSplit = 2, Mdes = 3 };

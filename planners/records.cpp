@@ -47,7 +47,7 @@ json to_json(const GoalRecord& r) {
           {"phase", r.phase},
           {"planner", r.planner},
           {"index", r.index},
-          {"task", task_kind_name(r.task)},
+          {"task", r.task},
           {"goal", r.goal},
           {"plan",
            {{"found", r.plan.found},
@@ -57,6 +57,8 @@ json to_json(const GoalRecord& r) {
             {"refused_by_preconditions", r.plan.refused_by_preconditions},
             {"checked_by_skill", r.plan.checked_by_skill},
             {"refused_by_skill", r.plan.refused_by_skill},
+            {"sampled_by_skill", r.plan.sampled_by_skill},
+            {"passed_by_skill", r.plan.passed_by_skill},
             {"seconds", r.plan.seconds},
             {"timed_out", r.plan.timed_out},
             {"reason", r.plan.reason},
@@ -85,7 +87,7 @@ GoalRecord record_from_json(const json& j) {
   r.phase = j.at("phase").get<std::string>();
   r.planner = j.at("planner").get<std::string>();
   r.index = j.at("index").get<int>();
-  r.task = parse_task_kind(j.at("task").get<std::string>());
+  r.task = j.at("task").get<std::string>();
   r.goal = j.at("goal").get<std::vector<double>>();
   const json& p = j.at("plan");
   r.plan.found = p.at("found").get<bool>();
@@ -99,6 +101,8 @@ GoalRecord record_from_json(const json& j) {
   r.plan.refused_by_preconditions = p.at("refused_by_preconditions").get<int>();
   r.plan.checked_by_skill = p.value("checked_by_skill", std::map<std::string, int>{});
   r.plan.refused_by_skill = p.value("refused_by_skill", std::map<std::string, int>{});
+  r.plan.sampled_by_skill = p.value("sampled_by_skill", std::map<std::string, int>{});
+  r.plan.passed_by_skill = p.value("passed_by_skill", std::map<std::string, int>{});
   r.plan.seconds = p.at("seconds").get<double>();
   r.plan.timed_out = p.at("timed_out").get<bool>();
   r.plan.reason = p.at("reason").get<std::string>();

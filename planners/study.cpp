@@ -99,7 +99,7 @@ StudyDiagnostics pool_diagnostics(int round, const std::vector<ExperimentResults
     for (const GoalRecord& r : experiments[s].records) {
       if (r.phase != "test" || r.round != round || r.planner != "ours") continue;
       for (const auto& [skill, checked] : r.plan.checked_by_skill) {
-        auto& per_seed = edges[{task_kind_name(r.task), skill}];
+        auto& per_seed = edges[{r.task, skill}];
         per_seed.resize(seeds);
         const auto refused = r.plan.refused_by_skill.find(skill);
         per_seed[s].first += refused == r.plan.refused_by_skill.end() ? 0 : refused->second;
@@ -169,7 +169,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
     std::map<Key, SeedCounts> mine;
     for (const GoalRecord& r : experiments[s].records) {
       if (r.phase != "test") continue;
-      const Key key{r.round, task_kind_name(r.task), r.planner};
+      const Key key{r.round, r.task, r.planner};
       SeedCounts& c = mine[key];
       const bool succeeded = r.plan.found && r.executed && r.execution.success;
       ++c.goals;
@@ -182,7 +182,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
         spill[key].first += planning::spilled(r.execution.final_state);
         ++spill[key].second;
       }
-      auto& by_goal = pairs[{r.round, task_kind_name(r.task)}];
+      auto& by_goal = pairs[{r.round, r.task}];
       by_goal.resize(experiments.size());
       by_goal[s][r.index][r.planner] = {r.plan.found, succeeded};
       with_simulator = with_simulator || r.planner == kSimulatorPlanner;
@@ -464,7 +464,7 @@ void write_rounds_figure(const StudyResults& r, const std::string& path) {
     for (std::size_t k = 0; k < lines.size(); ++k) {
       plot::Series s;
       s.label =
-          std::string(lines[k].first == "box-at-location" ? "BoxAtLocation" : "WaterInBox") + ", " + lines[k].second;
+          task_title(lines[k].first) + ", " + lines[k].second;
       s.colour = plot::colour(lines[k].second == "ours" ? 0 : 1);
       s.marker = lines[k].first == "box-at-location" ? plot::Marker::Square : plot::Marker::Circle;
       s.dash = lines[k].first == "box-at-location" ? 6 : 0;
@@ -624,9 +624,6 @@ std::string with_interval(const std::string& value, const std::string& interval)
 std::string metres(const json& v) { return v.is_number() ? printed("%.3f", v.get<double>()) : "-"; }
 std::string count_of(const json& rate) {
   return std::to_string(rate.at("count").get<int>()) + " / " + std::to_string(rate.at("total").get<int>());
-}
-std::string task_title(const std::string& task) {
-  return task == "box-at-location" ? "BoxAtLocation" : task == "water-in-box" ? "WaterInBox" : task;
 }
 std::string metric_title(const std::string& metric) {
   if (metric == "plan_found") return "plan found";

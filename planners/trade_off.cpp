@@ -100,8 +100,8 @@ std::string shared_settings(ExperimentConfig c) {
   return experiment_config_to_json(c);
 }
 
-std::string grid_name(TaskKind task, double beta, double scale) {
-  return task_kind_name(task) + "_beta_" + number_text(beta) + "_dmax_x" + number_text(scale);
+std::string grid_name(const std::string& task, double beta, double scale) {
+  return task + "_beta_" + number_text(beta) + "_dmax_x" + number_text(scale);
 }
 
 std::string point_label(double beta, double scale) {
@@ -160,8 +160,11 @@ void write_files(const fs::path& dir, const TradeOffConfig& config, const TradeO
                       2);
   figure.set_subtitle(seeds_text(r.seeds.size()) + " pooled; point labels: β; error bars: 95% Wilson");
   figure.set_shared_legend(true);
-  for (const char* task : {"box-at-location", "water-in-box"}) {
-    plot::Panel& panel = figure.add_panel(std::string(task) == "box-at-location" ? "BoxAtLocation" : "WaterInBox");
+  std::vector<std::string> tasks;  // in the order of the points
+  for (const TradeOffPoint& p : r.points)
+    if (std::find(tasks.begin(), tasks.end(), p.task) == tasks.end()) tasks.push_back(p.task);
+  for (const std::string& task : tasks) {
+    plot::Panel& panel = figure.add_panel(task_title(task));
     panel.x.label = "plan found (%)";
     panel.y.label = "success given a plan (%)";
     panel.x.max = 100;
@@ -226,10 +229,10 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
   for (const Experiment& e : experiments) results.seeds.push_back(e.seed);
 
   // The goal sets: per seed, task and grid point; and the experiment's own control.
-  const std::vector<TaskKind> tasks{TaskKind::BoxAtLocation, TaskKind::WaterInBox};
+  const std::vector<std::string>& tasks = settings.tasks.test;
   struct Point {
     std::size_t experiment;
-    TaskKind task;
+    std::string task;
     double beta, scale;
   };
   std::vector<Point> points;
@@ -238,7 +241,7 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
   for (std::size_t i = 0; i < experiments.size(); ++i) {
     const Experiment& e = experiments[i];
     if (team.is_root()) fs::create_directories(e.dir / "trade_off");
-    for (TaskKind task : tasks) {
+    for (const std::string& task : tasks) {
       for (double beta : config.betas)
         for (double scale : config.d_max_scales) {
           points.push_back({i, task, beta, scale});
@@ -249,7 +252,7 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
                           point_label(beta, scale),
                           {}});
         }
-      control.push_back({e.dir / "progress" / (round + "_test_" + task_kind_name(task) + "_control.json"),
+      control.push_back({e.dir / "progress" / (round + "_test_" + task + "_control.json"),
                          e.config.test_goals,
                          results.round,
                          "test",
@@ -278,7 +281,7 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
       },
       team, observer,
       [&](std::size_t s) {
-        return "seed " + std::to_string(experiments[points[s].experiment].seed) + " " + task_kind_name(points[s].task) +
+        return "seed " + std::to_string(experiments[points[s].experiment].seed) + " " + points[s].task +
                " " + point_label(points[s].beta, points[s].scale) + ": ";
       });
 
@@ -300,19 +303,19 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
     point.success_given_plan = estimate_rate(success, config.bootstrap_resamples, config.bootstrap_seed);
     return point;
   };
-  for (TaskKind task : tasks) {
+  for (const std::string& task : tasks) {
     for (double beta : config.betas)
       for (double scale : config.d_max_scales) {
         std::vector<const GoalSet*> per_seed;
         for (std::size_t s = 0; s < sets.size(); ++s)
           if (points[s].task == task && points[s].beta == beta && points[s].scale == scale)
             per_seed.push_back(&sets[s]);
-        results.points.push_back(pooled(per_seed, {task_kind_name(task), true, beta, scale}));
+        results.points.push_back(pooled(per_seed, {task, true, beta, scale}));
       }
     std::vector<const GoalSet*> per_seed;
     for (std::size_t s = 0; s < control.size(); ++s)
       if (tasks[s % tasks.size()] == task) per_seed.push_back(&control[s]);
-    results.points.push_back(pooled(per_seed, {task_kind_name(task), false}));
+    results.points.push_back(pooled(per_seed, {task, false}));
   }
   results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (team.is_root()) write_files(dir, config, results, settings);

@@ -1,3 +1,4 @@
-# Skill plugins, one folder each (the SDK examples in examples/ are built out of tree).
+# Skill and task plugins, one folder each (the SDK examples in examples/ are built out of tree).
 add_subdirectory(move_pourer)
 add_subdirectory(pour)
+add_subdirectory(tasks)

@@ -45,7 +45,7 @@ target_compile_definitions(decant_python PRIVATE
   DECANT_PLUGINS_FROM_BUILD_PACKAGE="${decant_plugins_from_build_package}"
   DECANT_PLUGINS_FROM_INSTALLED_PACKAGE="${decant_plugins_from_installed_package}")
 # The plugins the module loads by default are built with it.
-add_dependencies(decant_python decant_move_pourer decant_pour decant_kinematic decant_random_forest
+add_dependencies(decant_python decant_move_pourer decant_pour decant_tasks decant_kinematic decant_random_forest
                  decant_gaussian_process)
 
 # The pure-Python files and the default scene, copied into the package (re-copied when edited).

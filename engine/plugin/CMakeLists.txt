@@ -20,6 +20,7 @@ add_library(decant_plugin_host
   scene_info.cpp
   skill.cpp
   skill_runner.cpp
+  task_type.cpp
 )
 file(RELATIVE_PATH decant_plugin_dir_from_bindir "/${CMAKE_INSTALL_BINDIR}" "/${DECANT_PLUGIN_SUBDIR}")
 target_compile_definitions(decant_plugin_host PRIVATE DECANT_PLUGIN_DIR_FROM_BINDIR="${decant_plugin_dir_from_bindir}")

@@ -1,5 +1,5 @@
-/* Decant plugin ABI: the C interface between the decant host and skill / effect-model
- * plugins (shared libraries loaded at run time). Only C types cross this boundary. */
+/* Decant plugin ABI: the C interface between the decant host and skill, effect-model and
+ * task plugins (shared libraries loaded at run time). Only C types cross this boundary. */
 #ifndef DECANT_PLUGIN_H
 #define DECANT_PLUGIN_H
 
@@ -196,6 +196,44 @@ typedef struct decant_model_type {
   decant_status (*load)(void* instance, const char* path, decant_error* error);
 } decant_model_type;
 
+/* A task: the goal the planner searches for, as a kind of goal with parameters (e.g.
+ * "water-in-box" with the share V). The host makes one instance per set of options and
+ * asks it for goals; a goal is num_goal_params doubles. The strings and the goal_params
+ * array must stay valid while the library is loaded. Every callback but destroy may be
+ * called from several threads at once on one instance: keep them free of side effects. */
+typedef struct decant_task_type {
+  uint32_t abi_version;   /* DECANT_PLUGIN_ABI_VERSION */
+  uint32_t struct_size;   /* sizeof(decant_task_type) */
+  const char* name;       /* unique, e.g. "water-in-box" */
+  const char* version;
+  const char* description;
+  uint32_t num_goal_params;
+  const decant_param_spec* goal_params;  /* names and the widest sensible bounds, e.g. V in [0, 1] */
+  void* user_data;
+
+  /* options_json: a JSON object of the task's options (may be "{}"): its goal region,
+   * tolerances, spill limit. Unknown or out-of-range options are DECANT_INVALID_ARGUMENT. */
+  decant_status (*create)(void* user_data, const decant_scene_info* scene, const char* options_json,
+                          void** out_instance, decant_error* error);
+  void (*destroy)(void* instance);
+  /* Writes a goal (num_goal_params values) drawn from the options' goal region; the same
+   * seed gives the same goal. */
+  decant_status (*sample_goal)(void* instance, uint64_t seed, double* out_goal, decant_error* error);
+  /* Refuses (DECANT_INVALID_ARGUMENT, saying why) a goal given by a person that the task
+   * cannot mean, e.g. a share outside (0, 1). */
+  decant_status (*check_goal)(void* instance, const double* goal, decant_error* error);
+  /* Sets *out_holds to 1 when s satisfies the goal (within the tolerances and spill limit).
+   * `observation` is NULL while planning (predicted states have no particles); when the
+   * host judges an executed plan it is the measured scene at the end. */
+  decant_status (*is_goal)(void* instance, const double* goal, const decant_state* s,
+                           const decant_observation* observation, int* out_holds, decant_error* error);
+  /* An estimate of the distance from s to the goal, >= 0 (the planner weights it). */
+  decant_status (*heuristic)(void* instance, const double* goal, const decant_state* s, double* out_h,
+                             decant_error* error);
+  /* The goal with its tolerances for people, NUL-terminated in out[0..size). */
+  decant_status (*describe)(void* instance, const double* goal, char* out, uint32_t size, decant_error* error);
+} decant_task_type;
+
 /* What the host hands to a library's registration entry point. */
 typedef struct decant_registrar {
   uint32_t abi_version;
@@ -203,16 +241,19 @@ typedef struct decant_registrar {
   void* host;
   decant_status (*register_skill)(void* host, const decant_skill* skill, decant_error* error);
   decant_status (*register_model)(void* host, const decant_model_type* model, decant_error* error);
+  /* Appended with task plugins: NULL (beyond struct_size) in a host older than them. */
+  decant_status (*register_task)(void* host, const decant_task_type* task, decant_error* error);
 } decant_registrar;
 
 /* The size of each struct's first release: the smallest struct_size the host accepts.
  * When a field is appended to a struct, its entry here becomes offsetof(struct, field). */
 #define DECANT_SKILL_V1_SIZE offsetof(decant_skill, controller_observe)
 #define DECANT_MODEL_TYPE_V1_SIZE sizeof(decant_model_type)
-#define DECANT_REGISTRAR_V1_SIZE sizeof(decant_registrar)
+#define DECANT_TASK_TYPE_V1_SIZE sizeof(decant_task_type)
+#define DECANT_REGISTRAR_V1_SIZE offsetof(decant_registrar, register_task)
 
 /* The two symbols every plugin library exports. The host calls the first, checks it, and
- * only then calls the second, which registers the library's skills and models. */
+ * only then calls the second, which registers the library's skills, models and tasks. */
 #define DECANT_PLUGIN_ABI_VERSION_SYMBOL "decant_plugin_abi_version"
 #define DECANT_PLUGIN_REGISTER_SYMBOL "decant_plugin_register"
 typedef uint32_t (*decant_plugin_abi_version_fn)(void);

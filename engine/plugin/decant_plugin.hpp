@@ -2,6 +2,7 @@
 // a seeded random source, the registrar and the entry-point macro. Header-only.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -69,7 +70,7 @@ class Registrar {
  public:
   explicit Registrar(const decant_registrar* registrar) : registrar_(registrar) {
     if (!registrar || registrar->abi_version != DECANT_PLUGIN_ABI_VERSION ||
-        registrar->struct_size < sizeof(decant_registrar))
+        registrar->struct_size < DECANT_REGISTRAR_V1_SIZE)
       throw std::runtime_error("the host speaks another plugin ABI version than this plugin's SDK (" +
                                std::to_string(DECANT_PLUGIN_ABI_VERSION) + ")");
   }
@@ -83,6 +84,16 @@ class Registrar {
     if (registrar_->register_model(registrar_->host, &model, &error) != DECANT_OK)
       throw std::runtime_error(error.message);
   }
+  // A host older than task plugins has no register_task: say so instead of crashing.
+  void add(const decant_task_type& task) const {
+    if (registrar_->struct_size < offsetof(decant_registrar, register_task) + sizeof registrar_->register_task ||
+        !registrar_->register_task)
+      throw std::runtime_error(std::string("the host is older than task plugins: it cannot load task '") +
+                               (task.name ? task.name : "") + "'");
+    decant_error error{};
+    if (registrar_->register_task(registrar_->host, &task, &error) != DECANT_OK)
+      throw std::runtime_error(error.message);
+  }
 
  private:
   const decant_registrar* registrar_;
@@ -91,7 +102,7 @@ class Registrar {
 }  // namespace decant::sdk
 
 // Defines a library's two exported entry points; the body that follows registers its
-// skills and models, and any exception it throws becomes the library's load error:
+// skills, models and tasks, and any exception it throws becomes the library's load error:
 //   DECANT_PLUGIN(registrar) { registrar.add(decant::sdk::make_skill<MySkill>()); }
 #define DECANT_PLUGIN(registrar)                                                                       \
   static void decant_plugin_register_body(const ::decant::sdk::Registrar& registrar);                  \

@@ -23,6 +23,7 @@ struct PendingLibrary {
   std::string library;
   std::vector<Skill> skills;
   std::vector<ModelType> models;
+  std::vector<TaskType> tasks;
   std::string refusal;  // the first registration the host refused
 
   decant_status refuse(const std::string& reason, decant_error* error) {
@@ -107,6 +108,25 @@ std::string model_problem(const decant_model_type& m) {
   return {};
 }
 
+std::string task_problem(const decant_task_type& t) {
+  if (!valid_name(t.name)) return "task name " + quoted(t.name) + " is empty or has characters other than A-Z a-z 0-9 _ - .";
+  const std::string task = "task " + quoted(t.name) + ": ";
+  if (!t.version) return task + "no version";
+  if (t.num_goal_params == 0) return task + "a goal needs at least one parameter (num_goal_params is 0)";
+  if (!t.goal_params) return task + "num_goal_params is " + std::to_string(t.num_goal_params) + " but goal_params is NULL";
+  std::set<std::string> names;
+  for (std::uint32_t i = 0; i < t.num_goal_params; ++i) {
+    const decant_param_spec& p = t.goal_params[i];
+    if (!valid_name(p.name)) return task + "goal parameter " + std::to_string(i) + " has an invalid name";
+    if (!names.insert(p.name).second) return task + "goal parameter '" + p.name + "' appears twice";
+    if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || p.lower > p.upper)
+      return task + "goal parameter '" + p.name + "' has bounds that are not finite or not lower <= upper";
+  }
+  if (!t.create || !t.destroy || !t.sample_goal || !t.check_goal || !t.is_goal || !t.heuristic || !t.describe)
+    return task + "a callback is NULL (all seven are required)";
+  return {};
+}
+
 decant_status register_skill(void* host, const decant_skill* skill, decant_error* error) noexcept {
   auto& pending = *static_cast<PendingLibrary*>(host);
   try {
@@ -144,6 +164,26 @@ decant_status register_model(void* host, const decant_model_type* model, decant_
     return DECANT_OK;
   } catch (const std::exception& e) {
     return pending.refuse(std::string("cannot register a model: ") + e.what(), error);
+  }
+}
+
+decant_status register_task(void* host, const decant_task_type* task, decant_error* error) noexcept {
+  auto& pending = *static_cast<PendingLibrary*>(host);
+  try {
+    if (!task) return pending.refuse("register_task was given NULL", error);
+    if (std::string why = header_problem(*task, "decant_task_type", DECANT_TASK_TYPE_V1_SIZE); !why.empty())
+      return pending.refuse(why, error);
+    const decant_task_type known = copy_known_prefix(task);
+    if (std::string why = task_problem(known); !why.empty()) return pending.refuse(why, error);
+    const std::string name = known.name;
+    if (const TaskType* other = pending.registry.find_task_type(name))
+      return pending.refuse("task '" + name + "' is already registered by " + other->library(), error);
+    for (const TaskType& other : pending.tasks)
+      if (other.name() == name) return pending.refuse("task '" + name + "' is registered twice by this library", error);
+    pending.tasks.emplace_back(known, pending.library);
+    return DECANT_OK;
+  } catch (const std::exception& e) {
+    return pending.refuse(std::string("cannot register a task: ") + e.what(), error);
   }
 }
 
@@ -282,9 +322,9 @@ bool PluginRegistry::register_in_process(const std::string& origin, const EntryP
 }
 
 bool PluginRegistry::register_entry_point(const std::string& path, const EntryPoint& register_fn) {
-  PendingLibrary pending{*this, path, {}, {}, {}};
+  PendingLibrary pending{*this, path, {}, {}, {}, {}};
   const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending, &register_skill,
-                                   &register_model};
+                                   &register_model, &register_task};
   decant_error error{};
   decant_status status = DECANT_ERROR;
   try {
@@ -305,13 +345,14 @@ bool PluginRegistry::register_entry_point(const std::string& path, const EntryPo
     fail(path, std::string(DECANT_PLUGIN_REGISTER_SYMBOL) + " failed: " + (*error.message ? error.message : "(no message)"));
     return false;
   }
-  if (pending.skills.empty() && pending.models.empty()) {
-    fail(path, "registered no skill and no model");
+  if (pending.skills.empty() && pending.models.empty() && pending.tasks.empty()) {
+    fail(path, "registered no skill, model or task");
     return false;
   }
   libraries_.push_back(path);
   skills_.insert(skills_.end(), pending.skills.begin(), pending.skills.end());
   model_types_.insert(model_types_.end(), pending.models.begin(), pending.models.end());
+  task_types_.insert(task_types_.end(), pending.tasks.begin(), pending.tasks.end());
   return true;
 }
 
@@ -340,6 +381,20 @@ const ModelType& PluginRegistry::model_type(const std::string& name) const {
   std::string known;
   for (const ModelType& m : model_types_) known += (known.empty() ? "" : ", ") + m.name();
   throw std::invalid_argument("no model named '" + name + "' (loaded: " + (known.empty() ? "none" : known) +
+                              "; see 'decant plugins')");
+}
+
+const TaskType* PluginRegistry::find_task_type(const std::string& name) const {
+  for (const TaskType& t : task_types_)
+    if (t.name() == name) return &t;
+  return nullptr;
+}
+
+const TaskType& PluginRegistry::task_type(const std::string& name) const {
+  if (const TaskType* t = find_task_type(name)) return *t;
+  std::string known;
+  for (const TaskType& t : task_types_) known += (known.empty() ? "" : ", ") + t.name();
+  throw std::invalid_argument("no task named '" + name + "' (registered: " + (known.empty() ? "none" : known) +
                               "; see 'decant plugins')");
 }
 

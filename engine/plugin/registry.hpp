@@ -1,5 +1,5 @@
 // Plugin host: finds and loads plugin libraries (dlopen, ABI handshake, checks of every
-// registered struct) and answers which skills and effect models exist.
+// registered struct) and answers which skills, effect models and tasks exist.
 #pragma once
 
 #include <functional>
@@ -8,6 +8,7 @@
 
 #include "engine/plugin/effect_model.hpp"
 #include "engine/plugin/skill.hpp"
+#include "engine/plugin/task_type.hpp"
 
 namespace decant::plugin {
 
@@ -49,12 +50,16 @@ class PluginRegistry {
   const std::vector<LoadError>& errors() const { return errors_; }
   const std::vector<Skill>& skills() const { return skills_; }
   const std::vector<ModelType>& model_types() const { return model_types_; }
+  const std::vector<TaskType>& task_types() const { return task_types_; }
 
   const Skill* find_skill(const std::string& name) const;
   // Throws std::invalid_argument listing the known skills.
   const Skill& skill(const std::string& name) const;
   const ModelType* find_model_type(const std::string& name) const;
   const ModelType& model_type(const std::string& name) const;
+  const TaskType* find_task_type(const std::string& name) const;
+  // Throws std::invalid_argument listing the registered tasks.
+  const TaskType& task_type(const std::string& name) const;
   // The model types of this kind serving `skill_name`: those registered for it first, then
   // the generic ("*") ones, each group by increasing cost.
   std::vector<ModelType> model_types_for(const std::string& skill_name, ModelKind kind) const;
@@ -67,6 +72,7 @@ class PluginRegistry {
   std::vector<LoadError> errors_;
   std::vector<Skill> skills_;
   std::vector<ModelType> model_types_;
+  std::vector<TaskType> task_types_;
 };
 
 }  // namespace decant::plugin

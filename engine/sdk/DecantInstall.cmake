@@ -9,6 +9,7 @@ install(FILES
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_skill.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_model.hpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_task.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_files.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/decant)
 # The SDK's one engine header (self-contained), at the path it is included by.

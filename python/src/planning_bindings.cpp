@@ -40,11 +40,16 @@ void load_configured_plugins(const ExperimentConfig& config) {
   }
 }
 
+// The configuration's tasks, made with the scene facts of `scene` (by default its own scene's).
+planning::TaskSet task_set(const ExperimentConfig& config, const Model* scene = nullptr) {
+  std::unique_ptr<Model> own;
+  if (!scene) scene = (own = std::make_unique<Model>(load_scene_file(config.scene))).get();
+  return planning::TaskSet(registry(), plugin::make_scene_info(*scene), config.tasks, config.source);
+}
+
 std::shared_ptr<planning::Task> make_task(const std::string& name, const std::vector<double>& goal,
-                                          const ExperimentConfig& config) {
-  const planning::TaskKind kind = planning::parse_task_kind(name);
-  return planning::make_task(kind, goal, config.pour_point,
-                             kind == planning::TaskKind::BoxAtLocation ? config.box_limits : config.water_limits);
+                                          const ExperimentConfig& config, const Model* scene = nullptr) {
+  return std::make_shared<planning::Task>(task_set(config, scene).with_goal(name, goal));
 }
 
 std::vector<double> goal_from_python(const py::handle& goal) {
@@ -136,32 +141,25 @@ void bind_planning(py::module_& m) {
         "(planners/README.md).");
 
   py::class_<planning::Task, std::shared_ptr<planning::Task>>(
-      m, "Task", "A planning task: BoxAtLocation (goal (x_d, z_d)) or WaterInBox (goal V), with the limits of "
-                 "the experiment's configuration.")
+      m, "Task", "A goal of a registered task (a plugin; built in: box-at-location, goal (x_d, z_d), and "
+                 "water-in-box, goal V), with the task's options from the experiment's configuration.")
       .def(py::init([](const std::string& task, const py::object& goal, const py::object& config) {
              return make_task(task, goal_from_python(goal), config_from_python(config));
            }),
            py::arg("task"), py::arg("goal"), py::arg("config") = py::none(),
-           "task: 'box-at-location' or 'water-in-box'; goal: (x_d, z_d) in m, or the share V; config: an "
-           "experiment configuration (dict or path) for the tolerances, spill limit and pour point.")
+           "task: a registered task's name, e.g. 'box-at-location' or 'water-in-box'; goal: its goal values, "
+           "e.g. (x_d, z_d) in m or the share V; config: an experiment configuration (dict or path) whose "
+           "tasks.options set the tolerances, spill limit and pour point.")
       .def_static(
           "sample",
           [](const std::string& task, std::uint64_t seed, const py::object& config_value) {
             const ExperimentConfig config = config_from_python(config_value);
-            const planning::TaskKind kind = planning::parse_task_kind(task);
-            std::mt19937_64 rng(seed);
-            return std::shared_ptr<planning::Task>(planning::sample_task(
-                kind, config.regions, config.pour_point,
-                kind == planning::TaskKind::BoxAtLocation ? config.box_limits : config.water_limits, rng));
+            return std::make_shared<planning::Task>(task_set(config).sampled(task, seed));
           },
           py::arg("task"), py::arg("seed"), py::arg("config") = py::none(),
-          "A goal drawn as the experiment draws them: uniform in the configuration's goal regions.")
+          "A goal drawn as the experiment draws them: by the task, from its goal region, with this seed.")
       .def_property_readonly("name", &planning::Task::name)
-      .def_property_readonly("goal", [](const planning::Task& t) {
-        std::vector<double> goal;
-        for (int k = 0; k < t.goal_size(); ++k) goal.push_back(t.goal_value(k));
-        return py::tuple(py::cast(goal));
-      })
+      .def_property_readonly("goal", [](const planning::Task& t) { return py::tuple(py::cast(t.goal())); })
       .def("is_goal", [](const planning::Task& t, const py::object& s) { return t.is_goal(state_from_python(s, "s")); },
            py::arg("s"), "The task's goal test on a high-level state.")
       .def("heuristic",
@@ -228,7 +226,7 @@ void bind_planning(py::module_& m) {
         auto result = std::make_unique<PyPlan>();
         {
           EngineCall call;
-          result->task = make_task(task_name, goal_values, config);
+          result->task = make_task(task_name, goal_values, config, &sim.engine().model());
           result->execution = config.execution;
           planning::ModelSet model_set(config, registry());
           model_set.use_initial_models();
@@ -257,7 +255,7 @@ void bind_planning(py::module_& m) {
       py::arg("config") = py::none(), py::arg("seed") = 0, py::arg("start") = py::none(),
       py::arg("threads") = py::none(),
       "Plans one goal as `decant plan` does and returns a decant.Plan (plan.execute() runs it).\n"
-      "task: 'box-at-location' (goal (x_d, z_d)) or 'water-in-box' (goal V); models: an experiment's output "
+      "task: a registered task, e.g. 'box-at-location' (goal (x_d, z_d)) or 'water-in-box' (goal V); models: an experiment's output "
       "folder, whose fitted models and MDEs are used (without it the prior models, which have no MDE: pass "
       "preconditions=False); config: an experiment configuration (dict or path) naming the skills, their "
       "models and the planner's settings; start: a decant.Simulation to plan from (default: the "

@@ -45,7 +45,7 @@ decant_model_type load_model_type(const std::string& library, TestHost& host) {
   if (!abi || !reg) return {};
   EXPECT_EQ(abi(), DECANT_PLUGIN_ABI_VERSION);
   const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &host, register_skill,
-                                   register_model};
+                                   register_model, nullptr};
   decant_error error{};
   EXPECT_EQ(reg(&registrar, &error), DECANT_OK) << error.message;
   EXPECT_EQ(host.models.size(), 1u);

@@ -81,6 +81,7 @@ HighLevelState kinematic(const Transition& t) { return {t.params[0], t.params[1]
 std::vector<GoalRecord> hand_made_records() {
   GoalRecord mde;
   mde.phase = "collect_mde";
+  mde.task = "box-at-location";
   mde.round = 1;
   mde.execution.transitions = {
       move(0, 0.03, 0.1, 0.03, {0.1, 0.03, 0, 1.0, 0}, 0),         // exact: d = 0
@@ -142,6 +143,7 @@ TEST(MoveDeviations, SplitIntoThePoseAndTheWaterPartsOfTheKinematicModelsError) 
 GoalRecord test_plan(const std::string& planner, std::vector<PlanStep> steps) {
   GoalRecord r;
   r.phase = "test";
+  r.task = "box-at-location";
   r.planner = planner;
   r.plan.found = true;
   r.plan.steps = std::move(steps);

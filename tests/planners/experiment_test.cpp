@@ -19,6 +19,7 @@
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
 #include "tests/engine/test_support.hpp"
+#include "tests/planners/task_support.hpp"
 
 namespace decant::planning {
 namespace {
@@ -57,7 +58,7 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   models.use_initial_models();
   Simulation sim(load_scene_file(config.scene), 2);
   const decant_scene_info scene = plugin::make_scene_info(sim.model());
-  const BoxAtLocation task(0.1, 0.35);
+  const Task task = test::box(0.1, 0.35);
   PlannerSettings settings = config.planner;
   settings.use_preconditions = false;
   const PlanResult p = plan(task, sim.high_level_state(), models.entries(false), scene, settings);
@@ -295,7 +296,7 @@ TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
   models.use_initial_models();
   GoalRunner runner(config, registry());
   // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.
-  const GoalSeeds goal = test_goal(config.seed, TaskKind::BoxAtLocation, 0);
+  const GoalSeeds goal = test_goal(config.seed, "box-at-location", 0);
   const GoalRecord failed = runner.run(config, models.entries(true, std::make_shared<ThrowingSimulator>()), goal, true);
   EXPECT_EQ(failed.error, "planning: the controller divided by zero");
   EXPECT_FALSE(failed.plan.found);

@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include "decant_plugin.hpp"
 #include "planners/planner.hpp"
 #include "planners/task.hpp"
+#include "tests/planners/task_support.hpp"
 
 namespace decant::planning {
 namespace {
@@ -172,7 +174,7 @@ bool same_plans(const PlanResult& a, const PlanResult& b) {
 }
 
 TEST(Search, PreconditionsKeepThePlanOnTheAccurateBranch) {
-  const BoxAtLocation task(1.0, 0.0);
+  const Task task = test::box(1.0, 0.0);
   PlannerSettings settings;
   settings.samples_per_skill = 4;
   const PlanResult with = plan(task, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings);
@@ -202,7 +204,7 @@ TEST(Search, AnEdgeAtOrAboveDMaxIsRefused) {
   entries[0].d_max = 0.02;
   PlannerSettings settings;
   settings.samples_per_skill = 4;
-  const PlanResult r = plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, entries, kScene, settings);
+  const PlanResult r = plan(test::box(1.0, 0.0), {0, 0, 0, 1, 0}, entries, kScene, settings);
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.generated, 0);
   EXPECT_EQ(r.refused_by_preconditions, 4);
@@ -216,7 +218,7 @@ TEST(Search, StopsAtTheExpansionLimitAndIsDeterministic) {
   settings.samples_per_skill = 4;
   settings.max_expansions = 3;
   settings.use_preconditions = false;
-  const BoxAtLocation unreachable(0.25, 0.0);  // hops of 0.5 and 1.0 never land within 0.05
+  const Task unreachable = test::box(0.25, 0.0);  // hops of 0.5 and 1.0 never land within 0.05
   const PlanResult a = plan(unreachable, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings);
   EXPECT_FALSE(a.found);
   EXPECT_EQ(a.expansions, 3);
@@ -233,7 +235,7 @@ TEST(LazySearch, SimulatesOnlyThePoppedEdge) {
   PlannerSettings settings;
   settings.samples_per_skill = 4;
   const PlanResult r =
-      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+      plan(test::box(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
   ASSERT_TRUE(r.found) << r.reason;
   EXPECT_EQ(r.simulation.lazy_edges, 2);       // both long hops were pushed
   EXPECT_EQ(r.simulation.simulated_edges, 1);  // only the first one popped was simulated
@@ -260,7 +262,7 @@ TEST(LazySearch, ASimulatedGuessThatMissesIsRequeuedAtItsTrueCost) {
   PlannerSettings settings;
   settings.samples_per_skill = 4;
   const PlanResult r =
-      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+      plan(test::box(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
   ASSERT_TRUE(r.found) << r.reason;
   EXPECT_EQ(r.simulation.lazy_edges, 4);
   EXPECT_EQ(r.simulation.simulated_edges, 2);
@@ -283,7 +285,7 @@ TEST(LazySearch, TheBudgetDropsEdgesPoppedAfterItIsSpent) {
   settings.samples_per_skill = 4;
   settings.simulation_budget_steps = 5;
   const PlanResult r =
-      plan(BoxAtLocation(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
+      plan(test::box(1.0, 0.0), {0, 0, 0, 1, 0}, hop_entries_with(simulator, false), kScene, settings, hop_start(0));
   EXPECT_EQ(simulator->simulations, 1);
   EXPECT_EQ(r.simulation.simulated_edges, 1);
   EXPECT_EQ(r.simulation.over_budget, 1);
@@ -296,7 +298,7 @@ TEST(LazySearch, TheBudgetDropsEdgesPoppedAfterItIsSpent) {
 TEST(LazySearch, FromAReconstructedStateOnlyASimulatorMdeLetsTheSimulatorIn) {
   PlannerSettings settings;
   settings.samples_per_skill = 4;
-  const BoxAtLocation task(1.0, 0.0);
+  const Task task = test::box(1.0, 0.0);
   // No engine state of the start and no MDE for the simulator: it is never used, and the
   // search is the one without it.
   auto unused = std::make_shared<CountingSimulator>(0.98);
@@ -329,7 +331,7 @@ TEST(LazySearch, FromAReconstructedStateOnlyASimulatorMdeLetsTheSimulatorIn) {
 TEST(LazySearch, OursAndControlAreUnchangedWhereTheSimulatorIsNotNeeded) {
   PlannerSettings settings;
   settings.samples_per_skill = 4;
-  const BoxAtLocation task(1.0, 0.0);
+  const Task task = test::box(1.0, 0.0);
   // The control never asks the simulator, even with an exact start state.
   settings.use_preconditions = false;
   auto simulator = std::make_shared<CountingSimulator>(0.98);
@@ -349,14 +351,14 @@ TEST(LazySearch, OursAndControlAreUnchangedWhereTheSimulatorIsNotNeeded) {
 }
 
 TEST(Tasks, GoalTestsAndHeuristicsOnHandMadeStates) {
-  const BoxAtLocation box(0.1, 0.4);
+  const Task box = test::box(0.1, 0.4);
   EXPECT_TRUE(box.is_goal({0.12, 0.43, 0, 1.0, 0.0}));       // 3.6 cm away
   EXPECT_FALSE(box.is_goal({0.15, 0.43, 0, 1.0, 0.0}));      // 5.8 cm away
   EXPECT_FALSE(box.is_goal({0.10, 0.40, 0, 0.98, 0.0}));     // 2% spilled
   EXPECT_TRUE(box.is_goal({0.10, 0.40, 0, 0.995, 0.0}));     // 0.5% spilled
   EXPECT_NEAR(box.heuristic({0.4, 0.0, 0, 1, 0}), 0.5, 1e-12);
 
-  const WaterInBox water(0.3, PourPoint{0.1, 0.5});
+  const Task water = test::make_test_task("water-in-box", {0.3}, R"({"pour_point": [0.1, 0.5]})");
   EXPECT_TRUE(water.is_goal({0, 0, 0, 0.70, 0.296}));
   EXPECT_FALSE(water.is_goal({0, 0, 0, 0.60, 0.36}));   // 6% too much
   EXPECT_FALSE(water.is_goal({0, 0, 0, 0.66, 0.32}));   // 2% spilled
@@ -368,19 +370,53 @@ TEST(Tasks, GoalTestsAndHeuristicsOnHandMadeStates) {
 }
 
 TEST(Tasks, SampledGoalsStayInTheirRegions) {
-  std::mt19937_64 rng(7);
-  const GoalRegions regions;
-  for (int k = 0; k < 200; ++k) {
-    const auto box = sample_task(TaskKind::BoxAtLocation, regions, {}, {}, rng);
-    EXPECT_GE(box->goal_value(0), regions.x_min);
-    EXPECT_LE(box->goal_value(0), regions.x_max);
-    EXPECT_GE(box->goal_value(1), regions.z_min);
-    EXPECT_LE(box->goal_value(1), regions.z_max);
-    const auto water = sample_task(TaskKind::WaterInBox, regions, {}, {}, rng);
-    EXPECT_GE(water->goal_value(0), 0.2);
-    EXPECT_LE(water->goal_value(0), 0.4);
+  TaskSettings settings;
+  settings.options["box-at-location"] = R"({"x": [0.1, 0.2], "z": [0.3, 0.6]})";
+  const TaskSet tasks = test::test_tasks(settings);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const Task box = tasks.sampled("box-at-location", seed);
+    EXPECT_GE(box.goal_value(0), 0.1);
+    EXPECT_LE(box.goal_value(0), 0.2);
+    EXPECT_GE(box.goal_value(1), 0.3);
+    EXPECT_LE(box.goal_value(1), 0.6);
+    const Task water = tasks.sampled("water-in-box", seed);  // the default region: [0.2, 0.4]
+    EXPECT_GE(water.goal_value(0), 0.2);
+    EXPECT_LE(water.goal_value(0), 0.4);
   }
-  EXPECT_THROW(parse_task_kind("boxatlocation"), std::invalid_argument);
+}
+
+TEST(Tasks, UnknownTasksBadOptionsAndBadGoalsAreRefusedSayingWhy) {
+  const auto refusal = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  TaskSettings unknown;
+  unknown.test = {"boxatlocation"};
+  EXPECT_NE(refusal([&] { test::test_tasks(unknown); })
+                .find("test: tasks: no task named 'boxatlocation' (registered: box-at-location, water-in-box"),
+            std::string::npos);
+  TaskSettings reversed;
+  reversed.options["box-at-location"] = R"({"x": [0.2, -0.3]})";
+  EXPECT_NE(refusal([&] { test::test_tasks(reversed); })
+                .find("test: tasks.options.box-at-location.x: expected [a, b] with a <= b"),
+            std::string::npos);
+  TaskSettings spill;
+  spill.options["water-in-box"] = R"({"max_spill": -1, "share": [0.2, 0.4]})";
+  EXPECT_NE(refusal([&] { test::test_tasks(spill); }).find("tasks.options.water-in-box.max_spill: must be in [0, 1]"),
+            std::string::npos);
+  TaskSettings typo;
+  typo.options["water-in-box"] = R"({"shares": [0.2, 0.4]})";
+  EXPECT_NE(refusal([&] { test::test_tasks(typo); }).find("tasks.options.water-in-box.shares: unknown option"),
+            std::string::npos);
+  EXPECT_EQ(refusal([&] { test::make_test_task("water-in-box", {0.3}, R"({"pour_point": [0.5, 0.1]})"); }), "");
+  EXPECT_NE(refusal([&] { test::water(1.5); }).find("water-in-box: the share must be in (0, 1)"), std::string::npos);
+  EXPECT_NE(refusal([&] { test::make_test_task("box-at-location", {0.3}); })
+                .find("box-at-location needs a goal of 2 values (x_d,z_d), got 1"),
+            std::string::npos);
 }
 
 }  // namespace

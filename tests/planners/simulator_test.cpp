@@ -15,6 +15,7 @@
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
+#include "tests/planners/task_support.hpp"
 #include "planners/simulator_model.hpp"
 #include "tests/engine/test_support.hpp"
 
@@ -53,7 +54,7 @@ TEST(SimulatorModel, PredictsExactlyWhatAnExecutionFromTheSameStateGives) {
 
   sim.set_state(start);
   const std::vector<PlanStep> steps{{"move_pourer", "simulator", move, {}}, {"pour", "simulator", pour, {}}};
-  const Execution run = execute_plan(sim, registry(), steps, WaterInBox(0.3, {}), info, ExecutionSettings{0});
+  const Execution run = execute_plan(sim, registry(), steps, test::water(0.3), info, ExecutionSettings{0});
   ASSERT_EQ(run.transitions.size(), 2u);
   EXPECT_EQ(run.transitions[0].steps, p1.outcome.steps);
   EXPECT_EQ(run.transitions[0].s_next.as_array(), p1.outcome.s_next.as_array());
@@ -169,7 +170,7 @@ TEST(SimulatorModel, APlanOfSimulatedEdgesExecutesAsPredicted) {
   PlannerSettings settings = config.planner;
   settings.samples_per_skill = 20;
   settings.max_expansions = 10;
-  const BoxAtLocation task(0.2, 0.3);
+  const Task task = test::box(0.2, 0.3);
   const PlanResult p = plan(task, sim.high_level_state(), entries, info, settings, std::make_shared<State>(start));
   ASSERT_TRUE(p.found) << p.reason;
   EXPECT_GE(p.simulation.simulated_edges, static_cast<int>(p.steps.size()));

@@ -25,7 +25,7 @@ GoalRecord record(const std::string& task, const std::string& planner, int index
   r.phase = "test";
   r.planner = planner;
   r.index = index;
-  r.task = parse_task_kind(task);
+  r.task = task;
   r.plan.found = outcome >= 0;
   r.executed = r.plan.found;
   r.execution.success = outcome == 1;

@@ -17,7 +17,7 @@ decant_add_broken_plugin(register_throws broken/register_throws.cpp)
 decant_add_broken_plugin(misbehaving broken/misbehaving.cpp)
 # A C plugin of the first ABI-1 struct layout (the host must still load and run it).
 decant_add_broken_plugin(old_layout old_layout/old_layout.c)
-set(decant_builtin_plugins decant_move_pourer decant_pour decant_kinematic)
+set(decant_builtin_plugins decant_move_pourer decant_pour decant_tasks decant_kinematic)
 
 decant_add_test(test_plugin_host test_handshake.cpp test_model_instance.cpp test_abi_growth.cpp
                 test_container_roles.cpp)

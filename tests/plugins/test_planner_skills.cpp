@@ -10,6 +10,7 @@
 #include "engine/simulation.hpp"
 #include "planners/experiment.hpp"
 #include "planners/planner.hpp"
+#include "tests/planners/task_support.hpp"
 #include "tests/plugins/plugin_test_support.hpp"
 
 namespace decant::planning {
@@ -108,12 +109,11 @@ class PlannerOrder : public ::testing::Test {
 };
 
 TEST_F(PlannerOrder, ThePlanDoesNotDependOnTheOrderOfTheSkills) {
-  const PourPoint pour_point;
-  const auto task = make_task(TaskKind::WaterInBox, {0.3}, pour_point, TaskLimits{});
+  const Task task = test::water(0.3);
   const std::vector<SkillEntry> forward{entry("move_pourer", "kinematic_move_pourer"), entry("pour", "pour_prior")};
   const std::vector<SkillEntry> backward{forward[1], forward[0]};
-  const PlanResult a = plan(*task, start, forward, scene, settings());
-  const PlanResult b = plan(*task, start, backward, scene, settings());
+  const PlanResult a = plan(task, start, forward, scene, settings());
+  const PlanResult b = plan(task, start, backward, scene, settings());
   ASSERT_TRUE(a.found) << a.reason;
   ASSERT_TRUE(b.found) << b.reason;
   ASSERT_EQ(a.steps.size(), b.steps.size());
@@ -127,13 +127,12 @@ TEST_F(PlannerOrder, ThePlanDoesNotDependOnTheOrderOfTheSkills) {
 }
 
 TEST_F(PlannerOrder, ASkillThatNeverPassedItsPreconditionIsNamed) {
-  const PourPoint pour_point;
-  const auto task = make_task(TaskKind::BoxAtLocation, {0.3, 0.5}, pour_point, TaskLimits{});
+  const Task task = test::box(0.3, 0.5);
   const std::vector<SkillEntry> skills{entry("never_holds", ""), entry("no_params", ""),
                                        entry("move_pourer", "kinematic_move_pourer")};
   PlannerSettings p = settings();
   p.max_expansions = 2;
-  const PlanResult result = plan(*task, start, skills, scene, p);
+  const PlanResult result = plan(task, start, skills, scene, p);
   EXPECT_EQ(result.sampled_by_skill.at("never_holds"), result.expansions * p.samples_per_skill);
   EXPECT_EQ(result.passed_by_skill.at("never_holds"), 0);
   EXPECT_EQ(result.passed_by_skill.at("no_params"), result.expansions * p.samples_per_skill);

@@ -13,5 +13,5 @@ decant_add_test(reliability_tests
   snapshot_limits_test.cpp
 )
 target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
-add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_kinematic decant_random_forest
+add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_tasks decant_kinematic decant_random_forest
                  decant_gaussian_process)

@@ -1,5 +1,5 @@
 // Experiment configurations and manifests: every number range-checked before any work.
-// The reproducers: timeout_seconds 0, a reversed box_x, water_share [2, 5], max_spill -1,
+// The reproducers: timeout_seconds 0, a reversed box goal region, a share region [2, 5], max_spill -1,
 // weight -1 and d_max -1 were accepted; 4294967297 wrapped to 1; bad mde_options or
 // model_options failed only after 7-10 s of collection; a manifest "d_max": "big" was
 // accepted; a scene with time_step 1e30 aborted `experiment` in Embree.
@@ -31,9 +31,9 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
     const char* field;
   } cases[] = {
       {R"({"planner": {"timeout_seconds": 0}})", "planner.timeout_seconds"},
-      {R"({"tasks": {"box_x": [0.2, -0.3]}})", "tasks.box_x: expected [a, b] with a <= b"},
-      {R"({"tasks": {"water_share": [2, 5]}})", "tasks.water_share[0]"},
-      {R"({"tasks": {"max_spill": -1}})", "tasks.max_spill"},
+      {R"({"tasks": {"test": []}})", "tasks.test: expected a non-empty array of task names"},
+      {R"({"tasks": {"options": {"water-in-box": 0.3}}})", "tasks.options.water-in-box: expected a JSON object"},
+      {R"({"tasks": {"box_x": [0, 1]}})", "tasks.box_x: unknown key"},
       {R"({"planner": {"weight": -1}})", "planner.weight"},
       {R"({"skills": {"pour": {"d_max": -1}}})", "skills.pour.d_max"},
       {R"({"skills": {"pour": {"beta": 1e300}}})", "skills.pour.beta"},
@@ -43,13 +43,12 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
       {R"({"test_goals": -1})", "test_goals"},
       {R"({"execution": {"settle_steps": 1e9}})", "execution.settle_steps: expected an integer"},
       {R"({"planner": {"samples_per_skill": 100000, "max_expansions": 10000}})", "planner: samples_per_skill x"},
-      {R"({"tasks": {"pour_point": [1e300, 0]}})", "tasks.pour_point[0]"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(c.config);
     EXPECT_NE(message.find(std::string("hostile.json: ") + c.field), std::string::npos) << c.config << "\n" << message;
   }
-  EXPECT_EQ(refusal(R"({"tasks": {"pour_point": [0.5, 0.1]}, "threads": 1})"), "");
+  EXPECT_EQ(refusal(R"({"tasks": {"options": {"water-in-box": {"pour_point": [0.5, 0.1]}}}, "threads": 1})"), "");
   // Found by fuzz_experiment_config: 1e400 is out_of_range for the JSON parser, not parse_error.
   EXPECT_NE(refusal(R"({"planner": {"weight": 1001e308}})").find("hostile.json: not valid JSON"), std::string::npos);
 }
@@ -87,6 +86,14 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
                                       (dir / "out").string());
   testing::expect_bad_input(r, {"mde_options", "restarts"});
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "progress")) << "no goal was collected";
+
+  // Task options are the task plugin's to check; it does so before any goal.
+  const std::string tasks = testing::write_text(
+      dir / "tasks.json", R"({"tasks": {"options": {"box-at-location": {"x": [0.2, -0.3]}}}})");
+  const auto t = testing::run_command(testing::decant_binary() + " experiment --config " + tasks + " --out " +
+                                      (dir / "tasks_out").string());
+  testing::expect_bad_input(t, {"tasks.json: tasks.options.box-at-location.x: expected [a, b] with a <= b"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "tasks_out" / "progress")) << "no goal was collected";
 }
 
 TEST(ConfigLimits, AnExperimentOnAnAbortingSceneExitsTwo) {

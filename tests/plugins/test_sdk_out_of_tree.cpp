@@ -1,7 +1,8 @@
 // The SDK as an author outside the repository uses it: `cmake --install` this build into
 // a temporary prefix, build the examples of PLUGINS.md (plugins/examples/shake, glide) and
 // a C plugin as separate CMake projects against it, then run them with the installed
-// decant: shake with run-skill, glide with `decant plan` and no built-in skill.
+// decant: shake with run-skill, glide (a skill, its model and a task) with `decant plan`
+// and `decant experiment`, no built-in skill or task involved.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,22 +129,57 @@ TEST_F(SdkOutOfTree, ExamplePluginBuildsAgainstTheInstalledSdkAndRuns) {
   EXPECT_NEAR(x0 - lowest, 0.02 * std::sin(0.4 * std::numbers::pi), 5e-4);
 }
 
-// The second walkthrough of PLUGINS.md: a skill and its model, planned with by `decant plan`
-// with no built-in skill, the plan executed in the engine.
-TEST_F(SdkOutOfTree, PlannerWalkthroughPlansAndExecutesWithTheNewSkillOnly) {
+// The second walkthrough of PLUGINS.md: a skill, its model and a task, all out of tree,
+// planned with by `decant plan` and `decant experiment` with no built-in skill or task:
+// the experiment fits the skill's MDE, and `plan --models` then uses it.
+TEST_F(SdkOutOfTree, PlannerWalkthroughPlansAndRunsAnExperimentWithTheNewSkillAndTaskOnly) {
   ASSERT_NO_FATAL_FAILURE(install());
   const fs::path build = root_ / "glide-build";
   ASSERT_NO_FATAL_FAILURE(build_project("plugins/examples/glide", build));
   const std::string plugin = quote((build / "glide.so").string());
+  const std::string config = " --config plugins/examples/glide/glide.json --plugin " + plugin;
   const test::CommandResult r =
-      run_command(installed_decant() + " plan --config plugins/examples/glide/glide.json --plugin " + plugin +
-                  " --task box-at-location --goal 0.2,0.3 --no-preconditions");
+      run_command(installed_decant() + " plan" + config + " --task glide-to --goal 0.2,0.3 --no-preconditions");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("task: pourer upright at (0.200000, 0.300000)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1. glide("), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("move_pourer"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("pour("), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("outcome: SUCCESS"), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+
+  const fs::path run = root_ / "glide-run";
+  const test::CommandResult e =
+      run_command(installed_decant() + " experiment" + config + " --out " + quote(run.string()));
+  ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+  const nlohmann::json results = nlohmann::json::parse(read_text(run / "results.json"));
+  EXPECT_TRUE(results["unfitted"].empty()) << results["unfitted"];
+  ASSERT_EQ(results["mde_validation"].size(), 1u) << results["mde_validation"];
+  EXPECT_EQ(results["mde_validation"][0]["skill"], "glide");
+  EXPECT_GT(results["mde_validation"][0]["train"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(run / "models/round_1/glide.glide_kinematic.gaussian_process_mde.model"));
+  ASSERT_EQ(results["summary"].size(), 2u) << results["summary"];
+  for (const auto& row : results["summary"]) {
+    EXPECT_EQ(row["task"], "glide-to");
+    EXPECT_EQ(row["goals"], 4);
+    // The plans counted are the test goals whose search found one (the progress file's records).
+    const nlohmann::json progress = nlohmann::json::parse(
+        read_text(run / "progress" / ("round_1_test_glide-to_" + row["planner"].get<std::string>() + ".json")));
+    int found = 0;
+    for (const auto& goal : progress["records"]) {
+      found += goal["plan"]["found"].get<bool>();
+      for (const auto& step : goal["plan"]["steps"]) EXPECT_EQ(step["skill"], "glide");
+    }
+    EXPECT_EQ(row["plans_found"], found) << row;
+    EXPECT_GT(found, 0) << row;
+  }
+
+  // With the fitted MDE, the plan's edge is checked against the model precondition.
+  const test::CommandResult m = run_command(installed_decant() + " plan --models " + quote(run.string()) +
+                                            " --plugin " + plugin + " --task glide-to --goal 0.2,0.3");
+  EXPECT_EQ(m.exit_code, 0) << m.out << m.err;
+  EXPECT_NE(m.out.find("with glide_kinematic, MDE mu"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("outcome: SUCCESS"), std::string::npos) << m.out;
 }
 
 // A C plugin links Decant::plugin without C++-only flags, and builds with -Werror.

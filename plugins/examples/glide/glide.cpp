@@ -1,15 +1,25 @@
-// A skill and its effect model for the planner, built outside the Decant tree: "glide"
-// carries the pourer upright along a straight line to (x_d, z_d) with a smooth speed
-// profile; "glide_kinematic" predicts that it arrives there and no water moves.
+// A skill, its effect model and a task for the planner, built outside the Decant tree:
+// "glide" carries the pourer upright along a straight line to (x_d, z_d) with a smooth
+// speed profile; "glide_kinematic" predicts that it arrives there and no water moves;
+// "glide-to" asks for the pourer upright at a point beside the target, its water kept.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <string>
 
 #include "decant_model.hpp"
 #include "decant_skill.hpp"
+#include "decant_task.hpp"
 
 namespace {
 constexpr decant_param_spec kParams[] = {{"x_d", 0.0, 0.5, "m"}, {"z_d", 0.03, 0.63, "m"}};
+
+// How close the two glasses' centres may come in x before their walls touch.
+double reach(const decant_scene_info& scene) {
+  return scene.target_inner_size[0] / 2 + scene.target_wall_thickness + scene.pourer_inner_size[0] / 2 +
+         scene.pourer_wall_thickness;
+}
 
 class Glide {  // the controller: one object per execution
  public:
@@ -17,12 +27,10 @@ class Glide {  // the controller: one object per execution
 
   // The straight path must pass above the target's rim wherever the two glasses could touch.
   static bool precondition(const decant_scene_info& scene, const decant_state& s, decant::sdk::Params p) {
-    const double reach = scene.target_inner_size[0] / 2 + scene.target_wall_thickness +
-                         scene.pourer_inner_size[0] / 2 + scene.pourer_wall_thickness;
     const double rim = scene.target_position[2] + scene.target_inner_size[2] + scene.pourer_wall_thickness + 0.01;
     for (int i = 0; i <= 20; ++i) {
       const double x = s.x + (p[0] - s.x) * i / 20, z = s.z + (p[1] - s.z) * i / 20;
-      if (std::abs(x - scene.target_position[0]) < reach && z < rim) return false;
+      if (std::abs(x - scene.target_position[0]) < reach(scene) && z < rim) return false;
     }
     return std::abs(s.theta) < 0.1;  // start upright
   }
@@ -57,9 +65,42 @@ class GlideKinematic {  // the effect model: (s, x_d, z_d) -> s'
     for (uint32_t i = 0; i < n; ++i) out[i] = {params[2 * i], params[2 * i + 1], 0.0, s[i].w_cc, s[i].w_tc};
   }
 };
+constexpr decant_param_spec kGoal[] = {{"x_d", -1.0, 1.0, "m"}, {"z_d", 0.0, 1.0, "m"}};
+
+class GlideTo {  // the task: the pourer upright within 2 cm of (x_d, z_d), at most 1% of the water spilled
+ public:
+  static constexpr decant::sdk::TaskInfo info{"glide-to", "1.0.0", "the pourer upright at (x_d, z_d), water kept",
+                                              kGoal};
+
+  // Goals are drawn between the pourer's start and the target's wall, up to 0.3 m higher.
+  GlideTo(const decant_scene_info& scene, const std::string& options)
+      : x_min_(scene.start_pose[0]),
+        x_max_(std::max(x_min_, scene.target_position[0] - reach(scene) - 0.01)),
+        z_min_(scene.start_pose[1]),
+        z_max_(z_min_ + 0.3) {
+    if (options != "{}") throw decant::sdk::InvalidArgument("glide-to takes no options");
+  }
+
+  void sample_goal(uint64_t seed, std::span<double> out) const {
+    decant::sdk::Random random(seed);
+    out[0] = random.uniform(x_min_, x_max_);
+    out[1] = random.uniform(z_min_, z_max_);
+  }
+  bool is_goal(decant::sdk::Goal g, const decant_state& s) const {
+    return std::hypot(s.x - g[0], s.z - g[1]) < 0.02 && std::abs(s.theta) < 0.1 && 1 - s.w_cc - s.w_tc <= 0.01;
+  }
+  double heuristic(decant::sdk::Goal g, const decant_state& s) const { return std::hypot(s.x - g[0], s.z - g[1]); }
+  std::string describe(decant::sdk::Goal g) const {
+    return "pourer upright at (" + std::to_string(g[0]) + ", " + std::to_string(g[1]) + ") within 2 cm, spill at most 1%";
+  }
+
+ private:
+  double x_min_, x_max_, z_min_, z_max_;
+};
 }  // namespace
 
 DECANT_PLUGIN(registrar) {
   registrar.add(decant::sdk::make_skill<Glide>());
   registrar.add(decant::sdk::make_model_type<GlideKinematic>());
+  registrar.add(decant::sdk::make_task_type<GlideTo>());
 }

@@ -20,7 +20,7 @@ decant_add_broken_plugin(old_layout old_layout/old_layout.c)
 set(decant_builtin_plugins decant_move_pourer decant_pour decant_tasks decant_kinematic)
 
 decant_add_test(test_plugin_host test_handshake.cpp test_model_instance.cpp test_abi_growth.cpp
-                test_container_roles.cpp)
+                test_container_roles.cpp task_plugins_test.cpp)
 target_link_libraries(test_plugin_host PRIVATE decant_plugin_host)
 add_dependencies(test_plugin_host old_abi_version no_entry_point small_struct duplicate_a duplicate_b
                  register_throws misbehaving old_layout ${decant_builtin_plugins})

@@ -274,10 +274,23 @@ TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
   };
   EXPECT_TRUE(unused("ours", "water-in-box"));
   EXPECT_FALSE(unused("control", "water-in-box"));
+  // Control reaches its BoxAtLocation goals without Pour (whose precondition never holds
+  // on the way): a skill the task did not need is no warning.
+  const auto control_box = std::find_if(results.summary.begin(), results.summary.end(), [](const SummaryRow& r) {
+    return r.task == "box-at-location" && r.planner == "control";
+  });
+  ASSERT_NE(control_box, results.summary.end());
+  EXPECT_EQ(control_box->plans_found, control_box->goals);
+  EXPECT_FALSE(unused("control", "box-at-location"));
+  for (const UnusedSkill& u : results.unused_skills) {
+    EXPECT_GT(u.sampled, 0) << u.phase << " " << u.task << " " << u.skill;
+    EXPECT_GT(u.no_plan, 0) << u.phase << " " << u.task << " " << u.skill;
+  }
   EXPECT_FALSE(std::any_of(results.unused_skills.begin(), results.unused_skills.end(),
                            [](const UnusedSkill& u) { return u.skill == "move_pourer"; }));
   EXPECT_NE(file_text(dir / "results.json").find("\"unused_skills\""), std::string::npos);
-  EXPECT_NE(file_text(dir / "log.txt").find("skill 'pour' was never usable"), std::string::npos);
+  EXPECT_NE(file_text(dir / "log.txt").find("test water-in-box (ours): water-in-box: skill 'pour' was never usable"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -82,4 +82,34 @@ TEST(PlanCommand, SimulatorOptionsWhereTheyCannotApplyExitTwo) {
   EXPECT_NE(fit.err.find("--fit-simulator-mde needs --simulator and --models"), std::string::npos) << fit.err;
 }
 
+// Any registered task by name; an unknown one, a goal of the wrong size or options the task
+// refuses exit 2 saying why (the unknown name with the registered tasks).
+TEST(PlanCommand, TakesAnyRegisteredTaskAndRefusesWhatNoTaskMeans) {
+  const std::string plan = decant() + " plan --no-preconditions ";
+  const auto unknown = run_command(plan + "--task box-at-place --goal 0.2,0.3");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("no task named 'box-at-place' (registered: box-at-location, water-in-box"),
+            std::string::npos)
+      << unknown.err;
+  const auto size = run_command(plan + "--task water-in-box --goal 0.2,0.3");
+  EXPECT_EQ(size.exit_code, 2);
+  EXPECT_NE(size.err.find("water-in-box needs a goal of 1 value (V), got 2"), std::string::npos) << size.err;
+  const auto share = run_command(plan + "--task water-in-box --goal 1.2");
+  EXPECT_EQ(share.exit_code, 2);
+  EXPECT_NE(share.err.find("the share must be in (0, 1)"), std::string::npos) << share.err;
+  const std::filesystem::path config = std::filesystem::path(::testing::TempDir()) / "plan_task_options.json";
+  std::ofstream(config) << R"({"tasks": {"options": {"box-at-location": {"tolerance": 0}}}})";
+  const auto options = run_command(plan + "--task box-at-location --goal 0.2,0.3 --config " + quote(config.string()));
+  EXPECT_EQ(options.exit_code, 2);
+  EXPECT_NE(options.err.find(config.string() + ": tasks.options.box-at-location.tolerance: must be positive"),
+            std::string::npos)
+      << options.err;
+  // A tolerance the task accepts reaches its goal test: the task's line names it.
+  std::ofstream(config) << R"({"tasks": {"options": {"box-at-location": {"tolerance": 0.04}}}})";
+  const auto tight = run_command(plan + "--task box-at-location --goal 0.2,0.3 --config " + quote(config.string()));
+  EXPECT_EQ(tight.exit_code, 0) << tight.out << tight.err;
+  EXPECT_NE(tight.out.find("task: pourer at (0.2, 0.3) within 0.04 m, spill at most 1%"), std::string::npos)
+      << tight.out;
+}
+
 }  // namespace

@@ -22,5 +22,5 @@ def test_the_installed_package_imports_and_finds_its_plugins(tmp_path):
                          text=True).stdout.splitlines()
     assert out[0].startswith(str(site / "decant"))
     libraries = out[1:-2]
-    assert len(libraries) == 5 and all(lib.startswith(str(prefix)) for lib in libraries), libraries
+    assert len(libraries) == 6 and all(lib.startswith(str(prefix)) for lib in libraries), libraries
     assert out[-2:] == ["errors 0", "2"]

@@ -30,9 +30,9 @@ def test_python_plans_what_decant_plan_plans_and_both_succeed():
 def test_preconditions_need_fitted_mdes_and_goals_are_checked():
     with pytest.raises(decant.InputError, match="has no fitted MDE.*preconditions=False"):
         decant.plan("water-in-box", 0.3)
-    with pytest.raises(decant.InputError, match="unknown task 'fill'"):
+    with pytest.raises(decant.InputError, match="no task named 'fill' \\(registered: box-at-location, water-in-box"):
         decant.plan("fill", 0.3, preconditions=False)
-    with pytest.raises(decant.InputError, match="box-at-location needs a goal x,z"):
+    with pytest.raises(decant.InputError, match="box-at-location needs a goal of 2 values \\(x_d,z_d\\), got 1"):
         decant.Task("box-at-location", 0.3)
 
 

@@ -222,6 +222,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
         for (const json& name : *v) {
           if (!name.is_string() || name.get<std::string>().empty())
             tr.fail(tr.at(key), "expected a non-empty array of task names");
+          if (std::string(key) == "test" && std::count(names->begin(), names->end(), name.get<std::string>()))
+            tr.fail(tr.at(key), "lists '" + name.get<std::string>() + "' twice");
           names->push_back(name.get<std::string>());
         }
       }
@@ -232,6 +234,25 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
         c.tasks.options[it.key()] = it->dump();
       }
     }
+    // The keys of the releases before task plugins (their output folders' config.json):
+    // options of the two built-in tasks.
+    const struct {
+      const char* key;
+      std::vector<std::pair<const char*, const char*>> options;  // task, option
+    } legacy[] = {{"box_x", {{"box-at-location", "x"}}},
+                  {"box_z", {{"box-at-location", "z"}}},
+                  {"box_tolerance", {{"box-at-location", "tolerance"}}},
+                  {"water_share", {{"water-in-box", "share"}}},
+                  {"water_tolerance", {{"water-in-box", "tolerance"}}},
+                  {"pour_point", {{"water-in-box", "pour_point"}}},
+                  {"max_spill", {{"box-at-location", "max_spill"}, {"water-in-box", "max_spill"}}}};
+    for (const auto& l : legacy)
+      if (const json* v = tr.find(l.key))
+        for (const auto& [task, option] : l.options) {
+          json o = json::parse(c.tasks.options.count(task) ? c.tasks.options[task] : "{}");
+          o[option] = *v;
+          c.tasks.options[task] = o.dump();
+        }
     tr.finish();
   }
   if (const json* e = r.find("execution")) {

@@ -77,10 +77,15 @@ void TaskInstance::check_goal(std::span<const double> goal) const {
                                 std::to_string(goal.size()));
   for (std::size_t i = 0; i < goal.size(); ++i)
     if (!std::isfinite(goal[i])) throw std::invalid_argument(type_.name() + ": goal " + names[i].name + " is not finite");
-  decant_error error{};
-  const decant_status status = type_.data_->c.check_goal(instance_, goal.data(), &error);
-  error.message[sizeof error.message - 1] = '\0';
-  if (status != DECANT_OK) throw std::invalid_argument(error.message);
+  decant_status status = DECANT_OK;
+  std::string message;
+  detail::call_plugin(type_.library(), subject_, "check_goal", [&](decant_error* e) {
+    status = type_.data_->c.check_goal(instance_, goal.data(), e);
+    e->message[sizeof e->message - 1] = '\0';
+    message = e->message;
+    return status == DECANT_INVALID_ARGUMENT ? DECANT_OK : status;
+  });
+  if (status == DECANT_INVALID_ARGUMENT) throw std::invalid_argument(message);  // the goal, not the plugin
 }
 
 bool TaskInstance::is_goal(std::span<const double> goal, const HighLevelState& s,

@@ -33,7 +33,8 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
       {R"({"planner": {"timeout_seconds": 0}})", "planner.timeout_seconds"},
       {R"({"tasks": {"test": []}})", "tasks.test: expected a non-empty array of task names"},
       {R"({"tasks": {"options": {"water-in-box": 0.3}}})", "tasks.options.water-in-box: expected a JSON object"},
-      {R"({"tasks": {"box_x": [0, 1]}})", "tasks.box_x: unknown key"},
+      {R"({"tasks": {"test": ["water-in-box", "water-in-box"]}})", "tasks.test: lists 'water-in-box' twice"},
+      {R"({"tasks": {"box_goals": [0, 1]}})", "tasks.box_goals: unknown key"},
       {R"({"planner": {"weight": -1}})", "planner.weight"},
       {R"({"skills": {"pour": {"d_max": -1}}})", "skills.pour.d_max"},
       {R"({"skills": {"pour": {"beta": 1e300}}})", "skills.pour.beta"},
@@ -49,6 +50,12 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
     EXPECT_NE(message.find(std::string("hostile.json: ") + c.field), std::string::npos) << c.config << "\n" << message;
   }
   EXPECT_EQ(refusal(R"({"tasks": {"options": {"water-in-box": {"pour_point": [0.5, 0.1]}}}, "threads": 1})"), "");
+  // The task keys of the releases before task plugins (old output folders) become options.
+  const ExperimentConfig legacy = parse_experiment_config(
+      R"({"tasks": {"box_x": [0.0, 0.5], "water_share": [0.2, 0.3], "max_spill": 0.02}})", "old.json");
+  EXPECT_EQ(json::parse(legacy.tasks.options.at("box-at-location")), json::parse(R"({"x": [0.0, 0.5], "max_spill": 0.02})"));
+  EXPECT_EQ(json::parse(legacy.tasks.options.at("water-in-box")),
+            json::parse(R"({"share": [0.2, 0.3], "max_spill": 0.02})"));
   // Found by fuzz_experiment_config: 1e400 is out_of_range for the JSON parser, not parse_error.
   EXPECT_NE(refusal(R"({"planner": {"weight": 1001e308}})").find("hostile.json: not valid JSON"), std::string::npos);
 }

@@ -19,6 +19,7 @@
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
 #include "tests/engine/test_support.hpp"
+#include "tests/planners/task_support.hpp"
 
 namespace decant::planning {
 namespace {
@@ -57,7 +58,7 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   models.use_initial_models();
   Simulation sim(load_scene_file(config.scene), 2);
   const decant_scene_info scene = plugin::make_scene_info(sim.model());
-  const BoxAtLocation task(0.1, 0.35);
+  const Task task = test::box(0.1, 0.35);
   PlannerSettings settings = config.planner;
   settings.use_preconditions = false;
   const PlanResult p = plan(task, sim.high_level_state(), models.entries(false), scene, settings);
@@ -273,10 +274,23 @@ TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
   };
   EXPECT_TRUE(unused("ours", "water-in-box"));
   EXPECT_FALSE(unused("control", "water-in-box"));
+  // Control reaches its BoxAtLocation goals without Pour (whose precondition never holds
+  // on the way): a skill the task did not need is no warning.
+  const auto control_box = std::find_if(results.summary.begin(), results.summary.end(), [](const SummaryRow& r) {
+    return r.task == "box-at-location" && r.planner == "control";
+  });
+  ASSERT_NE(control_box, results.summary.end());
+  EXPECT_EQ(control_box->plans_found, control_box->goals);
+  EXPECT_FALSE(unused("control", "box-at-location"));
+  for (const UnusedSkill& u : results.unused_skills) {
+    EXPECT_GT(u.sampled, 0) << u.phase << " " << u.task << " " << u.skill;
+    EXPECT_GT(u.no_plan, 0) << u.phase << " " << u.task << " " << u.skill;
+  }
   EXPECT_FALSE(std::any_of(results.unused_skills.begin(), results.unused_skills.end(),
                            [](const UnusedSkill& u) { return u.skill == "move_pourer"; }));
   EXPECT_NE(file_text(dir / "results.json").find("\"unused_skills\""), std::string::npos);
-  EXPECT_NE(file_text(dir / "log.txt").find("skill 'pour' was never usable"), std::string::npos);
+  EXPECT_NE(file_text(dir / "log.txt").find("test water-in-box (ours): water-in-box: skill 'pour' was never usable"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -295,7 +309,7 @@ TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
   models.use_initial_models();
   GoalRunner runner(config, registry());
   // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.
-  const GoalSeeds goal = test_goal(config.seed, TaskKind::BoxAtLocation, 0);
+  const GoalSeeds goal = test_goal(config.seed, "box-at-location", 0);
   const GoalRecord failed = runner.run(config, models.entries(true, std::make_shared<ThrowingSimulator>()), goal, true);
   EXPECT_EQ(failed.error, "planning: the controller divided by zero");
   EXPECT_FALSE(failed.plan.found);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,10 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 namespace decant::render {
 namespace {
 
-GLuint compile(GLenum kind, const char* source, const char* name) {
+// `parts` are concatenated, as glShaderSource does.
+GLuint compile(GLenum kind, std::initializer_list<const char*> parts, const char* name) {
   const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
+  glShaderSource(shader, static_cast<GLsizei>(parts.size()), parts.begin(), nullptr);
   glCompileShader(shader);
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -39,8 +41,8 @@ GLuint compile(GLenum kind, const char* source, const char* name) {
   return shader;
 }
 
-GLuint link(const char* vertex, const char* fragment, const char* name) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, vertex, name), fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+GLuint link(const char* vertex, std::initializer_list<const char*> fragment, const char* name) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, {vertex}, name), fs = compile(GL_FRAGMENT_SHADER, fragment, name);
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -160,7 +162,8 @@ struct Renderer::Gl {
   // The opaque pass draws into colour + depth; glass and edges into the same colour while
   // they sample the depth texture (so it is never attached while read).
   GLuint opaque_fbo = 0, glass_fbo = 0, colour_texture = 0, depth_texture = 0;
-  GLuint floor_program = 0, particle_program = 0, glass_program = 0, edge_program = 0;
+  GLuint floor_program = 0, particle_program = 0;
+  std::array<GLuint, 2> glass_programs{}, edge_programs{};  // perspective, orthographic
   GLuint floor_vao = 0, particle_vao = 0, glass_vao = 0, edge_vao = 0;
   GLuint floor_buffer = 0, particle_buffer = 0, glass_buffer = 0, edge_buffer = 0;
   float max_point_size = 1;
@@ -223,11 +226,11 @@ struct Renderer::Gl {
     glEnable(GL_BLEND);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, depth_texture);
+    const GLuint glass_program = glass_programs[camera.orthographic], edge_program = edge_programs[camera.orthographic];
     for (GLuint program : {glass_program, edge_program}) {
       set(program, "u_opaque_depth", 0);
       set(program, "u_near", camera.near_plane);
       set(program, "u_far", camera.far_plane);
-      set(program, "u_orthographic", camera.orthographic ? 1 : 0);
     }
     set(glass_program, "u_view", view_matrix);
     set(glass_program, "u_view_projection", view_projection);
@@ -312,10 +315,13 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     if (!opaque_complete || glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw RenderError("OpenGL: cannot set up the off-screen framebuffers");
 
-    g.floor_program = link(shaders::kFloorVertex, shaders::kFloorFragment, "floor");
-    g.particle_program = link(shaders::kParticleVertex, shaders::kParticleFragment, "particle");
-    g.glass_program = link(shaders::kGlassVertex, shaders::kGlassFragment, "glass");
-    g.edge_program = link(shaders::kEdgeVertex, shaders::kEdgeFragment, "edge");
+    g.floor_program = link(shaders::kFloorVertex, {shaders::kFloorFragment}, "floor");
+    g.particle_program = link(shaders::kParticleVertex, {shaders::kParticleFragment}, "particle");
+    for (int lens : {0, 1}) {
+      const char* defines = shaders::kProjectionDefines[lens];
+      g.glass_programs[lens] = link(shaders::kGlassVertex, {shaders::kVersion, defines, shaders::kGlassFragment}, "glass");
+      g.edge_programs[lens] = link(shaders::kEdgeVertex, {shaders::kVersion, defines, shaders::kEdgeFragment}, "edge");
+    }
 
     make_vertex_array(g.floor_vao, g.floor_buffer);
     attribute(0, 3, 3 * sizeof(float), 0);

@@ -61,15 +61,24 @@ void main() {
 
 // The distance to the first opaque surface along this pixel's ray, as a multiple of
 // `view_depth` (the fragment's own depth): one division for the linearisation and the ratio.
+// The glass and edge programs are built twice, with DECANT_ORTHOGRAPHIC 0 and 1 (see
+// kProjectionDefines): a uniform switch would make llvmpipe evaluate both lenses per pixel.
 #define DECANT_OPAQUE_RATIO                                                     \
   "uniform sampler2D u_opaque_depth;\n"                                         \
   "uniform float u_near, u_far;\n"                                              \
-  "uniform bool u_orthographic;\n"                                              \
   "float opaque_ratio(float view_depth) {\n"                                    \
   "  float d = texelFetch(u_opaque_depth, ivec2(gl_FragCoord.xy), 0).r;\n"      \
-  "  return u_orthographic ? (u_near + d * (u_far - u_near)) / view_depth\n"    \
-  "                        : u_near * u_far / ((u_far - d * (u_far - u_near)) * view_depth);\n" \
+  "#if DECANT_ORTHOGRAPHIC\n"                                                   \
+  "  return (u_near + d * (u_far - u_near)) / view_depth;\n"                    \
+  "#else\n"                                                                     \
+  "  return u_near * u_far / ((u_far - d * (u_far - u_near)) * view_depth);\n"  \
+  "#endif\n"                                                                    \
   "}\n"
+
+// Put between the version line and a glass or edge fragment shader: perspective, orthographic.
+inline constexpr const char* kProjectionDefines[2] = {"#define DECANT_ORTHOGRAPHIC 0\n",
+                                                      "#define DECANT_ORTHOGRAPHIC 1\n"};
+inline constexpr const char* kVersion = "#version 330 core\n";
 
 inline constexpr const char* kGlassVertex = R"(#version 330 core
 layout(location = 0) in vec3 world;
@@ -94,7 +103,7 @@ void main() {
 // The ray is scaled so that t = 1 at this fragment, where it enters the outer box.
 // A faint sheen that follows the light shades the walls' faces (not the opening).
 // Output is premultiplied by alpha.
-inline constexpr const char* kGlassFragment = "#version 330 core\n" DECANT_OPAQUE_RATIO R"(
+inline constexpr const char* kGlassFragment = DECANT_OPAQUE_RATIO R"(
 in vec3 v_local;
 in float v_view_depth;
 flat in float v_lit;
@@ -110,12 +119,19 @@ out vec4 colour;
 void main() {
   float t_end = opaque_ratio(v_view_depth);
   if (t_end < 0.9999) discard;  // something opaque stands in front of the glass
-  vec3 ray = u_orthographic ? u_forward_local * v_view_depth : v_local - u_eye_local;
-  vec3 shift = u_orthographic ? ray - v_local : vec3(0.0);  // corners relative to the ray's origin
+#if DECANT_ORTHOGRAPHIC
+  vec3 ray = u_forward_local * v_view_depth;
+  vec3 shift = ray - v_local;  // the corners relative to the ray's origin
+  vec3 outer_min = u_outer_min + shift, outer_max = u_outer_max + shift;
+  vec3 cavity_min = u_cavity_min + shift, cavity_max = u_cavity_max + shift;
+#else
+  vec3 ray = v_local - u_eye_local;
+  vec3 outer_min = u_outer_min, outer_max = u_outer_max, cavity_min = u_cavity_min, cavity_max = u_cavity_max;
+#endif
   vec3 inverse_ray = 1.0 / mix(vec3(1e-9), ray, greaterThan(abs(ray), vec3(1e-9)));
-  vec3 to_outer = max((u_outer_min + shift) * inverse_ray, (u_outer_max + shift) * inverse_ray);
+  vec3 to_outer = max(outer_min * inverse_ray, outer_max * inverse_ray);
   float leave_outer = min(min(to_outer.x, to_outer.y), min(to_outer.z, t_end));
-  vec3 c0 = (u_cavity_min + shift) * inverse_ray, c1 = (u_cavity_max + shift) * inverse_ray;
+  vec3 c0 = cavity_min * inverse_ray, c1 = cavity_max * inverse_ray;
   vec3 c_near = min(c0, c1), c_far = max(c0, c1);
   float in_cavity = max(min(min(c_far.x, c_far.y), min(c_far.z, t_end)) - max(max(c_near.x, c_near.y), max(c_near.z, 1.0)), 0.0);
   float glass = max(leave_outer - 1.0 - in_cavity, 0.0) * length(ray);
@@ -143,7 +159,7 @@ void main() {
 
 // Anti-aliased by the distance to the line's centre; hidden behind opaque water and floor.
 // Output is premultiplied by alpha.
-inline constexpr const char* kEdgeFragment = "#version 330 core\n" DECANT_OPAQUE_RATIO R"(
+inline constexpr const char* kEdgeFragment = DECANT_OPAQUE_RATIO R"(
 in float v_offset;
 in float v_view_depth;
 uniform vec3 u_edge_colour;

@@ -40,13 +40,6 @@ Mat4 Mat4::operator*(const Mat4& o) const {
   return r;
 }
 
-std::array<float, 4> Mat4::transform(const Vec3& p) const {
-  std::array<float, 4> out{};
-  for (int row = 0; row < 4; ++row)
-    out[row] = (*this)(row, 0) * p.x + (*this)(row, 1) * p.y + (*this)(row, 2) * p.z + (*this)(row, 3);
-  return out;
-}
-
 Vec3 Camera::forward() const { return normalised(target - eye); }
 Vec3 Camera::right() const { return normalised(cross(forward(), up)); }
 Vec3 Camera::screen_up() const { return cross(right(), forward()); }

@@ -15,8 +15,14 @@ struct Mat4 {
   static Mat4 identity();
   float operator()(int row, int column) const { return m[column * 4 + row]; }
   Mat4 operator*(const Mat4& o) const;
-  // (x, y, z, 1) transformed; w returned separately for the perspective divide.
-  std::array<float, 4> transform(const Vec3& p) const;
+  // (x, y, z, 1) transformed; w returned separately for the perspective divide. Inline: the
+  // renderer projects every particle with it.
+  std::array<float, 4> transform(const Vec3& p) const {
+    std::array<float, 4> out{};
+    for (int row = 0; row < 4; ++row)
+      out[row] = (*this)(row, 0) * p.x + (*this)(row, 1) * p.y + (*this)(row, 2) * p.z + (*this)(row, 3);
+    return out;
+  }
 };
 
 struct Camera {

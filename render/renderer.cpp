@@ -169,6 +169,7 @@ struct Renderer::Gl {
   float max_point_size = 1;
   std::vector<std::uint8_t> readback;
   std::vector<float> particles;  // x, y, z, speed of the particles drawn, nearest first
+  ParticleCuller culler;
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, unused_buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
@@ -191,8 +192,8 @@ struct Renderer::Gl {
   // The particles that can be seen, nearest first, as sphere impostors in one draw call.
   void draw_water(const RenderView& view, const Camera& camera, const Mat4& view_projection, const Style& style,
                   int width, int height) {
-    const std::vector<std::uint32_t> drawn =
-        visible_particles_front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
+    const std::vector<std::uint32_t>& drawn =
+        culler.front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
     if (drawn.empty()) return;
     const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
                             view.vz.size() == view.size();

@@ -10,30 +10,31 @@
 namespace decant::render {
 namespace {
 
+using detail::CullBand;
+using detail::Sprite;
+
 // A float's bits as an unsigned key with the same order (negative depths first).
 std::uint32_t ordered_bits(float f) {
   const std::uint32_t u = std::bit_cast<std::uint32_t>(f);
   return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
 }
 
-// Stable LSD radix sort of indices by key, 3 passes of 11 bits.
-std::vector<std::uint32_t> sorted_by_key(const std::vector<std::uint32_t>& keys) {
-  const std::size_t n = keys.size();
-  std::vector<std::uint32_t> order(n), scratch(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  for (int shift = 0; shift < 32; shift += 11) {
+// Sorts (key << 32 | index) values by key, ties by index: an LSD radix sort of the key in 3
+// passes of 11 bits, each stable. `scratch` is the second buffer.
+void sort_by_key(std::vector<std::uint64_t>& items, std::vector<std::uint64_t>& scratch) {
+  scratch.resize(items.size());
+  for (int shift = 32; shift < 64; shift += 11) {
     std::array<std::uint32_t, 2048> count{};
-    for (std::uint32_t i : order) ++count[(keys[i] >> shift) & 2047];
+    for (std::uint64_t v : items) ++count[(v >> shift) & 2047];
     std::uint32_t sum = 0;
     for (std::uint32_t& c : count) {
       const std::uint32_t here = c;
       c = sum;
       sum += here;
     }
-    for (std::uint32_t i : order) scratch[count[(keys[i] >> shift) & 2047]++] = i;
-    order.swap(scratch);
+    for (std::uint64_t v : items) scratch[count[(v >> shift) & 2047]++] = v;
+    items.swap(scratch);
   }
-  return order;
 }
 
 // One bit per pixel: set where a drawn sprite surely wins the depth test against anything
@@ -42,10 +43,13 @@ std::vector<std::uint32_t> sorted_by_key(const std::vector<std::uint32_t>& keys)
 // with a few word tests.
 class CoverageMask {
  public:
-  CoverageMask(int width, int height)
+  // Clears and uses the buffers of `storage`.
+  CoverageMask(int width, int height, CullBand& storage)
       : width_(width), height_(height), words_per_row_((width + 63) / 64), tiles_x_((width + 7) / 8),
-        tiles_y_((height + 7) / 8), bits_(static_cast<std::size_t>(words_per_row_) * height, 0),
-        full_tiles_(static_cast<std::size_t>(tiles_x_) * tiles_y_, 0) {}
+        tiles_y_((height + 7) / 8), bits_(storage.mask_bits), full_tiles_(storage.full_tiles) {
+    bits_.assign(static_cast<std::size_t>(words_per_row_) * height, 0);
+    full_tiles_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_, 0);
+  }
 
   bool covered(int row, int x0, int x1) const {  // pixels x0..x1 inclusive
     const std::uint64_t* words = &bits_[static_cast<std::size_t>(row) * words_per_row_];
@@ -86,8 +90,8 @@ class CoverageMask {
     return upto_hi & ~((1ull << lo) - 1);
   }
   int width_, height_, words_per_row_, tiles_x_, tiles_y_;
-  std::vector<std::uint64_t> bits_;
-  std::vector<std::uint8_t> full_tiles_;
+  std::vector<std::uint64_t>& bits_;
+  std::vector<std::uint8_t>& full_tiles_;
 };
 
 // The pixels a disc's rows can touch: [x0,x1] x [y0,y1], clipped; empty if x0 > x1.
@@ -123,27 +127,23 @@ void for_each_disc_row(float cx, float cy, float radius, int width, int row0, in
   }
 }
 
-struct Sprite {
-  float x = 0, y = 0, radius = 0;  // window pixels, origin bottom left
-  float depth = 2;                 // normalised device z; behind the eye sorts last
-  bool inside = false;             // centre inside the clip volume: OpenGL surely draws it
-};
-
 // OpenGL computes depths in its own float arithmetic: a sprite only hides those at least
 // kDepthGap farther, so rounding can never turn a hidden sprite into a visible one.
 constexpr float kDepthGap = 2e-5f;
 constexpr float kMargin = 0.1f;  // pixels; OpenGL snaps sprite centres to 1/256 pixel
 constexpr int kBandRows = 64;    // a multiple of the 8-pixel tiles
 
-// The front-to-back pass restricted to the image rows [row0, row1]: `members` are the ranks
-// (positions in depth order) of the inside sprites touching these rows, ascending. Returns
-// the ranks of those visible in these rows. Pixels are independent, so bands are too.
-std::vector<std::uint32_t> visible_in_band(const std::vector<Sprite>& sprites, const std::vector<std::uint32_t>& order,
-                                           const std::vector<std::uint32_t>& members, int width, int row0, int row1) {
-  std::vector<std::uint32_t> visible;
-  CoverageMask mask(width, row1 - row0 + 1);
+// The front-to-back pass restricted to the image rows [row0, row1]: `band.members` are the
+// ranks (positions in depth order) of the inside sprites touching these rows, ascending; sets
+// `band.visible` to the ranks of those visible in these rows. Pixels are independent, so
+// bands are too.
+void visible_in_band(const std::vector<Sprite>& sprites, const std::vector<std::uint32_t>& order, CullBand& band,
+                     int width, int row0, int row1) {
+  std::vector<std::uint32_t>& visible = band.visible;
+  visible.clear();
+  CoverageMask mask(width, row1 - row0 + 1, band);
   std::size_t next_to_cover = 0;  // visible sprites before this one have been added to the mask
-  for (std::uint32_t rank : members) {
+  for (std::uint32_t rank : band.members) {
     const Sprite& s = sprites[order[rank]];
     for (; next_to_cover < visible.size() && sprites[order[visible[next_to_cover]]].depth < s.depth - kDepthGap;
          ++next_to_cover) {
@@ -168,7 +168,6 @@ std::vector<std::uint32_t> visible_in_band(const std::vector<Sprite>& sprites, c
     }
     if (!hidden) visible.push_back(rank);
   }
-  return visible;
 }
 
 }  // namespace
@@ -178,52 +177,60 @@ float sprite_point_scale(const RenderView& view, const Camera& camera, int heigh
   return view.particle_radius * static_cast<float>(height) * camera.projection_matrix(aspect)(1, 1);
 }
 
-std::vector<std::uint32_t> visible_particles_front_to_back(const RenderView& view, const Camera& camera,
-                                                           const SpriteRaster& raster, bool cull) {
+const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView& view, const Camera& camera,
+                                                                const SpriteRaster& raster, bool cull) {
   const std::size_t n = view.size();
   const Mat4 clip = camera.projection_matrix(static_cast<float>(raster.width) / raster.height) * camera.view_matrix();
   const float scale = sprite_point_scale(view, camera, raster.height);
-  std::vector<Sprite> sprites(n);
-  std::vector<std::uint32_t> keys(n);
+  sprites_.assign(n, Sprite{});
+  by_depth_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = clip.transform({view.x[i], view.y[i], view.z[i]});
-    Sprite& s = sprites[i];
+    Sprite& s = sprites_[i];
     if (c[3] > 0) {
       const float nx = c[0] / c[3], ny = c[1] / c[3];
       s = {(nx + 1) * 0.5f * raster.width, (ny + 1) * 0.5f * raster.height,
            0.5f * std::clamp(scale / c[3], 1.0f, raster.max_point_size), c[2] / c[3], false};
       s.inside = std::abs(nx) < 1 && std::abs(ny) < 1 && std::abs(s.depth) < 1;
     }
-    keys[i] = ordered_bits(s.depth);
+    by_depth_[i] = static_cast<std::uint64_t>(ordered_bits(s.depth)) << 32 | i;
   }
-  const std::vector<std::uint32_t> order = sorted_by_key(keys);
-  if (!cull) return order;
+  sort_by_key(by_depth_, scratch_);
+  order_.resize(n);
+  for (std::size_t rank = 0; rank < n; ++rank) order_[rank] = static_cast<std::uint32_t>(by_depth_[rank]);
+  if (!cull) return order_;
 
   // Sprites centred off the image or outside the depth range are left to OpenGL; the others
   // join the bands of rows their discs touch.
   const int bands = (raster.height + kBandRows - 1) / kBandRows;
-  std::vector<std::vector<std::uint32_t>> members(bands);
-  std::vector<std::uint8_t> drawn(n, 0);  // by rank
+  if (bands_.size() < static_cast<std::size_t>(bands)) bands_.resize(bands);
+  for (int b = 0; b < bands; ++b) bands_[b].members.clear();
+  drawn_.assign(n, 0);  // by rank
   for (std::uint32_t rank = 0; rank < n; ++rank) {
-    const Sprite& s = sprites[order[rank]];
+    const Sprite& s = sprites_[order_[rank]];
     if (!s.inside) {
-      drawn[rank] = 1;
+      drawn_[rank] = 1;
       continue;
     }
     const PixelRect r = disc_rect(s.x, s.y, s.radius + kMargin, raster.width, raster.height);
-    for (int b = r.y0 / kBandRows; b <= r.y1 / kBandRows; ++b) members[b].push_back(rank);
+    for (int b = r.y0 / kBandRows; b <= r.y1 / kBandRows; ++b) bands_[b].members.push_back(rank);
   }
-  std::vector<std::vector<std::uint32_t>> visible(bands);
   tbb::parallel_for(0, bands, [&](int b) {
-    visible[b] = visible_in_band(sprites, order, members[b], raster.width, b * kBandRows,
-                                 std::min(raster.height, (b + 1) * kBandRows) - 1);
+    visible_in_band(sprites_, order_, bands_[b], raster.width, b * kBandRows,
+                    std::min(raster.height, (b + 1) * kBandRows) - 1);
   });
-  for (const auto& band : visible)
-    for (std::uint32_t rank : band) drawn[rank] = 1;
-  std::vector<std::uint32_t> result;
+  for (int b = 0; b < bands; ++b)
+    for (std::uint32_t rank : bands_[b].visible) drawn_[rank] = 1;
+  result_.clear();
   for (std::uint32_t rank = 0; rank < n; ++rank)
-    if (drawn[rank]) result.push_back(order[rank]);
-  return result;
+    if (drawn_[rank]) result_.push_back(order_[rank]);
+  return result_;
+}
+
+std::vector<std::uint32_t> visible_particles_front_to_back(const RenderView& view, const Camera& camera,
+                                                           const SpriteRaster& raster, bool cull) {
+  ParticleCuller culler;
+  return culler.front_to_back(view, camera, raster, cull);
 }
 
 }  // namespace decant::render

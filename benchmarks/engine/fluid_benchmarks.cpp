@@ -1,6 +1,7 @@
-// Fluid step throughput: dam breaks of 10k to 1M particles on 1 and 2 threads, the
-// PourWater scene, and the engine against the naive PBF of naive_pbf.hpp on the same scene
-// in the same run — particle-steps per second with a per-stage breakdown.
+// Fluid step throughput: dam breaks of 10k to 1M particles on 1 and 2 threads (and one of
+// them on both in alternation, for the speed-up), the PourWater scene, and the engine against
+// the naive PBF of naive_pbf.hpp on the same scene in the same run — particle-steps per
+// second with a per-stage breakdown. run_scaling.sh prints the scaling table.
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
@@ -129,6 +130,37 @@ void BM_DamBreakAgainstNaivePbf(benchmark::State& bm) {
   bm.counters["speedup_over_naive"] = naive_seconds / engine_seconds;
 }
 
+// One dam break on 1 and on 2 threads, alternating batches of 10 steps from the same warm
+// state so that both see the same machine load (on one SIMD path 1 and 2 threads compute
+// bitwise the same steps). The benchmark's time is the 2-thread run's; the 1-thread rate and
+// the speed-up are counters.
+void BM_DamBreakThreadScaling(benchmark::State& bm) {
+  const int particles = static_cast<int>(bm.range(0));
+  Prepared two = prepare(scenes::dam_break(particles), 2, 40);
+  Simulation one(scenes::dam_break(particles), 1);
+  constexpr int kSteps = 10;
+  double seconds[2] = {0, 0};  // 1 thread, 2 threads
+  std::int64_t batches = 0;
+  for (auto _ : bm) {
+    double batch[2] = {0, 0};
+    for (int t : {0, 1}) {
+      Simulation& sim = t ? *two.sim : one;
+      sim.set_state(two.start);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < kSteps; ++i) sim.step();
+      batch[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      seconds[t] += batch[t];
+    }
+    ++batches;
+    bm.SetIterationTime(batch[1]);
+  }
+  report(bm, *two.sim, batches * kSteps);
+  const double particle_steps = static_cast<double>(particles) * static_cast<double>(batches * kSteps);
+  bm.counters["particle_steps_per_s"] = particle_steps / seconds[1];
+  bm.counters["one_thread_particle_steps_per_s"] = particle_steps / seconds[0];
+  bm.counters["two_thread_speedup"] = seconds[0] / seconds[1];
+}
+
 }  // namespace
 
 BENCHMARK(BM_DamBreak)
@@ -136,6 +168,12 @@ BENCHMARK(BM_DamBreak)
     ->ArgsProduct({{10000, 60000, 250000}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_DamBreakThreadScaling)
+    ->ArgName("particles")
+    ->Arg(60000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(3);
 BENCHMARK(BM_DamBreakBaselineSimd)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PourWater)->ArgName("threads")->DenseRange(1, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DamBreakAgainstNaivePbf)

@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "render/container_mesh.hpp"
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
@@ -380,14 +383,17 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
     throw RenderError("OpenGL error " + std::to_string(error) + " while rendering");
 
   // OpenGL's rows run bottom to top. Each pixel is copied as 4 bytes, the 4th overwritten by
-  // the next pixel (the last one of a row is copied as 3).
+  // the next pixel (the last one of a row is copied as 3). Bands of rows in parallel: on one
+  // thread this copy is a tenth of a 720x720 frame.
   Image image(width_, height_);
-  for (int y = 0; y < height_; ++y) {
-    const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
-    std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
-    for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
-    std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
-  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
+      std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
+      for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+      std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
+    }
+  });
   return image;
 }
 

@@ -372,8 +372,9 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
-  g.draw_floor(view, view_projection, style);
+  // Water first: the depth test then skips the floor's fragments behind it.
   g.draw_water(view, camera, view_projection, style, width_, height_);
+  g.draw_floor(view, view_projection, style);
   if (!view.containers.empty()) g.draw_containers(view, camera, view_matrix, view_projection, style, width_, height_);
 
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

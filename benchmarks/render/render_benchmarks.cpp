@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <vector>
@@ -42,11 +43,23 @@ DamBreak& dam_break(int particles) {
   return d;
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void render_frame(benchmark::State& bm, const Model& model, const State& state, bool three_quarter) {
   const render::RenderView view = render::make_render_view(model, state);
   const Box extent = render::view_extent(view);
   const render::Camera camera = three_quarter ? render::three_quarter_camera(extent, 1) : render::side_camera(extent, 1);
+  renderer().render(view, camera);  // llvmpipe compiles its shader variants on first use
+  const double cpu_start = process_cpu_seconds();
   for (auto _ : bm) benchmark::DoNotOptimize(renderer().render(view, camera).rgb.data());
+  // All threads' CPU time per frame (llvmpipe's and TBB's included): on a shared machine it
+  // moves far less with the load than the wall-clock time does.
+  bm.counters["cpu_ms_all_threads"] =
+      1e3 * (process_cpu_seconds() - cpu_start) / static_cast<double>(std::max<benchmark::IterationCount>(bm.iterations(), 1));
   bm.counters["particles"] = static_cast<double>(view.size());
   bm.counters["drawn"] = static_cast<double>(
       render::visible_particles_front_to_back(view, camera, {kSize, kSize, 255}).size());

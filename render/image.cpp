@@ -56,7 +56,10 @@ std::string encode_png(const Image& image) {
   png_set_write_fn(png, &out, png_append, nullptr);
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, 6);
+  // zlib level 3: half the time of level 6 for 4% more bytes (a 720x720 frame of the dam
+  // break: 48 against 99 ms, 255 against 245 kB). A rollout writes a PNG per frame, and
+  // at level 6 that took far longer than rendering the frame.
+  png_set_compression_level(png, 3);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y)
     png_write_row(png, image.rgb.data() + static_cast<std::size_t>(y) * image.width * 3);

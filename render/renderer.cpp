@@ -385,7 +385,7 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
 
   // OpenGL's rows run bottom to top. Each pixel is copied as 4 bytes, the 4th overwritten by
   // the next pixel (the last one of a row is copied as 3). Bands of rows in parallel: on one
-  // thread this copy is a tenth of a 720x720 frame.
+  // thread the copy takes about 0.2 ms of a 720x720 frame.
   Image image(width_, height_);
   tbb::parallel_for(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {

@@ -8,8 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "render/container_mesh.hpp"
 #include "render/shaders.hpp"
@@ -24,9 +28,10 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 namespace decant::render {
 namespace {
 
-GLuint compile(GLenum kind, const char* source, const char* name) {
+// `parts` are concatenated, as glShaderSource does.
+GLuint compile(GLenum kind, std::initializer_list<const char*> parts, const char* name) {
   const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
+  glShaderSource(shader, static_cast<GLsizei>(parts.size()), parts.begin(), nullptr);
   glCompileShader(shader);
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -39,8 +44,8 @@ GLuint compile(GLenum kind, const char* source, const char* name) {
   return shader;
 }
 
-GLuint link(const char* vertex, const char* fragment, const char* name) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, vertex, name), fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+GLuint link(const char* vertex, std::initializer_list<const char*> fragment, const char* name) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, {vertex}, name), fs = compile(GL_FRAGMENT_SHADER, fragment, name);
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -160,12 +165,14 @@ struct Renderer::Gl {
   // The opaque pass draws into colour + depth; glass and edges into the same colour while
   // they sample the depth texture (so it is never attached while read).
   GLuint opaque_fbo = 0, glass_fbo = 0, colour_texture = 0, depth_texture = 0;
-  GLuint floor_program = 0, particle_program = 0, glass_program = 0, edge_program = 0;
+  GLuint floor_program = 0, particle_program = 0;
+  std::array<GLuint, 2> glass_programs{}, edge_programs{};  // perspective, orthographic
   GLuint floor_vao = 0, particle_vao = 0, glass_vao = 0, edge_vao = 0;
   GLuint floor_buffer = 0, particle_buffer = 0, glass_buffer = 0, edge_buffer = 0;
   float max_point_size = 1;
   std::vector<std::uint8_t> readback;
   std::vector<float> particles;  // x, y, z, speed of the particles drawn, nearest first
+  ParticleCuller culler;
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, unused_buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
@@ -188,8 +195,8 @@ struct Renderer::Gl {
   // The particles that can be seen, nearest first, as sphere impostors in one draw call.
   void draw_water(const RenderView& view, const Camera& camera, const Mat4& view_projection, const Style& style,
                   int width, int height) {
-    const std::vector<std::uint32_t> drawn =
-        visible_particles_front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
+    const std::vector<std::uint32_t>& drawn =
+        culler.front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
     if (drawn.empty()) return;
     const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
                             view.vz.size() == view.size();
@@ -223,11 +230,11 @@ struct Renderer::Gl {
     glEnable(GL_BLEND);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, depth_texture);
+    const GLuint glass_program = glass_programs[camera.orthographic], edge_program = edge_programs[camera.orthographic];
     for (GLuint program : {glass_program, edge_program}) {
       set(program, "u_opaque_depth", 0);
       set(program, "u_near", camera.near_plane);
       set(program, "u_far", camera.far_plane);
-      set(program, "u_orthographic", camera.orthographic ? 1 : 0);
     }
     set(glass_program, "u_view", view_matrix);
     set(glass_program, "u_view_projection", view_projection);
@@ -312,10 +319,13 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     if (!opaque_complete || glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw RenderError("OpenGL: cannot set up the off-screen framebuffers");
 
-    g.floor_program = link(shaders::kFloorVertex, shaders::kFloorFragment, "floor");
-    g.particle_program = link(shaders::kParticleVertex, shaders::kParticleFragment, "particle");
-    g.glass_program = link(shaders::kGlassVertex, shaders::kGlassFragment, "glass");
-    g.edge_program = link(shaders::kEdgeVertex, shaders::kEdgeFragment, "edge");
+    g.floor_program = link(shaders::kFloorVertex, {shaders::kFloorFragment}, "floor");
+    g.particle_program = link(shaders::kParticleVertex, {shaders::kParticleFragment}, "particle");
+    for (int lens : {0, 1}) {
+      const char* defines = shaders::kProjectionDefines[lens];
+      g.glass_programs[lens] = link(shaders::kGlassVertex, {shaders::kVersion, defines, shaders::kGlassFragment}, "glass");
+      g.edge_programs[lens] = link(shaders::kEdgeVertex, {shaders::kVersion, defines, shaders::kEdgeFragment}, "edge");
+    }
 
     make_vertex_array(g.floor_vao, g.floor_buffer);
     attribute(0, 3, 3 * sizeof(float), 0);
@@ -362,8 +372,9 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
-  g.draw_floor(view, view_projection, style);
+  // Water first: the depth test then skips the floor's fragments behind it.
   g.draw_water(view, camera, view_projection, style, width_, height_);
+  g.draw_floor(view, view_projection, style);
   if (!view.containers.empty()) g.draw_containers(view, camera, view_matrix, view_projection, style, width_, height_);
 
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -373,14 +384,17 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
     throw RenderError("OpenGL error " + std::to_string(error) + " while rendering");
 
   // OpenGL's rows run bottom to top. Each pixel is copied as 4 bytes, the 4th overwritten by
-  // the next pixel (the last one of a row is copied as 3).
+  // the next pixel (the last one of a row is copied as 3). Bands of rows in parallel: on one
+  // thread the copy takes about 0.2 ms of a 720x720 frame.
   Image image(width_, height_);
-  for (int y = 0; y < height_; ++y) {
-    const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
-    std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
-    for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
-    std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
-  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
+      std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
+      for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+      std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
+    }
+  });
   return image;
 }
 

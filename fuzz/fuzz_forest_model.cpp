@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace decant;
   try {
     const ModelFileContents file = parse_model_file(fuzz::sealed_model_file(fuzz::bytes(data, size)), "fuzz.model");
-    if (file.kind != ModelKind::RandomForest) return 0;
+    if (file.kind != ModelFileKind::RandomForest) return 0;
     ByteReader in(file.payload, "fuzz.model");
     const RandomForestRegressor forest = RandomForestRegressor::read(in);
     in.expect_end();

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace decant;
   try {
     const ModelFileContents file = parse_model_file(fuzz::sealed_model_file(fuzz::bytes(data, size)), "fuzz.model");
-    if (file.kind != ModelKind::GaussianProcess) return 0;
+    if (file.kind != ModelFileKind::GaussianProcess) return 0;
     ByteReader in(file.payload, "fuzz.model");
     const GaussianProcessRegressor gp = GaussianProcessRegressor::read(in);
     in.expect_end();

@@ -119,11 +119,11 @@ void ColumnModel::save(const std::string& path) const {
     out.u32(static_cast<std::uint32_t>(RegressorTag::GaussianProcess));
     std::get<GaussianProcessRegressor>(regressor_).write(out);
   }
-  write_model_file(path, ModelKind::ColumnModel, out.bytes());
+  write_model_file(path, ModelFileKind::ColumnModel, out.bytes());
 }
 
 ColumnModel ColumnModel::load(const std::string& path) {
-  const std::string payload = read_model_file(path, ModelKind::ColumnModel);
+  const std::string payload = read_model_file(path, ModelFileKind::ColumnModel);
   ByteReader in(payload, path);
   std::vector<std::string> inputs = read_names(in, "input_names");
   std::vector<std::string> outputs = read_names(in, "output_names");

@@ -411,11 +411,11 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
 void GaussianProcessRegressor::save(const std::string& path) const {
   ByteWriter out;
   write(out);
-  write_model_file(path, ModelKind::GaussianProcess, out.bytes());
+  write_model_file(path, ModelFileKind::GaussianProcess, out.bytes());
 }
 
 GaussianProcessRegressor GaussianProcessRegressor::load(const std::string& path) {
-  const std::string payload = read_model_file(path, ModelKind::GaussianProcess);
+  const std::string payload = read_model_file(path, ModelFileKind::GaussianProcess);
   ByteReader in(payload, path);
   GaussianProcessRegressor gp = read(in);
   in.expect_end();

@@ -37,13 +37,13 @@ std::string system_error(const std::string& what) { return what + ": " + std::st
 
 }  // namespace
 
-std::string_view model_kind_name(ModelKind kind) {
+std::string_view model_file_kind_name(ModelFileKind kind) {
   switch (kind) {
-    case ModelKind::RandomForest: return "random_forest";
-    case ModelKind::GaussianProcess: return "gaussian_process";
-    case ModelKind::ColumnModel: return "column_model";
-    case ModelKind::RandomForestEffect: return "random_forest_effect_model";
-    case ModelKind::GaussianProcessMde: return "gaussian_process_mde";
+    case ModelFileKind::RandomForest: return "random_forest";
+    case ModelFileKind::GaussianProcess: return "gaussian_process";
+    case ModelFileKind::ColumnModel: return "column_model";
+    case ModelFileKind::RandomForestEffect: return "random_forest_effect_model";
+    case ModelFileKind::GaussianProcessMde: return "gaussian_process_mde";
   }
   return "unknown";
 }
@@ -140,7 +140,7 @@ void ByteReader::expect_end() {
   if (remaining() != 0) fail("payload", std::to_string(remaining()) + " unexpected bytes after the model");
 }
 
-void write_model_file(const std::string& path, ModelKind kind, const std::string& payload) {
+void write_model_file(const std::string& path, ModelFileKind kind, const std::string& payload) {
   std::string file;
   file.reserve(kModelFileHeaderSize + payload.size() + kModelFileChecksumSize);
   file.append(kModelFileMagic, sizeof kModelFileMagic);
@@ -166,8 +166,8 @@ ModelFileContents parse_model_file(std::string_view file, const std::string& sou
   if (version != kModelFileVersion)
     throw ModelFileError(source + ": format version " + std::to_string(version) + ", but this build reads version " +
                          std::to_string(kModelFileVersion));
-  const auto kind = static_cast<ModelKind>(load_little_endian<std::uint32_t>(file.data() + 12));
-  if (model_kind_name(kind) == "unknown")
+  const auto kind = static_cast<ModelFileKind>(load_little_endian<std::uint32_t>(file.data() + 12));
+  if (model_file_kind_name(kind) == "unknown")
     throw ModelFileError(source + ": unknown model kind " + std::to_string(static_cast<std::uint32_t>(kind)));
   // The announced length is checked against the bytes actually there before it is used.
   const auto payload_length = load_little_endian<std::uint64_t>(file.data() + 16);
@@ -196,11 +196,11 @@ ModelFileContents read_model_file(const std::string& path) {
   return parse_model_file(file, path);
 }
 
-std::string read_model_file(const std::string& path, ModelKind expected) {
+std::string read_model_file(const std::string& path, ModelFileKind expected) {
   ModelFileContents contents = read_model_file(path);
   if (contents.kind != expected)
-    throw ModelFileError(path + ": holds a " + std::string(model_kind_name(contents.kind)) + " model, not a " +
-                         std::string(model_kind_name(expected)));
+    throw ModelFileError(path + ": holds a " + std::string(model_file_kind_name(contents.kind)) + " model, not a " +
+                         std::string(model_file_kind_name(expected)));
   return std::move(contents.payload);
 }
 

@@ -20,14 +20,14 @@ class ModelFileError : public std::runtime_error {
 };
 
 // What a model file holds. Values are stored in files: never renumber, only append.
-enum class ModelKind : std::uint32_t {
+enum class ModelFileKind : std::uint32_t {
   RandomForest = 1,
   GaussianProcess = 2,
   ColumnModel = 3,          // a forest or GP bound to named CSV columns (`decant ml`)
   RandomForestEffect = 4,   // the random_forest effect-model plugin
   GaussianProcessMde = 5,   // the gaussian_process_mde deviation-estimator plugin
 };
-std::string_view model_kind_name(ModelKind kind);
+std::string_view model_file_kind_name(ModelFileKind kind);
 
 // Layout (all integers little-endian):
 //   0  char[8] magic "DECANTML"     16  u64 payload length in bytes
@@ -88,10 +88,10 @@ class ByteReader {
 };
 
 // Writes header + payload + checksum to `path` atomically (temporary file, then rename).
-void write_model_file(const std::string& path, ModelKind kind, const std::string& payload);
+void write_model_file(const std::string& path, ModelFileKind kind, const std::string& payload);
 
 struct ModelFileContents {
-  ModelKind kind;
+  ModelFileKind kind;
   std::string payload;
 };
 // Reads and validates a whole model file (magic, version, kind, length, checksum).
@@ -99,6 +99,6 @@ ModelFileContents read_model_file(const std::string& path);
 // The same checks on a model file's bytes; `source` names it in messages.
 ModelFileContents parse_model_file(std::string_view file, const std::string& source);
 // As above, and requires the given kind.
-std::string read_model_file(const std::string& path, ModelKind expected);
+std::string read_model_file(const std::string& path, ModelFileKind expected);
 
 }  // namespace decant

@@ -539,11 +539,11 @@ RandomForestRegressor RandomForestRegressor::read(ByteReader& in) {
 void RandomForestRegressor::save(const std::string& path) const {
   ByteWriter out;
   write(out);
-  write_model_file(path, ModelKind::RandomForest, out.bytes());
+  write_model_file(path, ModelFileKind::RandomForest, out.bytes());
 }
 
 RandomForestRegressor RandomForestRegressor::load(const std::string& path) {
-  const std::string payload = read_model_file(path, ModelKind::RandomForest);
+  const std::string payload = read_model_file(path, ModelFileKind::RandomForest);
   ByteReader in(payload, path);
   RandomForestRegressor forest = read(in);
   in.expect_end();

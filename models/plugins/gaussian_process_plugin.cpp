@@ -80,12 +80,12 @@ class GaussianProcessMde {
     served_.write(out);
     out.u8(std_kind_ == decant::PredictiveStd::WithNoise ? 1 : 0);
     gp_.write(out);
-    decant::write_model_file(path, decant::ModelKind::GaussianProcessMde, out.bytes());
+    decant::write_model_file(path, decant::ModelFileKind::GaussianProcessMde, out.bytes());
   }
 
   void load(const std::string& path) {
     lp::reporting_bad_input([&] {
-      const std::string payload = decant::read_model_file(path, decant::ModelKind::GaussianProcessMde);
+      const std::string payload = decant::read_model_file(path, decant::ModelFileKind::GaussianProcessMde);
       decant::ByteReader in(payload, path);
       served_.check_matches(in);
       const std::uint8_t with_noise = in.u8("std_includes_noise");

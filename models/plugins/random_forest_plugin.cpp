@@ -65,12 +65,12 @@ class RandomForestEffectModel {
     served_.write(out);
     input_scaler_.write(out);
     forest_.write(out);
-    decant::write_model_file(path, decant::ModelKind::RandomForestEffect, out.bytes());
+    decant::write_model_file(path, decant::ModelFileKind::RandomForestEffect, out.bytes());
   }
 
   void load(const std::string& path) {
     lp::reporting_bad_input([&] {
-      const std::string payload = decant::read_model_file(path, decant::ModelKind::RandomForestEffect);
+      const std::string payload = decant::read_model_file(path, decant::ModelFileKind::RandomForestEffect);
       decant::ByteReader in(payload, path);
       served_.check_matches(in);
       decant::Standardizer scaler = decant::Standardizer::read(in);

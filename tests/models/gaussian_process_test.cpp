@@ -217,10 +217,10 @@ TEST(GaussianProcess, DamagedFilesAreRejectedNamingTheFile) {
   // A well-formed file (valid checksum) whose kernel is impossible: nu = 0.5. Payload:
   // alpha, 3 flags, restarts, seed, anisotropic, signal variance, 1 length scale (count +
   // value), noise level, then the kernel's nu at byte 56.
-  std::string payload = read_model_file(dir.file("gp.model"), ModelKind::GaussianProcess);
+  std::string payload = read_model_file(dir.file("gp.model"), ModelFileKind::GaussianProcess);
   const double half = 0.5;
   std::memcpy(&payload[56], &half, sizeof half);
-  write_model_file(dir.file("odd.model"), ModelKind::GaussianProcess, payload);
+  write_model_file(dir.file("odd.model"), ModelFileKind::GaussianProcess, payload);
   try {
     GaussianProcessRegressor::load(dir.file("odd.model"));
     ADD_FAILURE() << "nu = 0.5 was accepted";

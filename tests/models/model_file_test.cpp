@@ -38,10 +38,10 @@ TEST(ModelFile, PayloadRoundTripsWithKindAndValues) {
   const double values[3] = {1, 2, 3};
   w.u64(3);
   w.f64_array(values, 3);
-  write_model_file(dir.file("m"), ModelKind::ColumnModel, w.bytes());
+  write_model_file(dir.file("m"), ModelFileKind::ColumnModel, w.bytes());
   EXPECT_EQ(std::filesystem::file_size(dir.file("m")), kModelFileHeaderSize + w.bytes().size() + kModelFileChecksumSize);
   const ModelFileContents c = read_model_file(dir.file("m"));
-  EXPECT_EQ(c.kind, ModelKind::ColumnModel);
+  EXPECT_EQ(c.kind, ModelFileKind::ColumnModel);
   ByteReader r(c.payload, "m");
   EXPECT_EQ(r.u32("a"), 7u);
   EXPECT_EQ(r.f64("b"), -2.5);
@@ -109,7 +109,7 @@ TEST_F(CorruptedForestFile, WrongVersionAndKindAreNamed) {
   bytes[8] = 9;  // format version 9
   EXPECT_NE(error_for(bytes).find("format version 9"), std::string::npos);
   const std::string payload = read_model_file(dir.file("good.model")).payload;
-  write_model_file(dir.file("bad.model"), ModelKind::GaussianProcess, payload);
+  write_model_file(dir.file("bad.model"), ModelFileKind::GaussianProcess, payload);
   const std::string message =
       load_error([](const std::string& p) { RandomForestRegressor::load(p); }, dir.file("bad.model"));
   EXPECT_NE(message.find("gaussian_process"), std::string::npos) << message;
@@ -125,7 +125,7 @@ TEST_F(CorruptedForestFile, ConsistentChecksumButBrokenTreeIsRejected) {
   std::string broken = payload;
   const std::uint32_t backwards = 0;  // the root's right child pointing at the root: a cycle
   std::memcpy(&broken[first_node + 8], &backwards, 4);
-  write_model_file(dir.file("bad.model"), ModelKind::RandomForest, broken);
+  write_model_file(dir.file("bad.model"), ModelFileKind::RandomForest, broken);
   const std::string message =
       load_error([](const std::string& p) { RandomForestRegressor::load(p); }, dir.file("bad.model"));
   EXPECT_NE(message.find("forest.nodes"), std::string::npos) << message;
@@ -133,7 +133,7 @@ TEST_F(CorruptedForestFile, ConsistentChecksumButBrokenTreeIsRejected) {
   broken = payload;
   const std::uint32_t missing_feature = 77;
   std::memcpy(&broken[first_node + 4], &missing_feature, 4);
-  write_model_file(dir.file("bad.model"), ModelKind::RandomForest, broken);
+  write_model_file(dir.file("bad.model"), ModelFileKind::RandomForest, broken);
   EXPECT_NE(load_error([](const std::string& p) { RandomForestRegressor::load(p); }, dir.file("bad.model"))
                 .find("feature"),
             std::string::npos);
@@ -143,7 +143,7 @@ TEST(ModelFile, UnwritableAndMissingPathsAreErrorsNamingThePath) {
   const test::TemporaryDirectory dir;
   const std::string missing_folder = dir.file("no/such/folder/m");
   try {
-    write_model_file(missing_folder, ModelKind::RandomForest, "x");
+    write_model_file(missing_folder, ModelFileKind::RandomForest, "x");
     FAIL() << "no error";
   } catch (const ModelFileError& e) {
     EXPECT_NE(std::string(e.what()).find(missing_folder), std::string::npos) << e.what();

@@ -293,7 +293,7 @@ TEST_F(GaussianProcessPlugin, RefusesADeviationItCannotFitNamingTheTransition) {
 
 // The fitted GP inside an MDE model file (after the served skill and the std kind).
 GaussianProcessRegressor gp_in_mde_file(const std::string& path) {
-  const std::string payload = read_model_file(path, ModelKind::GaussianProcessMde);
+  const std::string payload = read_model_file(path, ModelFileKind::GaussianProcessMde);
   ByteReader in(payload, path);
   in.string("skill");
   in.u32("num_params");

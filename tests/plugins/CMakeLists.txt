@@ -19,10 +19,10 @@ decant_add_broken_plugin(misbehaving broken/misbehaving.cpp)
 decant_add_broken_plugin(old_layout old_layout/old_layout.c)
 set(decant_builtin_plugins decant_move_pourer decant_pour decant_kinematic)
 
-decant_add_test(test_plugin_host test_handshake.cpp test_model_instance.cpp test_abi_growth.cpp
-                test_container_roles.cpp)
-target_link_libraries(test_plugin_host PRIVATE decant_plugin_host)
-add_dependencies(test_plugin_host old_abi_version no_entry_point small_struct duplicate_a duplicate_b
+decant_add_test(plugin_host_tests handshake_test.cpp model_instance_test.cpp abi_growth_test.cpp
+                container_roles_test.cpp)
+target_link_libraries(plugin_host_tests PRIVATE decant_plugin_host)
+add_dependencies(plugin_host_tests old_abi_version no_entry_point small_struct duplicate_a duplicate_b
                  register_throws misbehaving old_layout ${decant_builtin_plugins})
 
 # The SDK's compile-time check of constant parameter bounds: bad bounds must not compile
@@ -34,22 +34,22 @@ set_tests_properties(SdkCompileCheck.BadConstantBoundsDoNotCompile PROPERTIES
                      PASS_REGULAR_EXPRESSION "finite bounds with lower <= upper")
 add_test(NAME SdkCompileCheck.GoodConstantBoundsCompile COMMAND ${decant_sdk_compile})
 
-decant_add_test(test_skill_plugins test_move_pourer.cpp test_pour.cpp test_kinematic_model.cpp)
-target_link_libraries(test_skill_plugins PRIVATE decant_plugin_host)
-add_dependencies(test_skill_plugins ${decant_builtin_plugins})
+decant_add_test(skill_plugin_tests move_pourer_test.cpp pour_test.cpp kinematic_model_test.cpp)
+target_link_libraries(skill_plugin_tests PRIVATE decant_plugin_host)
+add_dependencies(skill_plugin_tests ${decant_builtin_plugins})
 
-decant_add_test(test_plugin_cli test_plugin_cli.cpp)
-target_link_libraries(test_plugin_cli PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(test_plugin_cli decant ${decant_builtin_plugins})
+decant_add_test(plugin_cli_tests plugin_cli_test.cpp)
+target_link_libraries(plugin_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(plugin_cli_tests decant ${decant_builtin_plugins})
 
 # Installs the build into a temporary prefix and builds plugins/examples/shake, glide and a C
 # plugin against it as separate CMake projects (tests named SdkOutOfTree.*; about 40 s).
-decant_add_test(test_sdk_out_of_tree test_sdk_out_of_tree.cpp)
-target_link_libraries(test_sdk_out_of_tree PRIVATE decant_engine)
-target_compile_definitions(test_sdk_out_of_tree PRIVATE DECANT_CMAKE_COMMAND="${CMAKE_COMMAND}"
+decant_add_test(sdk_out_of_tree_tests sdk_out_of_tree_test.cpp)
+target_link_libraries(sdk_out_of_tree_tests PRIVATE decant_engine)
+target_compile_definitions(sdk_out_of_tree_tests PRIVATE DECANT_CMAKE_COMMAND="${CMAKE_COMMAND}"
                            DECANT_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
-add_dependencies(test_sdk_out_of_tree decant ${decant_builtin_plugins})
+add_dependencies(sdk_out_of_tree_tests decant ${decant_builtin_plugins})
 
-decant_add_test(test_planner_skills test_planner_skills.cpp)
-target_link_libraries(test_planner_skills PRIVATE decant_planners)
-add_dependencies(test_planner_skills ${decant_builtin_plugins})
+decant_add_test(planner_skill_tests planner_skills_test.cpp)
+target_link_libraries(planner_skill_tests PRIVATE decant_planners)
+add_dependencies(planner_skill_tests ${decant_builtin_plugins})

@@ -261,7 +261,7 @@ int plan_command(int argc, char** argv) {
     const auto task = planning::make_task(kind, parse_goal(goal_text), config.pour_point,
                                           kind == planning::TaskKind::BoxAtLocation ? config.box_limits
                                                                                     : config.water_limits);
-    planning::ModelSet models(config, registry);
+    planning::ModelSet models(config.skill_models(), registry);
     models.use_initial_models();
     const std::filesystem::path manifest = models_path / "models" / "manifest.json";
     if (!models_dir.empty()) models.load_manifest(manifest);

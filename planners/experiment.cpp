@@ -408,7 +408,7 @@ class SeedExperiment {
         writes_(writes),
         observer_(observer),
         tag_(std::move(tag)),
-        models_(config_, registry) {}
+        models_(config_.skill_models(), registry) {}
 
   const ExperimentConfig& config() const { return config_; }
   const fs::path& dir() const { return dir_; }

@@ -10,18 +10,11 @@
 #include "engine/plugin/registry.hpp"
 #include "planners/execution.hpp"
 #include "planners/planner.hpp"
+#include "planners/skill_models.hpp"
 #include "planners/task.hpp"
 #include "planners/team.hpp"
 
 namespace decant::planning {
-
-struct SkillConfig {
-  std::string name;
-  std::string model;          // effect model used once fitted (e.g. "random_forest")
-  std::string initial_model;  // used before `model` has data (e.g. "pour_prior"); may be empty
-  std::string model_options = "{}";
-  double beta = 1.0, d_max = 0.1;
-};
 
 struct ExperimentConfig {
   std::string scene = "scenes/pour_water.json";
@@ -48,6 +41,9 @@ struct ExperimentConfig {
   // A model or MDE that cannot be fitted (fewer than two distinct transitions)
   // stops the experiment unless this is set; then the results list it (`unfitted`).
   bool allow_unfitted = false;
+
+  // What planners/model_set.hpp reads: the skills, their models and the MDE type.
+  SkillModelsConfig skill_models() const { return {skills, mde_model, mde_options}; }
 };
 
 // Rounds an experiment may run (configuration and --rounds).
@@ -92,36 +88,6 @@ struct SummaryRow {
   // With the simulator among the models: per goal, the edges and engine steps it simulated.
   bool simulator = false;
   double mean_simulated_edges = 0, mean_simulated_steps = 0;
-};
-
-// One held-out transition: its deviation d and what the MDE predicted for it.
-struct HeldOutDeviation {
-  double d = 0, mean = 0, std = 0;
-};
-
-struct MdeValidation {
-  int round = 1;
-  std::string skill, model;
-  int train = 0, validation = 0;
-  double mean_absolute_error = 0;  // |mu - d| on the held-out transitions
-  double within_one_sigma = 0;     // share of held-out d inside mu +- sigma
-  double mean_deviation = 0;       // mean d on the held-out transitions
-  // Share of held-out d below mu + beta sigma (the precondition's bound), beta = 1 and 2;
-  // a calibrated Gaussian gives 84% and 98%.
-  double coverage_beta1 = 0, coverage_beta2 = 0;
-  std::vector<HeldOutDeviation> held_out;
-  std::string unfitted;  // why no MDE was fitted ("" when one was)
-};
-
-// A model the data could not fit: its skill keeps its prior model, or has no MDE (so
-// "ours" refuses every edge of that skill's model).
-struct UnfittedModel {
-  int round = 1;
-  std::string skill;
-  std::string kind;   // "effect model" or "MDE"
-  std::string model;  // the effect model's type; for an MDE, the model whose deviations it estimates
-  int rows = 0;       // the transitions it had
-  std::string reason;
 };
 
 // A configured skill that no search of a phase could use: none of its sampled parameters

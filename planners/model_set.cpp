@@ -24,15 +24,15 @@ bool same_row(const Transition& a, const Transition& b) {
 }
 }  // namespace
 
-ModelSet::ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry& registry)
-    : config_(config), registry_(registry) {
-  for (const SkillConfig& s : config.skills) {
+ModelSet::ModelSet(SkillModelsConfig config, const plugin::PluginRegistry& registry)
+    : config_(std::move(config)), registry_(registry) {
+  for (const SkillConfig& s : config_.skills) {
     registry.skill(s.name);  // throws, listing the known skills, if it is not loaded
     registry.model_type(s.model);
     if (!s.initial_model.empty()) registry.model_type(s.initial_model);
     slots_.push_back({s, nullptr, nullptr, "", "", nullptr, ""});
   }
-  registry.model_type(config.mde_model);
+  registry.model_type(config_.mde_model);
   // Each model is created once now, so that bad options fail before any work is done
   // rather than when the model is first fitted, minutes into an experiment.
   for (const Slot& s : slots_) {
@@ -45,7 +45,7 @@ ModelSet::ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry&
       }
     };
     check(s.config.model, s.config.model_options, "skills." + s.config.name + ".model_options");
-    check(config.mde_model, config.mde_options, "mde_options");
+    check(config_.mde_model, config_.mde_options, "mde_options");
   }
 }
 

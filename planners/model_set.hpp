@@ -11,9 +11,9 @@
 
 #include "engine/plugin/registry.hpp"
 #include "planners/execution.hpp"
-#include "planners/experiment.hpp"
 #include "planners/planner.hpp"
 #include "planners/simulator_model.hpp"
+#include "planners/skill_models.hpp"
 
 namespace decant::planning {
 
@@ -35,7 +35,7 @@ Manifest parse_manifest(const std::string& text, const std::string& source);
 
 class ModelSet {
  public:
-  ModelSet(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
+  ModelSet(SkillModelsConfig config, const plugin::PluginRegistry& registry);
 
   // Before any data: a learned skill uses its initial model, the others their model.
   void use_initial_models();
@@ -99,7 +99,7 @@ class ModelSet {
   Slot& slot(const std::string& skill);
   const Slot& slot(const std::string& skill) const;
 
-  const ExperimentConfig& config_;
+  const SkillModelsConfig config_;
   const plugin::PluginRegistry& registry_;
   std::vector<Slot> slots_;
 };

@@ -4,6 +4,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "planners/experiment.hpp"
+
 namespace decant::planning {
 
 bool skill_enabled(const nlohmann::json& value, const std::string& source, const std::string& field) {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "planners/experiment.hpp"
+#include "planners/skill_models.hpp"
 
 namespace decant::planning {
 

@@ -230,7 +230,7 @@ void bind_planning(py::module_& m) {
           EngineCall call;
           result->task = make_task(task_name, goal_values, config);
           result->execution = config.execution;
-          planning::ModelSet model_set(config, registry());
+          planning::ModelSet model_set(config.skill_models(), registry());
           model_set.use_initial_models();
           if (!models_dir.empty()) model_set.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
           const auto entries = model_set.entries(preconditions);

@@ -53,7 +53,7 @@ ExperimentConfig small_config() {
 TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   ASSERT_TRUE(registry().errors().empty()) << registry().errors().front().message();
   ExperimentConfig config = small_config();
-  ModelSet models(config, registry());
+  ModelSet models(config.skill_models(), registry());
   models.use_initial_models();
   Simulation sim(load_scene_file(config.scene), 2);
   const decant_scene_info scene = plugin::make_scene_info(sim.model());
@@ -199,7 +199,7 @@ Transition transition(const std::string& skill, const HighLevelState& s, const H
 
 TEST(Experiment, ModelsTheDataCannotFitSayWhy) {
   const ExperimentConfig config = small_config();
-  ModelSet models(config, registry());
+  ModelSet models(config.skill_models(), registry());
   models.use_initial_models();
   // One Pour transition, then one repeated three times: the forest keeps the prior.
   const HighLevelState a{0.2, 0.3, 0.5, 0.9, 0.0}, b{0.2, 0.3, 0.0, 0.4, 0.5};
@@ -291,7 +291,7 @@ class ThrowingSimulator final : public EdgeSimulator {
 
 TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
   const ExperimentConfig config = small_config();
-  ModelSet models(config, registry());
+  ModelSet models(config.skill_models(), registry());
   models.use_initial_models();
   GoalRunner runner(config, registry());
   // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.

@@ -161,7 +161,7 @@ TEST(SimulatorModel, APlanOfSimulatedEdgesExecutesAsPredicted) {
   const decant_scene_info info = plugin::make_scene_info(sim.model());
   ExperimentConfig config = default_experiment_config();
   config.scene = kScene;
-  ModelSet models(config, registry());
+  ModelSet models(config.skill_models(), registry());
   models.use_initial_models();
   auto simulator = std::make_shared<SimulatorModel>(scene, 2);
   const std::vector<SkillEntry> entries = models.entries(true, simulator);
@@ -206,7 +206,7 @@ TEST(SimulatorModel, ItsMdeIsFittedOnReconstructedPredictionsAndIsSmallButNotZer
   }
   ExperimentConfig config = default_experiment_config();
   config.scene = kScene;
-  ModelSet models(config, registry());
+  ModelSet models(config.skill_models(), registry());
   models.use_initial_models();
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "simulator_mde";
   std::filesystem::remove_all(dir);

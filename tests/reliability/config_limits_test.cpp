@@ -67,7 +67,7 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
   ExperimentConfig mde = default_experiment_config();
   mde.mde_options = R"({"nu": 7})";
   EXPECT_THROW(
-      try { ModelSet(mde, registry()); } catch (const std::invalid_argument& e) {
+      try { ModelSet(mde.skill_models(), registry()); } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("mde_options"), std::string::npos) << e.what();
         throw;
       },
@@ -75,7 +75,7 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
   ExperimentConfig forest = default_experiment_config();
   forest.skills.back().model_options = R"({"treez": 3})";
   EXPECT_THROW(
-      try { ModelSet(forest, registry()); } catch (const std::invalid_argument& e) {
+      try { ModelSet(forest.skill_models(), registry()); } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("skills.pour.model_options"), std::string::npos) << e.what();
         throw;
       },

@@ -27,7 +27,7 @@ struct PourChoice {
 render::Image render_pour(const planning::ExperimentConfig& config, const plugin::PluginRegistry& registry,
                           const PourChoice& choice, render::Renderer& renderer, int frames) {
   Simulation sim(load_scene_file(config.scene), config.threads);
-  for (int k = 0; k < 100; ++k) sim.step();  // as the experiment does
+  planning::settle_start(sim);  // the experiment's start state
   std::vector<State> states;
   const auto& steps = choice.record->plan.steps;
   for (std::size_t k = 0; k <= choice.step; ++k) {

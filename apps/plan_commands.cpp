@@ -283,7 +283,7 @@ int plan_command(int argc, char** argv) {
                                         "--simulator"));
 
     Simulation sim(scene_def, config.threads);
-    for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
+    planning::settle_start(sim);  // the experiment's start state
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState start = sim.high_level_state();
     std::printf("task: %s\nstart: %s\n", task->describe().c_str(), format_state(start).c_str());

@@ -2,6 +2,10 @@
 
 namespace decant::planning {
 
+void settle_start(Simulation& sim) {
+  for (int k = 0; k < kStartSettleSteps; ++k) sim.step();
+}
+
 Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
                        const Task& task, const decant_scene_info& scene, const ExecutionSettings& settings,
                        const plugin::SkillStepObserver& observer) {

@@ -35,6 +35,11 @@ struct ExecutionSettings {
   int settle_steps = 50;
 };
 
+// The start state of every goal of the experiment, of `decant plan` and of the figures'
+// replays: the scene's water settled this many steps in the pourer, which is held still.
+inline constexpr int kStartSettleSteps = 100;
+void settle_start(Simulation& sim);
+
 // Runs `plan` from the simulation's current state. `observer` sees every engine step.
 Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
                        const Task& task, const decant_scene_info& scene, const ExecutionSettings& settings = {},

@@ -8,7 +8,7 @@ GoalRunner::GoalRunner(const ExperimentConfig& config, const plugin::PluginRegis
     : registry_(registry),
       sim_(load_scene_file(config.scene), config.threads),
       scene_(plugin::make_scene_info(sim_.model())) {
-  for (int k = 0; k < 100; ++k) sim_.step();
+  settle_start(sim_);
   start_state_ = std::make_shared<const State>(sim_.state());
   start_ = sim_.high_level_state();
 }

@@ -1,5 +1,5 @@
 // Planning: the engine one process plans and executes goals in. Every goal starts from
-// the same state, the scene's water settled for 1 s in the pourer, and its outcome is
+// the same state, the scene's water settled in the pourer (settle_start), and its outcome is
 // judged on the measured state after the plan.
 #pragma once
 
@@ -14,7 +14,7 @@ namespace decant::planning {
 
 class GoalRunner {
  public:
-  // Loads config.scene with config.threads engine threads and settles it (100 steps).
+  // Loads config.scene with config.threads engine threads and settles it (settle_start).
   GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
   const HighLevelState& start() const { return start_; }
   const decant_scene_info& scene() const { return scene_; }

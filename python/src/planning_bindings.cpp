@@ -241,7 +241,7 @@ void bind_planning(py::module_& m) {
                                             "precondition is unknown: pass models=DIR (an experiment's output) "
                                             "or preconditions=False");
           if (start.is_none()) {
-            for (int k = 0; k < 100; ++k) sim.engine().step();  // the experiment's settled start state
+            planning::settle_start(sim.engine());  // the experiment's start state
             sim.refresh();
           }
           planning::PlannerSettings settings = config.planner;

@@ -34,7 +34,7 @@ const plugin::PluginRegistry& registry() {
 const char* kScene = "tests/planners/small_pour.json";
 
 State settled_start(Simulation& sim) {
-  for (int k = 0; k < 100; ++k) sim.step();
+  settle_start(sim);
   return sim.state();
 }
 

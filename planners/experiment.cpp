@@ -349,6 +349,15 @@ std::vector<SummaryRow> summarise(const std::vector<GoalRecord>& records) {
 
 }  // namespace
 
+std::map<std::string, std::vector<Transition>> transitions_by_skill(
+    const std::vector<GoalRecord>& records, const std::function<bool(const GoalRecord&)>& keep) {
+  std::map<std::string, std::vector<Transition>> by_skill;
+  for (const GoalRecord& r : records)
+    if (!keep || keep(r))
+      for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+  return by_skill;
+}
+
 std::string format_summary(const std::vector<SummaryRow>& rows) {
   std::ostringstream out;
   char line[256];
@@ -499,10 +508,8 @@ class SeedExperiment {
   // With a simulator, the simulator's MDE too, on the same split.
   void fit_mdes(int round, SimulatorModel* simulator) {
     // The transitions of this round's D_MDE (and earlier rounds'), split once per round.
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : results_.records)
-      if (r.phase == "collect_mde")
-        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
+    auto by_skill =
+        transitions_by_skill(results_.records, [](const GoalRecord& r) { return r.phase == "collect_mde"; });
     for (const SkillConfig& s : config_.skills)
       if (!by_skill.count(s.name)) {  // a configured skill no D_MDE goal executed
         const std::string none = "0 training transitions (at least 2 are needed)";
@@ -567,10 +574,7 @@ class SeedExperiment {
   // The transitions of a finished collection phase, one CSV per skill.
   void write_dataset(const Phase& phase, const std::vector<GoalRecord>& records) {
     if (!writes_) return;
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : records)
-      for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
-    for (const auto& [skill, transitions] : by_skill)
+    for (const auto& [skill, transitions] : transitions_by_skill(records))
       write_transitions_csv(dir_ / "datasets" / (phase.file() + "_" + skill + ".csv"), skill, transitions, nullptr);
   }
 
@@ -675,11 +679,7 @@ class SeedExperiment {
 
   // Every executed transition so far outside the test phases, by skill.
   std::map<std::string, std::vector<Transition>> learning_data() const {
-    std::map<std::string, std::vector<Transition>> by_skill;
-    for (const GoalRecord& r : results_.records)
-      if (r.phase != "test")
-        for (const Transition& t : r.execution.transitions) by_skill[t.skill].push_back(t);
-    return by_skill;
+    return transitions_by_skill(results_.records, [](const GoalRecord& r) { return r.phase != "test"; });
   }
 
   void write_transitions_csv(const fs::path& path, const std::string& skill, const std::vector<Transition>& rows,

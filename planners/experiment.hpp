@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,11 @@ struct GoalRecord {
   // ("planning: ..." or "execution: ..."), and the run went on.
   std::string error;
 };
+
+// The executed transitions of the records `keep` accepts (every record without it), by
+// skill, in record order: the data sets the models and MDEs are fitted on.
+std::map<std::string, std::vector<Transition>> transitions_by_skill(
+    const std::vector<GoalRecord>& records, const std::function<bool(const GoalRecord&)>& keep = {});
 
 struct SummaryRow {
   int round = 1;

@@ -13,7 +13,8 @@
 
 namespace decant::planning {
 
-// SplitMix64 folded over `parts`: a well-mixed 64-bit seed for each distinct list.
+// SplitMix64 folded over `parts`: a well-mixed 64-bit seed for each distinct list. The
+// planners' one seed mixer (the planner seeds each expansion's samples with it too).
 std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts);
 
 struct GoalSeeds {

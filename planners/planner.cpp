@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "planners/goal_seeds.hpp"
+
 namespace decant::planning {
 namespace {
 
@@ -39,13 +41,6 @@ double state_distance(const HighLevelState& a, const HighLevelState& b) {
   double sum = 0;
   for (std::size_t k = 0; k < x.size(); ++k) sum += (x[k] - y[k]) * (x[k] - y[k]);
   return std::sqrt(sum);
-}
-
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a + 0x9e3779b97f4a7c15ull * (b + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
 }
 
 std::uint64_t name_hash(const std::string& name) {  // FNV-1a
@@ -260,7 +255,7 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     for (std::size_t k = 0; k < skills.size(); ++k) {
       const std::string& name = skills[k].skill.name();
       // Seeded by the skill's name, not its position: the order of registration changes nothing.
-      const std::uint64_t seed = mix(mix(settings.seed, static_cast<std::uint64_t>(index)), name_hash(name));
+      const std::uint64_t seed = derive_seed(settings.seed, {static_cast<std::uint64_t>(index), name_hash(name)});
       const int refused_before = result.refused_by_preconditions;
       std::vector<Successor> edges = successors(skills[k], models[k], s, nodes[index].exact, scene, settings, seed,
                                                 result.refused_by_preconditions, result.passed_by_skill[name]);

@@ -283,4 +283,24 @@ std::vector<float> compute_densities(const Model& model, const State& state) {
   return density;
 }
 
+RestStatistics rest_statistics(const Model& model, const State& state) {
+  RestStatistics r;
+  if (state.size() == 0) return r;
+  const std::vector<float> rho = compute_densities(model, state);
+  const double rho0 = model.rest_density();
+  r.surface_z = *std::max_element(state.z.begin(), state.z.end());
+  double sum = 0, speed = 0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    speed += length(state.velocity(i));
+    if (state.z[i] > r.surface_z - model.kernels().h) continue;
+    const double error = std::abs(rho[i] / rho0 - 1.0);
+    sum += error;
+    r.max_density_error = std::max(r.max_density_error, error);
+    ++r.interior;
+  }
+  r.mean_density_error = r.interior ? sum / r.interior : 0;
+  r.mean_speed = speed / static_cast<double>(state.size());
+  return r;
+}
+
 }  // namespace decant

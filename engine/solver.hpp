@@ -67,4 +67,16 @@ bool pose_allowed(const Model& model, const State& state, const Pose& candidate)
 // Per-particle SPH density (fluid + boundary contributions), in state order.
 std::vector<float> compute_densities(const Model& model, const State& state);
 
+// Water at rest, measured: the density error |rho / rho0 - 1| of the interior particles
+// (more than one kernel radius below the highest one: the free surface is under-dense by
+// nature) and the mean speed of all of them.
+struct RestStatistics {
+  int interior = 0;               // particles below the surface layer
+  double mean_density_error = 0;  // over the interior (0 when there is none)
+  double max_density_error = 0;
+  double mean_speed = 0;          // m/s, over every particle
+  float surface_z = 0;            // the highest particle's height
+};
+RestStatistics rest_statistics(const Model& model, const State& state);
+
 }  // namespace decant

@@ -99,20 +99,11 @@ void rest(const SceneDef& base) {
     Simulation sim(scene, 2);
     settle(sim, 200);
     const State& s = sim.state();
-    const std::vector<float> rho = compute_densities(sim.model(), s);
-    const float rho0 = sim.model().rest_density(), h = sim.model().kernels().h;
-    const float surface = *std::max_element(s.z.begin(), s.z.end());
-    double sum = 0, worst = 0, speed = 0;
-    int interior = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      speed += length(s.velocity(i));
-      if (s.z[i] > surface - h) continue;
-      const double e = std::abs(rho[i] / rho0 - 1.0);
-      sum += e, worst = std::max(worst, e), ++interior;
-    }
+    const RestStatistics rest = rest_statistics(sim.model(), s);
     const float floor = scene.containers[scene.controllable_index()].position.z;
-    std::printf("%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f\n", substeps, s.size(), sum / interior, worst, speed / s.size(),
-                sim.measure().fraction_in[scene.controllable_index()], surface - floor);
+    std::printf("%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f\n", substeps, s.size(), rest.mean_density_error,
+                rest.max_density_error, rest.mean_speed, sim.measure().fraction_in[scene.controllable_index()],
+                rest.surface_z - floor);
   }
 }
 

@@ -38,23 +38,11 @@ TEST(Hydrostatic, AFilledGlassSettlesAtRestDensity) {
   const std::size_t n = sim.state().size();
   settle(sim, 200);  // 2 s
   const State& s = sim.state();
-  const std::vector<float> rho = compute_densities(sim.model(), s);
-  const float rho0 = sim.model().rest_density(), h = sim.model().kernels().h;
-  const float surface = *std::max_element(s.z.begin(), s.z.end());
-  double sum = 0, worst = 0, speed = 0;
-  int interior = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    speed += length(s.velocity(i));
-    if (s.z[i] > surface - h) continue;  // the free surface is under-dense by nature
-    const double error = std::abs(rho[i] / rho0 - 1.0);
-    sum += error;
-    worst = std::max(worst, error);
-    ++interior;
-  }
-  ASSERT_GT(interior, static_cast<int>(n) / 2);
-  EXPECT_LT(sum / interior, 0.01) << "mean density error";
-  EXPECT_LT(worst, 0.03) << "largest density error";
-  EXPECT_LT(speed / n, 0.02) << "mean speed, m/s";
+  const RestStatistics rest = rest_statistics(sim.model(), s);
+  ASSERT_GT(rest.interior, static_cast<int>(n) / 2);
+  EXPECT_LT(rest.mean_density_error, 0.01);
+  EXPECT_LT(rest.max_density_error, 0.03);
+  EXPECT_LT(rest.mean_speed, 0.02) << "m/s";
   EXPECT_DOUBLE_EQ(sim.measure().fraction_in[0], 1.0);
   expect_conserved(sim, n);
 }

@@ -66,23 +66,11 @@ TEST(PourWaterScene, WaterSettlesAtRestInThePourer) {
   EXPECT_GE(sim.measure().fraction_in[scene().controllable_index()], 0.99);
   for (int k = 0; k < 100; ++k) sim.step();
   const State& s = sim.state();
-  const std::vector<float> rho = compute_densities(sim.model(), s);
-  const float rho0 = sim.model().rest_density(), h = sim.model().kernels().h;
-  const float surface = *std::max_element(s.z.begin(), s.z.end());
-  double sum = 0, worst = 0, speed = 0;
-  int interior = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    speed += length(s.velocity(i));
-    if (s.z[i] > surface - h) continue;  // the free surface is under-dense by nature
-    const double error = std::abs(rho[i] / rho0 - 1.0);
-    sum += error;
-    worst = std::max(worst, error);
-    ++interior;
-  }
-  ASSERT_GT(interior, static_cast<int>(s.size()) / 3);
-  EXPECT_LT(sum / interior, 0.01) << "mean density error";
-  EXPECT_LT(worst, 0.03) << "largest density error";
-  EXPECT_LT(speed / s.size(), 0.02) << "mean speed, m/s";
+  const RestStatistics rest = rest_statistics(sim.model(), s);
+  ASSERT_GT(rest.interior, static_cast<int>(s.size()) / 3);
+  EXPECT_LT(rest.mean_density_error, 0.01);
+  EXPECT_LT(rest.max_density_error, 0.03);
+  EXPECT_LT(rest.mean_speed, 0.02) << "m/s";
   EXPECT_DOUBLE_EQ(sim.measure().fraction_in[scene().controllable_index()], 1.0);
   // The highest particle rests more than a spacing below the rim (measured: 0.10 m above
   // the floor of the 0.12 m deep pourer).

@@ -16,19 +16,11 @@
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
 #include "planners/simulator_model.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
 namespace {
-
-const plugin::PluginRegistry& registry() {
-  static const plugin::PluginRegistry r = [] {
-    plugin::PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
 
 // The small pour scene: the reference pourer and target with 180 particles.
 const char* kScene = "tests/planners/small_pour.json";
@@ -39,7 +31,7 @@ State settled_start(Simulation& sim) {
 }
 
 TEST(SimulatorModel, PredictsExactlyWhatAnExecutionFromTheSameStateGives) {
-  ASSERT_TRUE(registry().errors().empty()) << registry().errors().front().message();
+  ASSERT_TRUE(testing::built_plugins().errors().empty()) << testing::built_plugins().errors().front().message();
   const SceneDef scene = load_scene_file(kScene);
   Simulation sim(scene, 2);
   const State start = settled_start(sim);
@@ -47,13 +39,13 @@ TEST(SimulatorModel, PredictsExactlyWhatAnExecutionFromTheSameStateGives) {
   SimulatorModel simulator(scene, 1);  // one thread: results do not depend on it
   // A move to the pour region, then a pour, each predicted from the previous prediction.
   const std::vector<double> move{0.29, 0.405}, pour{1.2};
-  const SimulatorModel::Prediction p1 = simulator.predict(registry().skill("move_pourer"), start, move);
-  const SimulatorModel::Prediction p2 = simulator.predict(registry().skill("pour"), *p1.state, pour);
+  const SimulatorModel::Prediction p1 = simulator.predict(testing::built_plugins().skill("move_pourer"), start, move);
+  const SimulatorModel::Prediction p2 = simulator.predict(testing::built_plugins().skill("pour"), *p1.state, pour);
   EXPECT_GT(p2.outcome.s_next.w_tc, 0.2);  // it poured
 
   sim.set_state(start);
   const std::vector<PlanStep> steps{{"move_pourer", "simulator", move, {}}, {"pour", "simulator", pour, {}}};
-  const Execution run = execute_plan(sim, registry(), steps, WaterInBox(0.3, {}), info, ExecutionSettings{0});
+  const Execution run = execute_plan(sim, testing::built_plugins(), steps, WaterInBox(0.3, {}), info, ExecutionSettings{0});
   ASSERT_EQ(run.transitions.size(), 2u);
   EXPECT_EQ(run.transitions[0].steps, p1.outcome.steps);
   EXPECT_EQ(run.transitions[0].s_next.as_array(), p1.outcome.s_next.as_array());
@@ -161,7 +153,7 @@ TEST(SimulatorModel, APlanOfSimulatedEdgesExecutesAsPredicted) {
   const decant_scene_info info = plugin::make_scene_info(sim.model());
   ExperimentConfig config = default_experiment_config();
   config.scene = kScene;
-  ModelSet models(config.skill_models(), registry());
+  ModelSet models(config.skill_models(), testing::built_plugins());
   models.use_initial_models();
   auto simulator = std::make_shared<SimulatorModel>(scene, 2);
   const std::vector<SkillEntry> entries = models.entries(true, simulator);
@@ -179,7 +171,7 @@ TEST(SimulatorModel, APlanOfSimulatedEdgesExecutesAsPredicted) {
     EXPECT_EQ(step.simulated_from, SimulatedFrom::Exact);
   }
   sim.set_state(start);
-  const Execution run = execute_plan(sim, registry(), p.steps, task, info, ExecutionSettings{0});
+  const Execution run = execute_plan(sim, testing::built_plugins(), p.steps, task, info, ExecutionSettings{0});
   ASSERT_EQ(run.transitions.size(), p.steps.size());
   for (std::size_t k = 0; k < p.steps.size(); ++k)
     EXPECT_EQ(run.transitions[k].s_next.as_array(), p.steps[k].predicted.as_array());
@@ -189,12 +181,12 @@ TEST(SimulatorModel, APlanOfSimulatedEdgesExecutesAsPredicted) {
 TEST(SimulatorModel, ItsMdeIsFittedOnReconstructedPredictionsAndIsSmallButNotZero) {
   // True MovePourer transitions from the settled start and from where a first move left
   // the (sloshing) water; the simulator predicts each from a reconstruction of s at rest.
-  ASSERT_TRUE(registry().errors().empty());
+  ASSERT_TRUE(testing::built_plugins().errors().empty());
   const SceneDef scene = load_scene_file(kScene);
   Simulation sim(scene, 2);
   const State start = settled_start(sim);
   SimulatorModel simulator(scene, 2);
-  const plugin::Skill& move = registry().skill("move_pourer");
+  const plugin::Skill& move = testing::built_plugins().skill("move_pourer");
   std::vector<Transition> data;
   const std::vector<std::vector<double>> targets{{0.1, 0.2}, {0.2, 0.4}, {0.3, 0.3}, {0.05, 0.5}};
   for (const std::vector<double>& a : targets) {
@@ -206,7 +198,7 @@ TEST(SimulatorModel, ItsMdeIsFittedOnReconstructedPredictionsAndIsSmallButNotZer
   }
   ExperimentConfig config = default_experiment_config();
   config.scene = kScene;
-  ModelSet models(config.skill_models(), registry());
+  ModelSet models(config.skill_models(), testing::built_plugins());
   models.use_initial_models();
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "simulator_mde";
   std::filesystem::remove_all(dir);

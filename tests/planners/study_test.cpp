@@ -11,6 +11,7 @@
 #include "planners/records.hpp"
 #include "planners/study.hpp"
 #include "planners/trade_off.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
@@ -277,15 +278,6 @@ TEST(Study, SeedListsTakeRangesAndLists) {
     EXPECT_THROW(parse_seed_list(bad), std::invalid_argument) << bad;
 }
 
-const plugin::PluginRegistry& registry() {
-  static const plugin::PluginRegistry r = [] {
-    plugin::PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
-
 std::string file_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
@@ -300,7 +292,7 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
   config.bootstrap_resamples = 500;
   const fs::path one = testing::temporary_directory("study-one"), two = testing::temporary_directory("study-two");
   config.seeds_at_once = 1;
-  const StudyResults a = run_study(config, one.string(), registry());
+  const StudyResults a = run_study(config, one.string(), testing::built_plugins());
   config.seeds_at_once = 2;
   int stages = 0;
   ExperimentObserver observer;
@@ -310,7 +302,7 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
       EXPECT_EQ(total, 2 * 4 * 2);  // 2 seeds x 4 phases x 2 goals
     }
   };
-  const StudyResults b = run_study(config, two.string(), registry(), observer);
+  const StudyResults b = run_study(config, two.string(), testing::built_plugins(), observer);
   EXPECT_EQ(stages, 3);  // collect_f, collect_mde, test: both seeds in each
   ASSERT_EQ(a.rows.size(), 4u);
   EXPECT_EQ(a.rows[0].goals, 4);
@@ -333,7 +325,7 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
   grid.betas = {0, 1};
   grid.d_max_scales = {1};
   grid.bootstrap_resamples = 500;
-  const TradeOffResults t = run_trade_off(one.string(), grid, registry());
+  const TradeOffResults t = run_trade_off(one.string(), grid, testing::built_plugins());
   EXPECT_EQ(t.seeds, (std::vector<std::uint64_t>{0, 1}));
   EXPECT_EQ(t.round, 1);
   ASSERT_EQ(t.points.size(), 6u);  // per task: beta 0, beta 1, control
@@ -364,7 +356,7 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
   int planned = 0;
   ExperimentObserver count;
   count.advance = [&](int, const std::string&) { ++planned; };
-  run_trade_off(one.string(), grid, registry(), count);
+  run_trade_off(one.string(), grid, testing::built_plugins(), count);
   EXPECT_EQ(planned, 0);
   EXPECT_EQ(file_text(one / "trade_off.json"), before);
   fs::remove_all(one);

@@ -9,21 +9,13 @@
 
 #include "engine/plugin/registry.hpp"
 #include "models/model_file.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 namespace decant::plugin {
 namespace {
 
 using testing::TempDir;
-
-const PluginRegistry& registry() {
-  static const PluginRegistry r = [] {
-    PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
 
 // A file's bytes with the 8 bytes at `offset` replaced by `value`, checksum made valid.
 std::string forged(std::string file, std::size_t offset, double value) {
@@ -34,8 +26,8 @@ std::string forged(std::string file, std::size_t offset, double value) {
 }
 
 TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
-  const ModelType& type = registry().model_type("gaussian_process_mde");
-  const std::uint32_t params = static_cast<std::uint32_t>(registry().skill("pour").num_params());
+  const ModelType& type = testing::built_plugins().model_type("gaussian_process_mde");
+  const std::uint32_t params = static_cast<std::uint32_t>(testing::built_plugins().skill("pour").num_params());
   ModelInstance mde = type.create("pour", params, R"({"restarts": 0})");
   Transitions rows;
   rows.num_params = params;

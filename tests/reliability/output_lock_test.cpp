@@ -15,6 +15,7 @@
 #include "engine/output_lock.hpp"
 #include "engine/plugin/registry.hpp"
 #include "planners/experiment.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 extern char** environ;
@@ -78,15 +79,6 @@ TEST(OutputLock, ALockLeftByAKilledRunIsTakenOver) {
   EXPECT_EQ(lock_file_content(out), std::to_string(::getpid()));
 }
 
-const plugin::PluginRegistry& registry() {
-  static const plugin::PluginRegistry r = [] {
-    plugin::PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
-
 TEST(OutputLock, AResumedExperimentMayChangeOnlyTheThreadCount) {
   planning::ExperimentConfig config = planning::default_experiment_config();
   config.scene = "tests/planners/small_pour.json";
@@ -102,15 +94,15 @@ TEST(OutputLock, AResumedExperimentMayChangeOnlyTheThreadCount) {
     if (s.name == "pour") s.model_options = R"({"trees":5,"max_depth":4})";
   const TempDir dir("lock-threads");
   config.threads = 2;
-  planning::run_experiment(config, dir.path.string(), registry());
+  planning::run_experiment(config, dir.path.string(), testing::built_plugins());
   config.threads = 1;
-  EXPECT_NO_THROW(planning::run_experiment(config, dir.path.string(), registry()));
+  EXPECT_NO_THROW(planning::run_experiment(config, dir.path.string(), testing::built_plugins()));
   std::ifstream log(dir / "log.txt");
   std::stringstream text;
   text << log.rdbuf();
   EXPECT_NE(text.str().find("threads: 2 in config.json, 1 now"), std::string::npos) << text.str();
   config.seed = 7;  // any other change is still refused
-  EXPECT_THROW(planning::run_experiment(config, dir.path.string(), registry()), std::invalid_argument);
+  EXPECT_THROW(planning::run_experiment(config, dir.path.string(), testing::built_plugins()), std::invalid_argument);
 }
 
 TEST(OutputLock, AnUnwritableOutputIsExitTwoInEveryCommand) {

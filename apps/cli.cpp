@@ -11,6 +11,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "engine/assert.hpp"
+
 namespace decant::cli {
 
 double parse_number(const std::string& what, const std::string& text) {
@@ -197,6 +199,9 @@ int run_guarded(const std::string& command, const std::function<int()>& body,
   } catch (const std::invalid_argument& e) {
     std::cerr << "decant " << command << ": " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const InternalError& e) {  // a bug of decant or of a plugin's caller, never bad input
+    std::cerr << "decant " << command << ": " << e.what() << "\n";
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "decant " << command << ": " << e.what() << "\n";
     return is_bad_input && is_bad_input(e) ? kExitBadInput : kExitFailure;

@@ -18,7 +18,8 @@ class UsageError : public std::runtime_error {
 // A finite number, or UsageError("<what>: expected a number, got '<text>'").
 double parse_number(const std::string& what, const std::string& text);
 
-// Exit codes of every command (DESIGN.md): 0 success, 1 internal failure, 2 bad input.
+// Exit codes of every command: 0 success, 1 internal failure (InternalError of
+// engine/assert.hpp, or any other failure that is not the input's), 2 bad input.
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
 
 class ArgParser {
@@ -67,7 +68,8 @@ class ArgParser {
 };
 
 // Runs a command body, turning exceptions into messages and exit codes: UsageError → 2
-// (with the usage line), std::invalid_argument and input errors → 2, others → 1.
+// (with the usage line), std::invalid_argument and input errors → 2, InternalError and
+// others → 1.
 int run_guarded(const std::string& command, const std::function<int()>& body,
                 const std::function<bool(const std::exception&)>& is_bad_input = {});
 

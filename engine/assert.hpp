@@ -1,8 +1,25 @@
-// Engine: DECANT_ASSERT(condition, message) checks an invariant of the code (never of the
-// input: bad input is an error with a message). On in Debug, RelWithDebInfo and sanitizer
-// builds (DECANT_ENABLE_ASSERTS), compiled out in Release; a failure prints the condition,
-// the message and the source location, then aborts.
+// Engine: the two ways the code reports its own bugs, never the user's input (bad input
+// is a std::invalid_argument or a file's own error type naming the file and field; the
+// commands exit 2 on it):
+// - DECANT_ASSERT(condition, message) checks an invariant on hot paths. On in Debug,
+//   RelWithDebInfo and sanitizer builds (DECANT_ENABLE_ASSERTS), compiled out in Release;
+//   a failure prints the condition, the message and the source location, then aborts.
+// - InternalError is thrown where a caller broke an interface's contract (a model asked
+//   for what its kind has not, rows of the wrong width): always on; the commands exit 1.
 #pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace decant {
+
+// Not a std::invalid_argument, so that no handler mistakes it for bad input.
+class InternalError : public std::logic_error {
+ public:
+  explicit InternalError(const std::string& what) : std::logic_error("internal error: " + what) {}
+};
+
+}  // namespace decant
 
 #if defined(DECANT_ENABLE_ASSERTS)
 #include <cstdio>

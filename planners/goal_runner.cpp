@@ -1,5 +1,6 @@
 #include "planners/goal_runner.hpp"
 
+#include "engine/assert.hpp"
 #include "engine/plugin/scene_info.hpp"
 
 namespace decant::planning {
@@ -26,6 +27,8 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
   settings.seed = seeds.planner;
   try {
     record.plan = plan(*task, start_, skills, scene_, settings, start_state_);
+  } catch (const InternalError&) {
+    throw;  // a bug of this program stops the run; only a skill's or model's failure fails the goal
   } catch (const std::exception& e) {
     record.plan = {};
     record.plan.reason = "error";
@@ -37,6 +40,8 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
     record.executed = true;
     try {
       record.execution = execute_plan(sim_, registry_, record.plan.steps, *task, scene_, config.execution);
+    } catch (const InternalError&) {
+      throw;
     } catch (const std::exception& e) {
       record.execution = {};
       record.execution.final_state = sim_.high_level_state();

@@ -22,7 +22,8 @@ class GoalRunner {
   // Samples the goal from `seeds` (regions, limits and planner settings from `config`),
   // plans it with `skills` (with or without model preconditions) and, if a plan was
   // found, executes it from the start state (the simulator model, if among `skills`,
-  // plans from that very engine state). A skill or model that throws fails the goal:
+  // plans from that very engine state). A skill or model that throws fails the goal (an
+  // InternalError, a bug of this program, is thrown on):
   // the record says so in `error`, and the runner stays usable. The record's round, phase, planner and
   // index are the caller's to set.
   GoalRecord run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills, const GoalSeeds& seeds,

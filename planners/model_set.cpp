@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "engine/assert.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/input_limits.hpp"
 #include "planners/diagnostics.hpp"
@@ -22,17 +23,27 @@ namespace {
 bool same_row(const Transition& a, const Transition& b) {
   return a.s.as_array() == b.s.as_array() && a.params == b.params && a.s_next.as_array() == b.s_next.as_array();
 }
+
+// A configured or listed model of the wrong kind is the user's mistake: say so here, before
+// the planner would ask it for what it has not.
+void require_kind(const plugin::PluginRegistry& registry, const std::string& type, plugin::ModelKind kind,
+                  const std::string& field) {
+  if (registry.model_type(type).kind() != kind)
+    throw std::invalid_argument(field + ": '" + type + "' is not an " +
+                                (kind == plugin::ModelKind::Effect ? "effect model" : "MDE (deviation estimator)"));
+}
 }  // namespace
 
 ModelSet::ModelSet(SkillModelsConfig config, const plugin::PluginRegistry& registry)
     : config_(std::move(config)), registry_(registry) {
   for (const SkillConfig& s : config_.skills) {
     registry.skill(s.name);  // throws, listing the known skills, if it is not loaded
-    registry.model_type(s.model);
-    if (!s.initial_model.empty()) registry.model_type(s.initial_model);
+    require_kind(registry, s.model, plugin::ModelKind::Effect, "skills." + s.name + ".model");
+    if (!s.initial_model.empty())
+      require_kind(registry, s.initial_model, plugin::ModelKind::Effect, "skills." + s.name + ".initial_model");
     slots_.push_back({s, nullptr, nullptr, "", "", nullptr, ""});
   }
-  registry.model_type(config_.mde_model);
+  require_kind(registry, config_.mde_model, plugin::ModelKind::Deviation, "mde_model");
   // Each model is created once now, so that bad options fail before any work is done
   // rather than when the model is first fitted, minutes into an experiment.
   for (const Slot& s : slots_) {
@@ -58,7 +69,7 @@ plugin::ModelInstance ModelSet::create(const std::string& type, const std::strin
 ModelSet::Slot& ModelSet::slot(const std::string& skill) {
   for (Slot& s : slots_)
     if (s.config.name == skill) return s;
-  throw std::invalid_argument("no models are configured for skill '" + skill + "'");
+  throw InternalError("no models are configured for skill '" + skill + "'");
 }
 
 const ModelSet::Slot& ModelSet::slot(const std::string& skill) const {
@@ -341,6 +352,12 @@ void ModelSet::load_manifest(const fs::path& path) {
     if (found == manifest.skills.end()) continue;
     const ManifestEntry& j = found->second;
     const bool is_learned = j.model == s.config.model;
+    const std::string at = path.string() + ": skills." + s.config.name;
+    require_kind(registry_, j.model, plugin::ModelKind::Effect, at + ".model");
+    if (j.model_file.empty() && registry_.model_type(j.model).needs_fit())
+      throw std::invalid_argument(at + ".model_file: '" + j.model + "' needs a fitted file and none is given");
+    if (!j.deviation_estimator.empty())
+      require_kind(registry_, j.deviation_estimator, plugin::ModelKind::Deviation, at + ".deviation_estimator");
     s.effect = std::make_shared<plugin::ModelInstance>(
         create(j.model, s.config.name, is_learned ? s.config.model_options : "{}"));
     if (!j.model_file.empty()) s.effect->load((dir / j.model_file).string());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/assert.hpp"
 #include "engine/plugin/plugin_error.hpp"
 #include "engine/plugin/scene_info.hpp"
 
@@ -25,7 +26,7 @@ double deviation(const HighLevelState& actual, const HighLevelState& predicted) 
 
 void Transitions::add(const HighLevelState& from, std::span<const double> row_params, const HighLevelState& to) {
   if (row_params.size() != num_params)
-    throw std::invalid_argument("a transition row has " + std::to_string(row_params.size()) + " parameters, expected " +
+    throw InternalError("a transition row has " + std::to_string(row_params.size()) + " parameters, expected " +
                                 std::to_string(num_params));
   s.push_back(from);
   params.insert(params.end(), row_params.begin(), row_params.end());
@@ -88,10 +89,10 @@ std::string ModelInstance::subject() const { return "model '" + type_.name() + "
 void ModelInstance::fit(const Transitions& data, std::uint64_t seed) {
   const std::size_t n = data.rows();
   if (data.num_params != num_params_ || data.s_next.size() != n || data.params.size() != n * num_params_)
-    throw std::invalid_argument(subject() + ": fit data is inconsistent (rows, parameters per row)");
+    throw InternalError(subject() + ": fit data is inconsistent (rows, parameters per row)");
   const bool needs_targets = type_.kind() == ModelKind::Deviation;
   if (needs_targets && data.targets.size() != n)
-    throw std::invalid_argument(subject() + ": a deviation estimator needs one target deviation per row");
+    throw InternalError(subject() + ": a deviation estimator needs one target deviation per row");
   const auto& c = type_.data_->c;
   if (!c.fit) return;  // analytic: nothing to learn
   std::vector<decant_state> s, s_next;
@@ -116,12 +117,12 @@ void ModelInstance::fit(const Transitions& data, std::uint64_t seed) {
 void ModelInstance::check_batch(std::span<const HighLevelState> s, std::span<const double> params, ModelKind kind,
                                 const char* callback) const {
   if (type_.kind() != kind)
-    throw std::invalid_argument(subject() + (type_.kind() == ModelKind::Effect ? " is an " : " is a ") +
-                                model_kind_name(type_.kind()) + "; it has no " + callback);
+    throw InternalError(subject() + (type_.kind() == ModelKind::Effect ? " is an " : " is a ") +
+                        model_kind_name(type_.kind()) + "; it has no " + callback);
   if (params.size() != s.size() * num_params_)
-    throw std::invalid_argument(subject() + ": " + callback + " needs " + std::to_string(num_params_) +
-                                " parameters per row");
-  if (!ready_) throw std::invalid_argument(subject() + " is not fitted yet (fit or load it first)");
+    throw InternalError(subject() + ": " + callback + " needs " + std::to_string(num_params_) +
+                        " parameters per row");
+  if (!ready_) throw InternalError(subject() + " is not fitted yet (fit or load it first)");
 }
 
 std::vector<HighLevelState> ModelInstance::predict(std::span<const HighLevelState> s,

@@ -29,6 +29,7 @@ struct Transitions {
   std::vector<double> targets;  // rows (deviation estimators) or empty
 
   std::size_t rows() const { return s.size(); }
+  // A row of another width than num_params is an InternalError.
   void add(const HighLevelState& from, std::span<const double> row_params, const HighLevelState& to);
   void add(const HighLevelState& from, std::span<const double> row_params, const HighLevelState& to, double target);
 };
@@ -68,7 +69,9 @@ class ModelType {
 };
 
 // One model owned by the plugin that made it (destroyed with this object). Move-only.
-// Predicting before fit() or load() of a model that needs them is an error.
+// The host checks what its callers pass (the kind's callback, rows of num_params()
+// values, a fitted or loaded model where one is needed) and throws InternalError
+// (engine/assert.hpp) when they do not: those are the code's bugs, not the user's input.
 class ModelInstance {
  public:
   ModelInstance(ModelType type, std::string skill, std::uint32_t num_params, void* instance);
@@ -83,8 +86,8 @@ class ModelInstance {
   std::uint32_t num_params() const { return num_params_; }
   bool ready() const { return ready_; }
 
-  // Throws std::invalid_argument on inconsistent rows (or missing targets for a
-  // deviation estimator). A model type without fit() (analytic) ignores the data.
+  // Throws InternalError on inconsistent rows (or missing targets for a deviation
+  // estimator). A model type without fit() (analytic) ignores the data.
   void fit(const Transitions& data, std::uint64_t seed);
   // n = s.size() rows; params holds n * num_params() values, row-major.
   std::vector<HighLevelState> predict(std::span<const HighLevelState> s, std::span<const double> params) const;

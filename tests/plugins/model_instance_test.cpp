@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "engine/assert.hpp"
 #include "engine/plugin/effect_model.hpp"
 #include "tests/plugins/plugin_test_support.hpp"
 
@@ -39,8 +40,17 @@ TEST(ModelInstanceChecks, RefusesWrongSkillKindAndParameterCounts) {
   const ModelInstance model = type.create("move_pourer", 2);
   EXPECT_TRUE(model.ready());  // analytic: usable without fit
   const HighLevelState s{0, 0.03, 0, 1, 0};
-  EXPECT_THROW(model.predict(s, std::vector<double>{0.1}), std::invalid_argument);
-  EXPECT_THROW(model.predict_deviation(s, std::vector<double>{0.1, 0.2}), std::invalid_argument);
+  // The caller's bugs, not the user's input: an internal error, never std::invalid_argument
+  // (which the commands report as bad input, exit 2).
+  EXPECT_THROW(model.predict(s, std::vector<double>{0.1}), InternalError);
+  try {
+    model.predict_deviation(s, std::vector<double>{0.1, 0.2});
+    ADD_FAILURE() << "an effect model answered predict_deviation";
+  } catch (const std::invalid_argument&) {
+    ADD_FAILURE() << "reported as bad input";
+  } catch (const InternalError& e) {
+    EXPECT_NE(std::string(e.what()).find("is an effect model; it has no predict_deviation"), std::string::npos);
+  }
 }
 
 TEST(ModelInstanceChecks, AnalyticModelsIgnoreFitAndSaveNothing) {
@@ -48,7 +58,7 @@ TEST(ModelInstanceChecks, AnalyticModelsIgnoreFitAndSaveNothing) {
   ModelInstance model = registry.model_type("pour_prior").create("pour", 1);
   Transitions rows{1, {}, {}, {}, {}};
   rows.add({0.1, 0.5, 0, 1, 0}, std::vector<double>{1.6}, {0.1, 0.5, 0, 0.2, 0.7});
-  EXPECT_THROW(rows.add({}, std::vector<double>{1.6, 2.0}, {}), std::invalid_argument);
+  EXPECT_THROW(rows.add({}, std::vector<double>{1.6, 2.0}, {}), InternalError);
   model.fit(rows, 7);
   const std::string path = (std::filesystem::temp_directory_path() / "decant_pour_prior_test.model").string();
   std::filesystem::remove(path);

@@ -8,6 +8,7 @@
 #include "engine/plugin/registry.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 namespace decant::planning {
@@ -54,20 +55,11 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
   EXPECT_NE(refusal(R"({"planner": {"weight": 1001e308}})").find("hostile.json: not valid JSON"), std::string::npos);
 }
 
-const plugin::PluginRegistry& registry() {
-  static const plugin::PluginRegistry r = [] {
-    plugin::PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
-
 TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
   ExperimentConfig mde = default_experiment_config();
   mde.mde_options = R"({"nu": 7})";
   EXPECT_THROW(
-      try { ModelSet(mde.skill_models(), registry()); } catch (const std::invalid_argument& e) {
+      try { ModelSet(mde.skill_models(), testing::built_plugins()); } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("mde_options"), std::string::npos) << e.what();
         throw;
       },
@@ -75,7 +67,7 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
   ExperimentConfig forest = default_experiment_config();
   forest.skills.back().model_options = R"({"treez": 3})";
   EXPECT_THROW(
-      try { ModelSet(forest.skill_models(), registry()); } catch (const std::invalid_argument& e) {
+      try { ModelSet(forest.skill_models(), testing::built_plugins()); } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("skills.pour.model_options"), std::string::npos) << e.what();
         throw;
       },
@@ -87,6 +79,28 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
                                       (dir / "out").string());
   testing::expect_bad_input(r, {"mde_options", "restarts"});
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "progress")) << "no goal was collected";
+}
+
+// Naming a deviation estimator where an effect model belongs is the user's mistake (exit 2,
+// naming the field), not the internal error the planner would meet asking it to predict.
+TEST(ConfigLimits, AModelOfTheWrongKindIsBadInput) {
+  ExperimentConfig swapped = default_experiment_config();
+  swapped.skills.back().model = swapped.mde_model;
+  EXPECT_THROW(
+      try { ModelSet(swapped.skill_models(), testing::built_plugins()); } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("skills.pour.model: 'gaussian_process_mde' is not an effect model"),
+                  std::string::npos)
+            << e.what();
+        throw;
+      },
+      std::invalid_argument);
+
+  const TempDir dir("config-kind");
+  const std::string config =
+      testing::write_text(dir / "kind.json", R"({"mde_model": "random_forest"})");
+  const auto r = testing::run_command(testing::decant_binary() + " experiment --config " + config + " --out " +
+                                      (dir / "out").string());
+  testing::expect_bad_input(r, {"mde_model", "'random_forest' is not an MDE"});
 }
 
 TEST(ConfigLimits, AnExperimentOnAnAbortingSceneExitsTwo) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/csv.hpp"
+#include "engine/measure.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
@@ -18,21 +19,13 @@
 #include "planners/goal_seeds.hpp"
 #include "planners/model_set.hpp"
 #include "planners/records.hpp"
+#include "tests/engine/built_plugins.hpp"
 #include "tests/engine/test_support.hpp"
 
 namespace decant::planning {
 namespace {
 
 namespace fs = std::filesystem;
-
-const plugin::PluginRegistry& registry() {
-  static const plugin::PluginRegistry r = [] {
-    plugin::PluginRegistry reg;
-    reg.load(testing::build_dir() + "/bin/plugins");
-    return reg;
-  }();
-  return r;
-}
 
 ExperimentConfig small_config() {
   ExperimentConfig c = default_experiment_config();
@@ -51,9 +44,9 @@ ExperimentConfig small_config() {
 }
 
 TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
-  ASSERT_TRUE(registry().errors().empty()) << registry().errors().front().message();
+  ASSERT_TRUE(testing::built_plugins().errors().empty()) << testing::built_plugins().errors().front().message();
   ExperimentConfig config = small_config();
-  ModelSet models(config.skill_models(), registry());
+  ModelSet models(config.skill_models(), testing::built_plugins());
   models.use_initial_models();
   Simulation sim(load_scene_file(config.scene), 2);
   const decant_scene_info scene = plugin::make_scene_info(sim.model());
@@ -63,13 +56,28 @@ TEST(Execution, AnExecutedMovePourerPlanReachesItsGoal) {
   const PlanResult p = plan(task, sim.high_level_state(), models.entries(false), scene, settings);
   ASSERT_TRUE(p.found) << p.reason;
   EXPECT_EQ(p.steps.front().skill, "move_pourer");
-  const Execution run = execute_plan(sim, registry(), p.steps, task, scene, config.execution);
+  std::vector<PoseIncrement> increments;  // every engine step of the execution, as applied
+  const Execution run =
+      execute_plan(sim, testing::built_plugins(), p.steps, task, scene, config.execution,
+                   [&](const Simulation&, const plugin::SkillStep& step) { increments.push_back(step.increment); });
   EXPECT_TRUE(run.success);
   EXPECT_LT(std::hypot(run.final_state.x - 0.1, run.final_state.z - 0.35), 0.05);
   ASSERT_EQ(run.transitions.size(), p.steps.size());
   EXPECT_TRUE(run.transitions.back().terminated);
-  // Judged on the measured state: it is what the engine reports, not the prediction.
-  EXPECT_EQ(run.final_state.x, sim.high_level_state().x);
+  // Judged on the measured state, checked independently: the same pose increments replayed
+  // in a fresh engine (no skill, no plan), measured there by engine/measure.
+  Simulation replay(load_scene_file(config.scene), 2);
+  for (const PoseIncrement& increment : increments) replay.step(increment);
+  const Measurement m = measure(replay.model(), replay.state());
+  const int pourer = replay.model().controllable_index(), target = replay.model().target_index();
+  ASSERT_GE(pourer, 0);
+  ASSERT_GE(target, 0);
+  EXPECT_NEAR(run.final_state.x, m.controllable_pose.x, 1e-9);
+  EXPECT_NEAR(run.final_state.z, m.controllable_pose.z, 1e-9);
+  EXPECT_NEAR(run.final_state.theta, m.controllable_pose.theta, 1e-9);
+  EXPECT_NEAR(run.final_state.w_cc, m.fraction_in[pourer], 1e-9);
+  EXPECT_NEAR(run.final_state.w_tc, m.fraction_in[target], 1e-9);
+  EXPECT_GT(m.fraction_in[pourer], 0.9) << "a move keeps the water in the pourer";
 }
 
 std::string file_text(const fs::path& path) {
@@ -80,10 +88,10 @@ std::string file_text(const fs::path& path) {
 }
 
 TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
-  ASSERT_TRUE(registry().errors().empty());
+  ASSERT_TRUE(testing::built_plugins().errors().empty());
   const ExperimentConfig config = small_config();
   const fs::path whole = testing::temporary_directory("experiment-whole");
-  const ExperimentResults results = run_experiment(config, whole.string(), registry());
+  const ExperimentResults results = run_experiment(config, whole.string(), testing::built_plugins());
   for (const char* name :
        {"config.json", "log.txt", "results.json", "results.csv", "timing.json", "mde_validation.json", "figure4.png",
         "models/manifest.json", "datasets/round_1_collect_f_pour.csv", "datasets/round_1_collect_mde_move_pourer.csv",
@@ -103,9 +111,9 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   interrupt.advance = [&](int, const std::string&) {
     if (++goals == 3) throw std::runtime_error("interrupted");
   };
-  EXPECT_THROW(run_experiment(config, resumed.string(), registry(), interrupt), std::runtime_error);
+  EXPECT_THROW(run_experiment(config, resumed.string(), testing::built_plugins(), interrupt), std::runtime_error);
   EXPECT_FALSE(fs::exists(resumed / "results.json"));
-  run_experiment(config, resumed.string(), registry());
+  run_experiment(config, resumed.string(), testing::built_plugins());
   // Byte for byte: wall-clock figures live in timing.json only.
   for (const char* file : {"results.json", "results.csv", "mde_validation.json", "plan_shapes.json",
                            "move_pourer_deviation.csv", "datasets/round_1_collect_mde_move_pourer.csv",
@@ -121,13 +129,13 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   records["records"].erase(records["records"].begin() + 1);
   std::ofstream(progress) << records.dump();
   fs::remove(resumed / "results.json");
-  run_experiment(config, resumed.string(), registry());
+  run_experiment(config, resumed.string(), testing::built_plugins());
   EXPECT_EQ(file_text(resumed / "results.json"), file_text(whole / "results.json"));
   EXPECT_EQ(nlohmann::json::parse(file_text(progress))["records"].size(), 4u);
   // Another configuration in the same folder is refused rather than mixed in.
   ExperimentConfig other = config;
   other.seed = 99;
-  EXPECT_THROW(run_experiment(other, resumed.string(), registry()), std::invalid_argument);
+  EXPECT_THROW(run_experiment(other, resumed.string(), testing::built_plugins()), std::invalid_argument);
   fs::remove_all(whole);
   fs::remove_all(resumed);
 }
@@ -136,7 +144,7 @@ TEST(Experiment, TheSimulatorSwitchAddsAThirdPlannerOnTheSameGoals) {
   const ExperimentConfig config = load_experiment_config("tests/planners/small_simulator.json");
   ASSERT_TRUE(config.simulator);
   const fs::path dir = testing::temporary_directory("experiment-simulator");
-  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  const ExperimentResults results = run_experiment(config, dir.string(), testing::built_plugins());
   ASSERT_EQ(results.summary.size(), 6u);  // 2 tasks x (control, ours, ours+simulator)
   int simulated_steps = 0;
   for (const SummaryRow& r : results.summary) {
@@ -193,13 +201,13 @@ TEST(Experiment, TheSimulatorSwitchAddsAThirdPlannerOnTheSameGoals) {
 // A transition of `skill` from s with mid-range parameters to s_next.
 Transition transition(const std::string& skill, const HighLevelState& s, const HighLevelState& s_next) {
   Transition t{skill, {}, s, s_next};
-  for (const auto& p : registry().skill(skill).params()) t.params.push_back(0.5 * (p.lower + p.upper));
+  for (const auto& p : testing::built_plugins().skill(skill).params()) t.params.push_back(0.5 * (p.lower + p.upper));
   return t;
 }
 
 TEST(Experiment, ModelsTheDataCannotFitSayWhy) {
   const ExperimentConfig config = small_config();
-  ModelSet models(config.skill_models(), registry());
+  ModelSet models(config.skill_models(), testing::built_plugins());
   models.use_initial_models();
   // One Pour transition, then one repeated three times: the forest keeps the prior.
   const HighLevelState a{0.2, 0.3, 0.5, 0.9, 0.0}, b{0.2, 0.3, 0.0, 0.4, 0.5};
@@ -240,7 +248,7 @@ TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
   config.allow_unfitted = false;
   const fs::path dir = testing::temporary_directory("experiment-unfitted");
   try {  // the 4 D_MDE goals of the small config execute no Pour
-    run_experiment(config, dir.string(), registry());
+    run_experiment(config, dir.string(), testing::built_plugins());
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -250,7 +258,7 @@ TEST(Experiment, AnUnfittedMdeIsAnErrorUnlessAllowedAndTheResultsListIt) {
   EXPECT_FALSE(fs::exists(dir / "results.json"));
   // The same folder continues with it allowed (its collected goals are kept).
   config.allow_unfitted = true;
-  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  const ExperimentResults results = run_experiment(config, dir.string(), testing::built_plugins());
   // No Pour in D_MDE, and one MovePourer transition to train on (the other held out).
   ASSERT_EQ(results.unfitted.size(), 2u);
   EXPECT_EQ(results.unfitted[0].skill, "pour");
@@ -291,9 +299,9 @@ class ThrowingSimulator final : public EdgeSimulator {
 
 TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
   const ExperimentConfig config = small_config();
-  ModelSet models(config.skill_models(), registry());
+  ModelSet models(config.skill_models(), testing::built_plugins());
   models.use_initial_models();
-  GoalRunner runner(config, registry());
+  GoalRunner runner(config, testing::built_plugins());
   // No cheap model has an MDE, so "ours" asks the simulator from the exact start state.
   const GoalSeeds goal = test_goal(config.seed, TaskKind::BoxAtLocation, 0);
   const GoalRecord failed = runner.run(config, models.entries(true, std::make_shared<ThrowingSimulator>()), goal, true);
@@ -314,13 +322,13 @@ TEST(Experiment, AGoalWhoseModelThrowsFailsWithTheMessageAndTheRunGoesOn) {
 TEST(Experiment, ResultsCountTheGoalsThatFailedWithAnError) {
   const ExperimentConfig config = small_config();
   const fs::path dir = testing::temporary_directory("experiment-errors");
-  run_experiment(config, dir.string(), registry());
+  run_experiment(config, dir.string(), testing::built_plugins());
   // As if goal 1 of a test phase had thrown: the results, made again, count it.
   const fs::path progress = dir / "progress" / "round_1_test_water-in-box_control.json";
   nlohmann::json records = nlohmann::json::parse(file_text(progress));
   records["records"][1]["error"] = "execution: the skill threw";
   std::ofstream(progress) << records.dump();
-  const ExperimentResults results = run_experiment(config, dir.string(), registry());
+  const ExperimentResults results = run_experiment(config, dir.string(), testing::built_plugins());
   for (const SummaryRow& r : results.summary)
     EXPECT_EQ(r.errors, r.task == "water-in-box" && r.planner == "control" ? 1 : 0) << r.task << " " << r.planner;
   const std::string csv = file_text(dir / "results.csv");

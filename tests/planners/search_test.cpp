@@ -102,6 +102,25 @@ std::vector<SkillEntry> hop_entries() {
   return {SkillEntry{plugin::Skill(skill, "test"), {m}, 1.0, 0.1}};
 }
 
+// The hop again, its lengths drawn uniformly in [-1, 1] from the planner's seed.
+decant_status sample_random_hops(void*, const decant_scene_info*, const decant_state*, uint64_t seed, uint32_t count,
+                                 double* out, decant_error*) {
+  sdk::Random random(seed);
+  for (uint32_t k = 0; k < count; ++k) out[k] = random.uniform(-1.0, 1.0);
+  return DECANT_OK;
+}
+
+std::vector<SkillEntry> random_hop_entries() {
+  static const decant_skill skill = [] {
+    decant_skill s = hop_skill();
+    s.sample_params = sample_random_hops;
+    return s;
+  }();
+  std::vector<SkillEntry> entries = hop_entries();
+  entries.front().skill = plugin::Skill(skill, "test");
+  return entries;
+}
+
 const decant_scene_info kScene{};
 
 // The simulator's MDE for the hop: small everywhere (mu 0.01, sigma 0.01).
@@ -223,6 +242,37 @@ TEST(Search, StopsAtTheExpansionLimitAndIsDeterministic) {
   EXPECT_EQ(a.reason, "expansion limit");
   const PlanResult b = plan(unreachable, {0, 0, 0, 1, 0}, hop_entries(), kScene, settings);
   EXPECT_EQ(a.generated, b.generated);
+}
+
+// Parameters sampled from the seed: the same seed gives the same plan, step for step
+// (skill, model, parameters, predicted state), and another seed another one.
+TEST(Search, TheSameSeedGivesTheSamePlan) {
+  PlannerSettings settings;
+  settings.samples_per_skill = 6;
+  settings.max_expansions = 2000;
+  settings.use_preconditions = false;
+  settings.seed = 11;
+  const BoxAtLocation goal(0.8, 0.0);
+  const HighLevelState start{0, 0, 0, 1, 0};
+  const PlanResult a = plan(goal, start, random_hop_entries(), kScene, settings);
+  ASSERT_TRUE(a.found) << a.reason;
+  const PlanResult b = plan(goal, start, random_hop_entries(), kScene, settings);
+  ASSERT_TRUE(b.found) << b.reason;
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].skill, b.steps[k].skill) << k;
+    EXPECT_EQ(a.steps[k].model, b.steps[k].model) << k;
+    EXPECT_EQ(a.steps[k].params, b.steps[k].params) << k;
+    EXPECT_EQ(a.steps[k].predicted.as_array(), b.steps[k].predicted.as_array()) << k;
+  }
+  EXPECT_EQ(a.expansions, b.expansions);
+  EXPECT_EQ(a.generated, b.generated);
+  EXPECT_TRUE(goal.is_goal(a.steps.back().predicted));
+
+  settings.seed = 12;
+  const PlanResult c = plan(goal, start, random_hop_entries(), kScene, settings);
+  ASSERT_TRUE(c.found) << c.reason;
+  EXPECT_NE(c.steps.front().params, a.steps.front().params) << "the samples follow the seed";
 }
 
 // Four hops sampled per node: 1.0, 0.5, 1.0, 0.5. The MDE refuses the long ones, so with

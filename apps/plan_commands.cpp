@@ -259,7 +259,7 @@ int plan_command(int argc, char** argv) {
     if (threads > 0) config.threads = threads;
     plugins.insert(plugins.begin(), config.plugins.begin(), config.plugins.end());
     const plugin::PluginRegistry registry = load_registry(plugins);
-    planning::ModelSet models(config, registry);
+    planning::ModelSet models(config.skill_models(), registry);
     models.use_initial_models();
     const std::filesystem::path manifest = models_path / "models" / "manifest.json";
     if (!models_dir.empty()) models.load_manifest(manifest);
@@ -281,7 +281,7 @@ int plan_command(int argc, char** argv) {
                                         "--simulator"));
 
     Simulation sim(scene_def, config.threads);
-    for (int k = 0; k < 100; ++k) sim.step();  // the experiment's settled start state
+    planning::settle_start(sim);  // the experiment's start state
     const decant_scene_info scene = plugin::make_scene_info(sim.model());
     const HighLevelState start = sim.high_level_state();
     const planning::TaskSet tasks(registry, scene, config.tasks, config.source);

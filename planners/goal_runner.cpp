@@ -1,5 +1,6 @@
 #include "planners/goal_runner.hpp"
 
+#include "engine/assert.hpp"
 #include "engine/plugin/scene_info.hpp"
 
 namespace decant::planning {
@@ -8,7 +9,7 @@ GoalRunner::GoalRunner(const ExperimentConfig& config, const plugin::PluginRegis
     : registry_(registry),
       sim_(load_scene_file(config.scene), config.threads),
       scene_(plugin::make_scene_info(sim_.model())) {
-  for (int k = 0; k < 100; ++k) sim_.step();
+  settle_start(sim_);
   start_state_ = std::make_shared<const State>(sim_.state());
   start_ = sim_.high_level_state();
   tasks(config);
@@ -32,6 +33,8 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
   settings.seed = seeds.planner;
   try {
     record.plan = plan(task, start_, skills, scene_, settings, start_state_);
+  } catch (const InternalError&) {
+    throw;  // a bug of this program stops the run; only a skill's or model's failure fails the goal
   } catch (const std::exception& e) {
     record.plan = {};
     record.plan.reason = "error";
@@ -43,6 +46,8 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
     record.executed = true;
     try {
       record.execution = execute_plan(sim_, registry_, record.plan.steps, task, scene_, config.execution);
+    } catch (const InternalError&) {
+      throw;
     } catch (const std::exception& e) {
       record.execution = {};
       record.execution.final_state = sim_.high_level_state();

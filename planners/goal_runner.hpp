@@ -1,5 +1,5 @@
 // Planning: the engine one process plans and executes goals in. Every goal starts from
-// the same state, the scene's water settled for 1 s in the pourer, and its outcome is
+// the same state, the scene's water settled in the pourer (settle_start), and its outcome is
 // judged on the measured state after the plan.
 #pragma once
 
@@ -15,7 +15,7 @@ namespace decant::planning {
 
 class GoalRunner {
  public:
-  // Loads config.scene with config.threads engine threads and settles it (100 steps);
+  // Loads config.scene with config.threads engine threads and settles it (settle_start);
   // makes config's tasks (std::invalid_argument for unknown tasks or bad options).
   GoalRunner(const ExperimentConfig& config, const plugin::PluginRegistry& registry);
   const HighLevelState& start() const { return start_; }
@@ -24,7 +24,8 @@ class GoalRunner {
   // Samples the goal from `seeds` (the task's options and planner settings from `config`),
   // plans it with `skills` (with or without model preconditions) and, if a plan was
   // found, executes it from the start state (the simulator model, if among `skills`,
-  // plans from that very engine state). A skill or model that throws fails the goal:
+  // plans from that very engine state). A skill or model that throws fails the goal (an
+  // InternalError, a bug of this program, is thrown on):
   // the record says so in `error`, and the runner stays usable. The record's round, phase, planner and
   // index are the caller's to set.
   GoalRecord run(const ExperimentConfig& config, const std::vector<SkillEntry>& skills, const GoalSeeds& seeds,

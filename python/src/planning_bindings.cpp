@@ -228,7 +228,7 @@ void bind_planning(py::module_& m) {
           EngineCall call;
           result->task = make_task(task_name, goal_values, config, &sim.engine().model());
           result->execution = config.execution;
-          planning::ModelSet model_set(config, registry());
+          planning::ModelSet model_set(config.skill_models(), registry());
           model_set.use_initial_models();
           if (!models_dir.empty()) model_set.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
           const auto entries = model_set.entries(preconditions);
@@ -239,7 +239,7 @@ void bind_planning(py::module_& m) {
                                             "precondition is unknown: pass models=DIR (an experiment's output) "
                                             "or preconditions=False");
           if (start.is_none()) {
-            for (int k = 0; k < 100; ++k) sim.engine().step();  // the experiment's settled start state
+            planning::settle_start(sim.engine());  // the experiment's start state
             sim.refresh();
           }
           planning::PlannerSettings settings = config.planner;

@@ -254,7 +254,7 @@ TEST(Search, TheSameSeedGivesTheSamePlan) {
   settings.max_expansions = 2000;
   settings.use_preconditions = false;
   settings.seed = 11;
-  const BoxAtLocation goal(0.8, 0.0);
+  const Task goal = test::box(0.8, 0.0);
   const HighLevelState start{0, 0, 0, 1, 0};
   const PlanResult a = plan(goal, start, random_hop_entries(), kScene, settings);
   ASSERT_TRUE(a.found) << a.reason;

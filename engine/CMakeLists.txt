@@ -8,6 +8,7 @@ add_library(decant_engine
   embree_mesh.cpp
   frames.cpp
   input_limits.cpp
+  json_fields.cpp
   output_lock.cpp
   measure.cpp
   model.cpp
@@ -15,6 +16,7 @@ add_library(decant_engine
   pbf_kernels.cpp
   scene.cpp
   scene_builders.cpp
+  setting.cpp
   simd_path.cpp
   simulation.cpp
   snapshot.cpp

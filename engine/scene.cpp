@@ -1,8 +1,7 @@
 #include "engine/scene.hpp"
 
 #include "engine/geometry.hpp"
-
-#include <nlohmann/json.hpp>
+#include "engine/json_fields.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -17,11 +16,6 @@ namespace decant {
 using nlohmann::json;
 
 SolverSettings default_solver_settings() { return SolverSettings{}; }
-
-SceneError::SceneError(std::string file, std::string field, const std::string& message)
-    : std::runtime_error(file + ": " + (field.empty() ? std::string() : field + ": ") + message),
-      file_(std::move(file)),
-      field_(std::move(field)) {}
 
 int SceneDef::controllable_index() const {
   for (std::size_t i = 0; i < containers.size(); ++i)
@@ -40,81 +34,21 @@ int SceneDef::target_index() const {
 
 namespace {
 
-// Reads one JSON object, field by field, remembering the path for messages and
-// rejecting keys nobody asked for.
-class ObjectReader {
- public:
-  ObjectReader(const json& object, std::string path, const std::string& file)
-      : object_(object), path_(std::move(path)), file_(file) {
-    if (!object_.is_object()) fail(path_, "expected an object");
-  }
+// Every declared setting of one JSON object into `out` (validate_scene checks the ranges).
+void read_settings(JsonFields& r, SolverSettings& out) { DECANT_SOLVER_SETTINGS(DECANT_READ_SETTING) }
+void read_settings(JsonFields& r, BoundsDef& out) { DECANT_BOUNDS_SETTINGS(DECANT_READ_SETTING) }
+void read_settings(JsonFields& r, ContainerDef& out) { DECANT_CONTAINER_SETTINGS(DECANT_READ_SETTING) }
+void read_settings(JsonFields& r, FluidBlockDef& out) { DECANT_FLUID_BLOCK_SETTINGS(DECANT_READ_SETTING) }
+void read_settings(JsonFields& r, SceneDef& out) { DECANT_SCENE_SETTINGS(DECANT_READ_SETTING) }
 
-  template <class T>
-  void read(const char* key, T& out) {
-    seen_.insert(key);
-    auto it = object_.find(key);
-    if (it == object_.end()) return;
-    parse(*it, field(key), out);
-  }
-  template <class T>
-  void require(const char* key, T& out) {
-    if (!object_.contains(key)) fail(field(key), "is required");
-    read(key, out);
-  }
-  void known(const char* key) { seen_.insert(key); }
-  bool has(const char* key) const { return object_.contains(key); }
-  void finish() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (!seen_.count(it.key())) fail(field(it.key().c_str()), "unknown key");
-  }
-  std::string field(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
-  [[noreturn]] void fail(const std::string& at, const std::string& message) const {
-    throw SceneError(file_, at, message);
-  }
-
-  void parse(const json& v, const std::string& at, float& out) const {
-    if (!v.is_number()) fail(at, "expected a number, got " + std::string(v.type_name()));
-    out = v.get<float>();
-    if (!std::isfinite(out)) fail(at, "must be finite");
-  }
-  // Integers are read at full width and never narrowed: 4294967297 is out of range, not 1.
-  void parse(const json& v, const std::string& at, std::int64_t& out) const {
-    if (!v.is_number_integer()) fail(at, "expected an integer, got " + std::string(v.type_name()));
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t{INT64_MAX}) fail(at, "integer out of range");
-    out = v.get<std::int64_t>();
-  }
-  void parse(const json& v, const std::string& at, int& out) const {
-    std::int64_t wide = 0;
-    parse(v, at, wide);
-    if (wide < INT_MIN || wide > INT_MAX) fail(at, "integer " + std::to_string(wide) + " out of range");
-    out = static_cast<int>(wide);
-  }
-  void parse(const json& v, const std::string& at, std::uint64_t& out) const {
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
-      fail(at, "expected a non-negative integer, got " + std::string(v.type_name()));
-    out = v.get<std::uint64_t>();
-  }
-  void parse(const json& v, const std::string& at, bool& out) const {
-    if (!v.is_boolean()) fail(at, "expected true or false, got " + std::string(v.type_name()));
-    out = v.get<bool>();
-  }
-  void parse(const json& v, const std::string& at, std::string& out) const {
-    if (!v.is_string()) fail(at, "expected a string, got " + std::string(v.type_name()));
-    out = v.get<std::string>();
-  }
-  void parse(const json& v, const std::string& at, Vec3& out) const {
-    if (!v.is_array() || v.size() != 3) fail(at, "expected an array of 3 numbers");
-    parse(v[0], at + "[0]", out.x);
-    parse(v[1], at + "[1]", out.y);
-    parse(v[2], at + "[2]", out.z);
-  }
-
- private:
-  const json& object_;
-  std::string path_;
-  const std::string& file_;
-  std::set<std::string> seen_;
-};
+// Reads the object at `key` of `parent` (when present) into `out`, refusing unknown keys.
+template <class Settings>
+void read_group(const json& parent, const char* key, const std::string& file, Settings& out) {
+  if (!parent.contains(key)) return;
+  JsonFields r(parent[key], key, file);
+  read_settings(r, out);
+  r.finish();
+}
 
 // Whether the axis-aligned world box intersects any wall solid of container c.
 bool block_hits_walls(const FluidBlockDef& block, const ContainerDef& c) {
@@ -127,64 +61,26 @@ bool block_hits_walls(const FluidBlockDef& block, const ContainerDef& c) {
 }  // namespace
 
 SceneDef parse_scene_json(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    throw SceneError(source, "", std::string("not valid JSON: ") + e.what());
-  }
+  const json root = parse_json_text(text, source);
   SceneDef scene;
   scene.source = source;
-  ObjectReader top(root, "", source);
+  JsonFields top(root, "", source);
   int version = 1;
   top.read("version", version);
   if (version != 1) top.fail("version", "only schema version 1 is known");
-  if (root.contains("solver")) {
-    ObjectReader r(root["solver"], "solver", source);
-    SolverSettings& s = scene.solver;
-    r.read("time_step", s.time_step);
-    r.read("substeps", s.substeps);
-    r.read("iterations", s.iterations);
-    r.read("particle_spacing", s.particle_spacing);
-    r.read("smoothing_radius", s.smoothing_radius);
-    r.read("viscosity", s.viscosity);
-    r.read("vorticity", s.vorticity);
-    r.read("cohesion", s.cohesion);
-    r.read("relaxation", s.relaxation);
-    r.read("over_relaxation", s.over_relaxation);
-    r.read("tensile_k", s.tensile_k);
-    r.read("tensile_dq", s.tensile_dq);
-    r.read("tensile_n", s.tensile_n);
-    r.read("collision_distance", s.collision_distance);
-    r.read("wall_friction", s.wall_friction);
-    r.read("gravity", s.gravity);
-    r.read("rest_density", s.rest_density);
-    r.read("max_speed", s.max_speed);
-    r.read("max_angular_speed", s.max_angular_speed);
-    r.read("jitter", s.jitter);
-    r.read("threads", s.threads);
-    r.read("seed", s.seed);
-    r.read("max_particles", s.max_particles);
-    r.finish();
-  }
-  if (root.contains("bounds")) {
-    ObjectReader r(root["bounds"], "bounds", source);
-    r.read("min", scene.bounds.min);
-    r.read("max", scene.bounds.max);
-    r.finish();
-  }
-  if (!root.contains("containers")) top.fail("containers", "is required");
-  if (!root["containers"].is_array()) top.fail("containers", "expected an array");
-  for (std::size_t i = 0; i < root["containers"].size(); ++i) {
-    ObjectReader r(root["containers"][i], "containers[" + std::to_string(i) + "]", source);
+  read_group(root, "solver", source, scene.solver);
+  read_group(root, "bounds", source, scene.bounds);
+  // The lists: each item an object of declared settings.
+  const auto list = [&](const char* key) -> const json& {
+    if (!top.find(key)) top.fail(key, "is required");
+    if (!root[key].is_array()) top.fail(key, "expected an array");
+    return root[key];
+  };
+  const json& containers = list("containers");
+  for (std::size_t i = 0; i < containers.size(); ++i) {
+    JsonFields r(containers[i], "containers[" + std::to_string(i) + "]", source);
     ContainerDef c;
-    r.require("name", c.name);
-    r.read("inner_size", c.inner_size);
-    r.read("wall_thickness", c.wall_thickness);
-    r.read("position", c.position);
-    r.read("angle", c.angle);
-    r.read("controllable", c.controllable);
-    r.read("role", c.role);
+    read_settings(r, c);
     if (c.role == "pourer") {
       if (r.has("controllable") && !c.controllable)
         r.fail(r.field("controllable"), "must not be false for the container whose role is \"pourer\"");
@@ -193,18 +89,16 @@ SceneDef parse_scene_json(const std::string& text, const std::string& source) {
     r.finish();
     scene.containers.push_back(c);
   }
-  if (!root.contains("fluid_blocks")) top.fail("fluid_blocks", "is required");
-  if (!root["fluid_blocks"].is_array()) top.fail("fluid_blocks", "expected an array");
-  for (std::size_t i = 0; i < root["fluid_blocks"].size(); ++i) {
-    ObjectReader r(root["fluid_blocks"][i], "fluid_blocks[" + std::to_string(i) + "]", source);
+  const json& blocks = list("fluid_blocks");
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    JsonFields r(blocks[i], "fluid_blocks[" + std::to_string(i) + "]", source);
     FluidBlockDef b;
-    r.require("min", b.min);
-    r.require("max", b.max);
+    read_settings(r, b);
     r.finish();
     scene.fluid_blocks.push_back(b);
   }
-  top.read("camera", scene.camera);
-  for (const char* key : {"solver", "bounds", "containers", "fluid_blocks"}) top.known(key);
+  read_settings(top, scene);
+  for (const char* key : {"solver", "bounds"}) top.known(key);
   top.finish();
   validate_scene(scene);
   return scene;
@@ -240,20 +134,29 @@ double boundary_samples_bound(const ContainerDef& c, double spacing) {
 
 std::int64_t clamp_count(double n) { return n < 9e18 ? static_cast<std::int64_t>(n) : kManyParticles; }
 
-// "must be in [lo, hi] unit (got v)" unless lo <= v <= hi (NaN fails too).
-void require_range(const std::string& file, const std::string& field, double value, double lo, double hi,
-                   const char* unit = "") {
-  if (lo <= value && value <= hi) return;
-  std::ostringstream msg;
-  msg << "must be in [" << lo << ", " << hi << "]" << unit << " (got " << value << ")";
-  throw SceneError(file, field, msg.str());
+// Each declared setting of `settings` against its range; `prefix` is its JSON path.
+template <class T>
+void check_setting(const std::string& file, const std::string& field, const T& value, const Range& range,
+                   const char* unit, double spacing) {
+  if constexpr (std::is_same_v<T, Vec3> || std::is_same_v<T, float> || std::is_same_v<T, int> ||
+                std::is_same_v<T, std::int64_t>)
+    check_range(file, field, value, range, unit, spacing);
 }
+#define DECANT_CHECK_SETTING(type, key, value, field, range, unit, meaning) \
+  check_setting(file, prefix + #key, s.key, range, unit, spacing);
 
-void require_vector_range(const std::string& file, const std::string& field, const Vec3& v, double bound,
-                          const char* unit) {
-  const float values[3] = {v.x, v.y, v.z};
-  for (int k = 0; k < 3; ++k)
-    require_range(file, field + "[" + std::to_string(k) + "]", values[k], -bound, bound, unit);
+void check_settings(const std::string& file, const std::string& prefix, const SolverSettings& s) {
+  const double spacing = s.particle_spacing;  // checked before the settings relative to it
+  DECANT_SOLVER_SETTINGS(DECANT_CHECK_SETTING)
+}
+void check_settings(const std::string& file, const std::string& prefix, const BoundsDef& s, double spacing) {
+  DECANT_BOUNDS_SETTINGS(DECANT_CHECK_SETTING)
+}
+void check_settings(const std::string& file, const std::string& prefix, const ContainerDef& s, double spacing) {
+  DECANT_CONTAINER_SETTINGS(DECANT_CHECK_SETTING)
+}
+void check_settings(const std::string& file, const std::string& prefix, const FluidBlockDef& s, double spacing) {
+  DECANT_FLUID_BLOCK_SETTINGS(DECANT_CHECK_SETTING)
 }
 
 bool valid_name(const std::string& name) {
@@ -286,43 +189,9 @@ void validate_scene(const SceneDef& scene) {
   const SolverSettings& s = scene.solver;
   // Ranges in which the solver is meant to work; each stops a value that breaks it (a
   // time step of 1e30 or 1e-39, a cohesion of 1e30 drive positions to infinity).
-  require_range(f, "solver.time_step", s.time_step, 1e-4, 0.1, " s");
-  require_range(f, "solver.substeps", s.substeps, 1, 100);
-  require_range(f, "solver.iterations", s.iterations, 1, 100);
-  require_range(f, "solver.particle_spacing", s.particle_spacing, 1e-3, 1, " m");
-  if (!(s.smoothing_radius > s.particle_spacing))
-    throw SceneError(f, "solver.smoothing_radius", "must exceed solver.particle_spacing");
-  if (s.smoothing_radius > 3.0f * s.particle_spacing)
-    throw SceneError(f, "solver.smoothing_radius", "must be at most 3 particle spacings (neighbour lists are capped)");
-  require_range(f, "solver.viscosity", s.viscosity, 0, 1);
-  require_range(f, "solver.vorticity", s.vorticity, 0, 1000, " 1/s");
-  require_range(f, "solver.cohesion", s.cohesion, 0, 10);
-  if (!(s.relaxation > 0)) throw SceneError(f, "solver.relaxation", "must be positive");
-  require_range(f, "solver.relaxation", s.relaxation, 0, 1000);
-  if (!(s.over_relaxation > 0 && s.over_relaxation < 2))
-    throw SceneError(f, "solver.over_relaxation", "must be in (0, 2)");
-  require_range(f, "solver.tensile_k", s.tensile_k, 0, 10);
-  if (!(s.tensile_dq > 0 && s.tensile_dq < 1)) throw SceneError(f, "solver.tensile_dq", "must be in (0, 1)");
-  if (s.tensile_n < 1 || s.tensile_n > 8) throw SceneError(f, "solver.tensile_n", "must be in 1..8");
-  if (!(s.collision_distance > 0)) throw SceneError(f, "solver.collision_distance", "must be positive");
-  if (s.collision_distance >= 0.5f * s.particle_spacing)
-    throw SceneError(f, "solver.collision_distance", "must be below half the particle spacing");
-  require_range(f, "solver.wall_friction", s.wall_friction, 0, 1);
-  require_vector_range(f, "solver.gravity", s.gravity, 1000, " m/s^2");
-  require_range(f, "solver.rest_density", s.rest_density, 1, 1e5, " kg/m^3");
-  if (!(s.max_speed > 0)) throw SceneError(f, "solver.max_speed", "must be positive");
-  require_range(f, "solver.max_speed", s.max_speed, 0, 100, " m/s");
-  if (!(s.max_angular_speed > 0)) throw SceneError(f, "solver.max_angular_speed", "must be positive");
-  require_range(f, "solver.max_angular_speed", s.max_angular_speed, 0, 100, " rad/s");
-  if (!(s.jitter >= 0 && s.jitter < 0.5f * s.particle_spacing))
-    throw SceneError(f, "solver.jitter", "must be in [0, half the particle spacing)");
-  require_range(f, "solver.threads", s.threads, 1, limits::kThreads);
-  require_range(f, "solver.max_particles", static_cast<double>(s.max_particles), 1,
-                static_cast<double>(limits::kParticlesCeiling));
-
+  check_settings(f, "solver.", s);
   const BoundsDef& b = scene.bounds;
-  require_vector_range(f, "bounds.min", b.min, 1000, " m");
-  require_vector_range(f, "bounds.max", b.max, 1000, " m");
+  check_settings(f, "bounds.", b, s.particle_spacing);
   if (!(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z))
     throw SceneError(f, "bounds", "min must be below max on every axis");
   const double cells = std::ceil((b.max.x - b.min.x) / s.smoothing_radius + 1) *
@@ -341,16 +210,9 @@ void validate_scene(const SceneDef& scene) {
     if (!valid_name(c.name))
       throw SceneError(f, at + ".name", "must be 1 to 64 characters of A-Z a-z 0-9 _ - . (it names CSV columns)");
     if (!names.insert(c.name).second) throw SceneError(f, at + ".name", "duplicate name '" + c.name + "'");
-    for (int k = 0; k < 3; ++k) {
-      const float v = k == 0 ? c.inner_size.x : k == 1 ? c.inner_size.y : c.inner_size.z;
-      if (!(v > 0)) throw SceneError(f, at + ".inner_size[" + std::to_string(k) + "]", "must be positive");
-    }
-    require_vector_range(f, at + ".inner_size", c.inner_size, 100, " m");
+    check_settings(f, at + ".", c, s.particle_spacing);
     if (!(c.wall_thickness >= s.particle_spacing * 0.5f))
       throw SceneError(f, at + ".wall_thickness", "must be at least half the particle spacing");
-    require_range(f, at + ".wall_thickness", c.wall_thickness, 0, 1, " m");
-    require_vector_range(f, at + ".position", c.position, 1000, " m");
-    require_range(f, at + ".angle", c.angle, -std::numbers::pi, std::numbers::pi, " rad");
     if (c.controllable) ++controllable;
     if (c.role != "" && c.role != "pourer" && c.role != "target")
       throw SceneError(f, at + ".role", "must be \"pourer\" or \"target\", not \"" + c.role + "\"");
@@ -382,6 +244,7 @@ void validate_scene(const SceneDef& scene) {
   for (std::size_t i = 0; i < scene.fluid_blocks.size(); ++i) {
     const FluidBlockDef& blk = scene.fluid_blocks[i];
     const std::string at = "fluid_blocks[" + std::to_string(i) + "]";
+    check_settings(f, at + ".", blk, s.particle_spacing);
     if (!(blk.min.x < blk.max.x && blk.min.y < blk.max.y && blk.min.z < blk.max.z))
       throw SceneError(f, at, "min must be below max on every axis");
     if (blk.min.x < b.min.x || blk.min.y < b.min.y || blk.min.z < b.min.z || blk.max.x > b.max.x ||
@@ -420,51 +283,68 @@ SceneDef load_scene_file(const std::string& path) {
   return parse_scene_json(text, path);
 }
 
+namespace {
+
+// Every declared setting of `s` into the JSON object `out`; empty optional strings (a
+// container's role, the camera) are left out.
+constexpr bool omit_empty = true;
+void write_settings(json& out, const SolverSettings& s) { DECANT_SOLVER_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const BoundsDef& s) { DECANT_BOUNDS_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const ContainerDef& s) { DECANT_CONTAINER_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const FluidBlockDef& s) { DECANT_FLUID_BLOCK_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const SceneDef& s) { DECANT_SCENE_SETTINGS(DECANT_WRITE_SETTING) }
+
+template <class Settings>
+json settings_json(const Settings& s) {
+  json out = json::object();
+  write_settings(out, s);
+  return out;
+}
+
+}  // namespace
+
 std::string scene_to_json(const SceneDef& scene) {
-  auto vec = [](const Vec3& v) { return json::array({v.x, v.y, v.z}); };
-  const SolverSettings& s = scene.solver;
-  json root;
+  json root = settings_json(scene);
   root["version"] = 1;
-  root["solver"] = {{"time_step", s.time_step},
-                    {"substeps", s.substeps},
-                    {"iterations", s.iterations},
-                    {"particle_spacing", s.particle_spacing},
-                    {"smoothing_radius", s.smoothing_radius},
-                    {"viscosity", s.viscosity},
-                    {"vorticity", s.vorticity},
-                    {"cohesion", s.cohesion},
-                    {"relaxation", s.relaxation},
-                    {"over_relaxation", s.over_relaxation},
-                    {"tensile_k", s.tensile_k},
-                    {"tensile_dq", s.tensile_dq},
-                    {"tensile_n", s.tensile_n},
-                    {"collision_distance", s.collision_distance},
-                    {"wall_friction", s.wall_friction},
-                    {"gravity", vec(s.gravity)},
-                    {"rest_density", s.rest_density},
-                    {"max_speed", s.max_speed},
-                    {"max_angular_speed", s.max_angular_speed},
-                    {"jitter", s.jitter},
-                    {"threads", s.threads},
-                    {"seed", s.seed},
-                    {"max_particles", s.max_particles}};
-  root["bounds"] = {{"min", vec(scene.bounds.min)}, {"max", vec(scene.bounds.max)}};
+  root["solver"] = settings_json(scene.solver);
+  root["bounds"] = settings_json(scene.bounds);
   root["containers"] = json::array();
-  for (const ContainerDef& c : scene.containers) {
-    json container = {{"name", c.name},
-                      {"inner_size", vec(c.inner_size)},
-                      {"wall_thickness", c.wall_thickness},
-                      {"position", vec(c.position)},
-                      {"angle", c.angle},
-                      {"controllable", c.controllable}};
-    if (!c.role.empty()) container["role"] = c.role;
-    root["containers"].push_back(container);
-  }
+  for (const ContainerDef& c : scene.containers) root["containers"].push_back(settings_json(c));
   root["fluid_blocks"] = json::array();
-  for (const FluidBlockDef& b : scene.fluid_blocks)
-    root["fluid_blocks"].push_back({{"min", vec(b.min)}, {"max", vec(b.max)}});
-  if (!scene.camera.empty()) root["camera"] = scene.camera;
+  for (const FluidBlockDef& b : scene.fluid_blocks) root["fluid_blocks"].push_back(settings_json(b));
   return root.dump(2) + "\n";
+}
+
+namespace {
+
+// The docs rows of one group of settings; `prefix` is its JSON path.
+void add_rows(std::string& rows, const std::string& prefix, const SolverSettings& defaults) {
+  DECANT_SOLVER_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const BoundsDef& defaults) {
+  DECANT_BOUNDS_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const ContainerDef& defaults) {
+  DECANT_CONTAINER_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const FluidBlockDef& defaults) {
+  DECANT_FLUID_BLOCK_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const SceneDef& defaults) {
+  DECANT_SCENE_SETTINGS(DECANT_SETTING_ROW)
+}
+
+}  // namespace
+
+std::string scene_keys_markdown() {
+  std::string rows = "| key | default | range | meaning |\n|---|---|---|---|\n";
+  rows += "| `version` | `1` | 1 | schema version |\n";
+  add_rows(rows, "solver.", SolverSettings{});
+  add_rows(rows, "bounds.", BoundsDef{});
+  add_rows(rows, "containers[i].", ContainerDef{});
+  add_rows(rows, "fluid_blocks[i].", FluidBlockDef{});
+  add_rows(rows, "", SceneDef{});
+  return rows;
 }
 
 }  // namespace decant

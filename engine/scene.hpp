@@ -4,66 +4,126 @@
 
 #include <array>
 #include <cstdint>
-#include <stdexcept>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "engine/container_shape.hpp"
+#include "engine/setting.hpp"
 #include "engine/input_limits.hpp"
 #include "engine/vec3.hpp"
 
 namespace decant {
 
+// Every scene setting is declared once, here: X(type, key, default, field, range, unit,
+// meaning) (engine/setting.hpp; the range of a vector holds for each component). From
+// these lists come the structs' defaults, the JSON reader and writer and the range checks
+// (scene.cpp) and the key table of scenes/README.md (scene_keys_markdown; a test compares
+// the two). Checks across settings (a container inside the bounds, ...) are in
+// validate_scene.
+#define DECANT_SOLVER_SETTINGS(X)                                                                                      \
+  X(float, time_step, 0.01f, Field::optional, Range::closed(1e-4, 0.1), "s",                                           \
+    "one control step (`decant simulate` steps, `--actions` rows)")                                                    \
+  X(int, substeps, 2, Field::optional, Range::closed(1, 100), "",                                                      \
+    "PBF solves per time step; the container pose is interpolated over them")                                          \
+  X(int, iterations, 4, Field::optional, Range::closed(1, 100), "",                                                    \
+    "density-constraint iterations per substep")                                                                       \
+  X(float, particle_spacing, 0.01815f, Field::optional, Range::closed(1e-3, 1), "m",                                   \
+    "the seeding lattice and rest distance (0.55 × the kernel radius)")                                                \
+  X(float, smoothing_radius, 0.033f, Field::optional, Range::above(1, 3).in_spacings(), "m",                           \
+    "SPH kernel support h, the cell size of the neighbour grid (neighbour lists are capped: at most 3 spacings)")      \
+  X(float, viscosity, 0.1f, Field::optional, Range::closed(0, 1), "",                                                  \
+    "XSPH blend towards the neighbours' velocity, per substep")                                                        \
+  X(float, vorticity, 0.0f, Field::optional, Range::closed(0, 1000), "1/s",                                            \
+    "vorticity confinement ε (acceleration ε·h·(N × ω))")                                                              \
+  X(float, cohesion, 0.1f, Field::optional, Range::closed(0, 10), "",                                                  \
+    "Akinci et al. 2013 cohesion coefficient (0 turns it off)")                                                        \
+  X(float, relaxation, 0.01f, Field::optional, Range::above(0, 1000), "",                                              \
+    "constraint-force mixing ε of λ, relative to a full particle's Σ‖∇C‖²")                                            \
+  X(float, over_relaxation, 1.0f, Field::optional, Range::open(0, 2), "",                                              \
+    "scale of each Jacobi position correction (SOR factor)")                                                           \
+  X(float, tensile_k, 0.1f, Field::optional, Range::closed(0, 10), "",                                                 \
+    "s_corr strength, relative to a full particle's λ scale")                                                          \
+  X(float, tensile_dq, 0.2f, Field::optional, Range::open(0, 1), "",                                                   \
+    "s_corr reference distance Δq, as a fraction of h")                                                                \
+  X(int, tensile_n, 4, Field::optional, Range::closed(1, 8), "",                                                       \
+    "s_corr exponent")                                                                                                 \
+  X(float, collision_distance, 0.0033f, Field::optional, Range::open(0, 0.5).in_spacings(), "m",                       \
+    "particles are kept this far from every wall surface")                                                             \
+  X(float, wall_friction, 0.01f, Field::optional, Range::closed(0, 1), "",                                             \
+    "share of the tangential slip removed at a wall contact")                                                          \
+  X(Vec3, gravity, Vec3(0.0f, 0.0f, -9.8f), Field::optional, Range::closed(-1000, 1000), "m/s^2",                      \
+    "gravitational acceleration")                                                                                      \
+  X(float, rest_density, 1000.0f, Field::optional, Range::closed(1, 1e5), "kg/m^3",                                    \
+    "particle mass = rest_density × spacing³")                                                                         \
+  X(float, max_speed, 1.0f, Field::optional, Range::above(0, 100), "m/s",                                              \
+    "the controllable container's translation limit (an increment is clamped to `max_speed` × `time_step`)")           \
+  X(float, max_angular_speed, 3.0f, Field::optional, Range::above(0, 100), "rad/s",                                    \
+    "its rotation limit")                                                                                              \
+  X(float, jitter, 0.0f, Field::optional, Range::below(0, 0.5).in_spacings(), "m",                                     \
+    "random offset of seeded particles (seeded by `seed`)")                                                            \
+  X(int, threads, 2, Field::optional, Range::closed(1, limits::kThreads), "",                                          \
+    "worker threads (results do not depend on it)")                                                                    \
+  X(std::uint64_t, seed, 0, Field::optional, Range::none(), "",                                                        \
+    "seed of the jitter")                                                                                              \
+  X(std::int64_t, max_particles, limits::kDefaultParticles, Field::optional,                                           \
+    Range::closed(1, limits::kParticlesCeiling), "",                                                                   \
+    "fluid particles plus container boundary samples the scene may create (a memory guard; raise it for larger "       \
+    "scenes)")
+
+#define DECANT_BOUNDS_SETTINGS(X)                                                          \
+  X(Vec3, min, Vec3(-1.0f, -0.5f, 0.0f), Field::optional, Range::closed(-1000, 1000), "m", \
+    "the world box's lower corner; `min.z` is the floor")                                  \
+  X(Vec3, max, Vec3(2.0f, 0.5f, 1.5f), Field::optional, Range::closed(-1000, 1000), "m",   \
+    "its upper corner (above `min` on every axis)")
+
+#define DECANT_CONTAINER_SETTINGS(X)                                                                              \
+  X(std::string, name, "", Field::required, Range::none(), "",                                                    \
+    "unique, 1 to 64 characters of A-Z a-z 0-9 `_ - .` (names the `in_<name>` columns)")                          \
+  X(Vec3, inner_size, Vec3(0.2f, 0.2f, 0.2f), Field::optional, Range::above(0, 100), "m",                         \
+    "inner x, y, z extent")                                                                                       \
+  X(float, wall_thickness, 0.02f, Field::optional, Range::closed(0, 1), "m",                                      \
+    "walls grow outwards, the floor downwards; at least half the particle spacing")                               \
+  X(Vec3, position, Vec3(0.0f, 0.0f, 0.0f), Field::optional, Range::closed(-1000, 1000), "m",                     \
+    "the centre of the inner floor surface")                                                                      \
+  X(float, angle, 0.0f, Field::optional, Range::closed(-std::numbers::pi, std::numbers::pi), "rad",               \
+    "about y through `position`; positive tips the top towards +x")                                               \
+  X(bool, controllable, false, Field::optional, Range::none(), "",                                                \
+    "at most one; `--actions` moves it")                                                                          \
+  X(std::string, role, "", Field::optional, Range::none(), "",                                                    \
+    "`\"pourer\"` (the container skills move; implies `controllable`) or `\"target\"` (the one the pourer pours " \
+    "into; at most one, not controllable); see below")
+
+#define DECANT_FLUID_BLOCK_SETTINGS(X)                                                     \
+  X(Vec3, min, Vec3(), Field::required, Range::none(), "m",                                \
+    "a box filled with particles on the spacing lattice, half a spacing inside its faces") \
+  X(Vec3, max, Vec3(), Field::required, Range::none(), "m",                                \
+    "its upper corner (above `min` on every axis)")
+
+// The top-level settings besides the lists.
+#define DECANT_SCENE_SETTINGS(X)                                                                                  \
+  X(std::string, camera, "", Field::optional, Range::none(), "",                                                  \
+    "the renderer's default view: `side`, `three-quarter` or `ex,ey,ez,tx,ty,tz[,fov]` (empty: side; the engine " \
+    "does not read it)")
+
 struct SolverSettings {
-  float time_step = 0.01f;           // s, one control step
-  int substeps = 2;                  // solver passes per time step
-  int iterations = 4;                // density-constraint iterations per substep
-  float particle_spacing = 0.01815f; // m, lattice of the fluid blocks (rest distance)
-  float smoothing_radius = 0.033f;   // m, SPH kernel support h
-  float viscosity = 0.1f;            // XSPH blend factor per substep
-  float vorticity = 0.0f;            // vorticity confinement epsilon, 1/s (a = eps h N x w)
-  float cohesion = 0.1f;             // Akinci cohesion coefficient
-  float relaxation = 0.01f;          // constraint-force mixing, relative to a full particle
-  float over_relaxation = 1.0f;      // scales each Jacobi position correction (SOR factor)
-  float tensile_k = 0.1f;            // s_corr strength (relative to a full particle)
-  float tensile_dq = 0.2f;           // s_corr reference distance, fraction of h
-  int tensile_n = 4;                 // s_corr exponent
-  float collision_distance = 0.0033f;// m, particles are kept this far from every surface
-  float wall_friction = 0.01f;       // fraction of tangential slip removed at contact
-  Vec3 gravity{0.0f, 0.0f, -9.8f};
-  float rest_density = 1000.0f;      // kg/m^3, sets particle mass = rho0 * spacing^3
-  float max_speed = 1.0f;            // m/s, the controllable container's translation limit
-  float max_angular_speed = 3.0f;    // rad/s, its rotation limit
-  float jitter = 0.0f;               // m, random offset of seeded particles
-  int threads = 2;
-  std::uint64_t seed = 0;
-  // Fluid particles plus container boundary samples the scene may create (memory guard).
-  std::int64_t max_particles = limits::kDefaultParticles;
+  DECANT_SOLVER_SETTINGS(DECANT_SETTING_MEMBER)
 };
 SolverSettings default_solver_settings();
 
 struct BoundsDef {
-  Vec3 min{-1.0f, -0.5f, 0.0f};  // min.z is the floor
-  Vec3 max{2.0f, 0.5f, 1.5f};
+  DECANT_BOUNDS_SETTINGS(DECANT_SETTING_MEMBER)
 };
 
 struct ContainerDef {
-  std::string name;
-  Vec3 inner_size{0.2f, 0.2f, 0.2f};  // inner x, y, z extent
-  float wall_thickness = 0.02f;        // walls grow outwards, the floor downwards
-  Vec3 position{0.0f, 0.0f, 0.0f};     // centre of the inner floor surface
-  float angle = 0.0f;                  // rotation about y through position
-  bool controllable = false;
-  // "pourer" (the controllable container skills move), "target" (the one they pour into)
-  // or "" (no role). See scenes/README.md for the rule when no role is given.
-  std::string role;
+  DECANT_CONTAINER_SETTINGS(DECANT_SETTING_MEMBER)
 
   ContainerShape shape() const { return {inner_size, wall_thickness}; }
   Pose pose() const { return {position.x, position.y, position.z, angle}; }
 };
 
 struct FluidBlockDef {
-  Vec3 min, max;
+  DECANT_FLUID_BLOCK_SETTINGS(DECANT_SETTING_MEMBER)
 };
 // Lattice points per axis that make_initial_state seeds a block with (64-bit, so that a
 // huge block cannot wrap around; call on a validated scene).
@@ -74,9 +134,7 @@ struct SceneDef {
   BoundsDef bounds;
   std::vector<ContainerDef> containers;
   std::vector<FluidBlockDef> fluid_blocks;
-  // The renderer's default view: "side", "three-quarter" or "ex,ey,ez,tx,ty,tz[,fov]";
-  // empty: the renderer's own default. The engine does not read it.
-  std::string camera;
+  DECANT_SCENE_SETTINGS(DECANT_SETTING_MEMBER)
   std::string source = "<memory>";  // file the scene came from, for messages
 
   // Index of the controllable container, or -1.
@@ -86,16 +144,9 @@ struct SceneDef {
   int target_index() const;
 };
 
-// A scene that is malformed; `field` is a JSON path such as "containers[1].inner_size".
-class SceneError : public std::runtime_error {
- public:
-  SceneError(std::string file, std::string field, const std::string& message);
-  const std::string& file() const { return file_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_, field_;
-};
+// A scene that is malformed: names the file and the field, a JSON path such as
+// "containers[1].inner_size" (the error of every JSON input).
+using SceneError = FieldError;
 
 // Parses and validates; throws SceneError naming the file and field.
 SceneDef load_scene_file(const std::string& path);
@@ -110,7 +161,9 @@ struct ParticleBudget {
   std::int64_t total() const { return fluid + boundary; }
 };
 ParticleBudget particle_budget(const SceneDef& scene);
-// The scene back as JSON text (every field, defaults included).
+// The scene back as JSON text (every field, defaults included; empty strings left out).
 std::string scene_to_json(const SceneDef& scene);
+// The rows of the key table in scenes/README.md, from the declarations above.
+std::string scene_keys_markdown();
 
 }  // namespace decant

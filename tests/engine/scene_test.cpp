@@ -80,6 +80,52 @@ TEST(SceneValidation, SerialisedSceneParsesBackToTheSameScene) {
   EXPECT_THROW(parse_scene_json(R"({"camera": 3, "containers": [], "fluid_blocks": []})", "c"), SceneError);
 }
 
+// A scene in which every declared setting differs from its default, written and read
+// back, equals the original setting by setting: the writer and the reader cover each one
+// (a setting added to a declaration and not set here fails the first check).
+TEST(SceneValidation, EverySettingSurvivesTheWriterAndTheReader) {
+  SceneDef scene = load_scene_file("scenes/pour_water.json");
+  SolverSettings& s = scene.solver;
+  s.time_step = 0.005f, s.substeps = 3, s.iterations = 5, s.particle_spacing = 0.0182f, s.smoothing_radius = 0.034f;
+  s.viscosity = 0.2f, s.vorticity = 5, s.cohesion = 0.2f, s.relaxation = 0.02f, s.over_relaxation = 1.2f;
+  s.tensile_k = 0.2f, s.tensile_dq = 0.25f, s.tensile_n = 3, s.collision_distance = 0.003f, s.wall_friction = 0.02f;
+  s.gravity = {0.1f, 0.0f, -9.7f}, s.rest_density = 990, s.max_speed = 10.5f, s.max_angular_speed = 9;
+  s.jitter = 0.001f, s.threads = 3, s.seed = 7, s.max_particles = 1'000'000;
+  scene.bounds.max.z = 1.4f;
+  scene.containers[0].wall_thickness = 0.021f;
+  scene.containers[0].angle = 0.05f;
+  scene.camera = "three-quarter";
+  validate_scene(scene);
+  const SceneDef again = parse_scene_json(scene_to_json(scene), "again.json");
+#define EXPECT_SETTING_SURVIVES(type, key, value, field, range, unit, meaning) \
+  EXPECT_FALSE(original.key == defaults.key) << #key " is not exercised";      \
+  EXPECT_TRUE(copy.key == original.key) << #key;
+  {
+    const SolverSettings &original = scene.solver, &copy = again.solver, defaults;
+    DECANT_SOLVER_SETTINGS(EXPECT_SETTING_SURVIVES)
+  }
+  {
+    const BoundsDef &original = scene.bounds, &copy = again.bounds, defaults;
+    DECANT_BOUNDS_SETTINGS(EXPECT_SETTING_SURVIVES)
+  }
+  {
+    const ContainerDef &original = scene.containers[0], &copy = again.containers.at(0), defaults;
+    DECANT_CONTAINER_SETTINGS(EXPECT_SETTING_SURVIVES)
+  }
+  {
+    const FluidBlockDef &original = scene.fluid_blocks[0], &copy = again.fluid_blocks.at(0), defaults;
+    DECANT_FLUID_BLOCK_SETTINGS(EXPECT_SETTING_SURVIVES)
+  }
+  {
+    const SceneDef &original = scene, &copy = again, defaults;
+    DECANT_SCENE_SETTINGS(EXPECT_SETTING_SURVIVES)
+  }
+#undef EXPECT_SETTING_SURVIVES
+  EXPECT_EQ(again.containers.size(), scene.containers.size());
+  EXPECT_EQ(again.fluid_blocks.size(), scene.fluid_blocks.size());
+  EXPECT_EQ(scene_to_json(again), scene_to_json(scene));
+}
+
 TEST(InitialState, FluidBlocksAreFilledOnTheSpacingLattice) {
   SceneDef scene;
   scene.solver.particle_spacing = 0.02f;

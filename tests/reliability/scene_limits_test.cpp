@@ -5,6 +5,10 @@
 // blocks, NUL and CR in names, and a camera that only `render` refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
 #include "engine/scene.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
@@ -42,6 +46,65 @@ TEST(SceneLimits, ValuesThatAbortedInEmbreeAreRefusedNamingTheField) {
   EXPECT_NE(refusal(with_solver("max_speed", 1e30)).find("solver.max_speed: must be in"), std::string::npos);
   EXPECT_NE(refusal(with_solver("max_angular_speed", 0)).find("solver.max_angular_speed"), std::string::npos);
   EXPECT_EQ(refusal(with_solver("time_step", 0.005)), "");  // an ordinary value still passes
+}
+
+// Values just outside one end of a declared range: the end itself when it is open, the
+// next representable value past it when it is closed.
+template <class T>
+std::vector<json> just_outside(const Range& r, double spacing) {
+  if (r.any) return {};
+  if constexpr (std::is_floating_point_v<T> || std::is_same_v<T, Vec3>) {
+    const float scale = static_cast<float>(r.spacings ? spacing : 1);
+    const float lo = static_cast<float>(r.lo) * scale, hi = static_cast<float>(r.hi) * scale;
+    const float below = r.lo_open ? lo : std::nextafter(lo, -INFINITY);
+    const float above = r.hi_open ? hi : std::nextafter(hi, INFINITY);
+    if constexpr (std::is_same_v<T, Vec3>)
+      return {json::array({below, 0, 0}), json::array({above, 0, 0})};
+    else
+      return {below, above};
+  } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    return {static_cast<std::int64_t>(r.lo) - (r.lo_open ? 0 : 1), static_cast<std::int64_t>(r.hi) + (r.hi_open ? 0 : 1)};
+  }
+  return {};
+}
+
+// Every declared range is enforced at both ends, naming the field: the declarations of
+// scene.hpp and the checks cannot drift apart.
+TEST(SceneLimits, EveryDeclaredRangeIsEnforcedAtBothEnds) {
+  const json shipped = testing::shipped_scene();
+  const double spacing = shipped["solver"]["particle_spacing"].get<double>();
+  int checked = 0, ranges = 0;
+  const auto expect_refused = [&](json scene, const std::string& field, json& slot, const json& value) {
+    slot = value;
+    const std::string message = refusal(scene);
+    EXPECT_NE(message.find("hostile.json: " + field), std::string::npos) << field << " = " << value << ": " << message;
+    ++checked;
+  };
+#define EXPECT_RANGE_ENFORCED(type, key, value, field, range, unit, meaning)          \
+  ranges += !(range).any;                                                             \
+  for (const json& v : just_outside<type>(range, spacing)) {                          \
+    json scene = shipped;                                                             \
+    const std::string at = prefix + #key + (std::is_same_v<type, Vec3> ? "[0]" : ""); \
+    expect_refused(scene, at, object_of(scene)[#key], v);                             \
+  }
+  {
+    const std::string prefix = "solver.";
+    const auto object_of = [](json& scene) -> json& { return scene["solver"]; };
+    DECANT_SOLVER_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+  {
+    const std::string prefix = "bounds.";
+    const auto object_of = [](json& scene) -> json& { return scene["bounds"]; };
+    DECANT_BOUNDS_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+  {
+    const std::string prefix = "containers[0].";
+    const auto object_of = [](json& scene) -> json& { return scene["containers"][0]; };
+    DECANT_CONTAINER_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+#undef EXPECT_RANGE_ENFORCED
+  EXPECT_EQ(checked, 2 * ranges);  // both ends of each
+  EXPECT_GT(ranges, 0);
 }
 
 TEST(SceneLimits, IntegersAreNeverNarrowed) {

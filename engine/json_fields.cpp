@@ -1,0 +1,120 @@
+#include "engine/json_fields.hpp"
+
+#include <climits>
+#include <cmath>
+
+namespace decant {
+
+using nlohmann::json;
+
+json parse_json_text(const std::string& text, const std::string& file) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
+    throw FieldError(file, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+JsonFields::JsonFields(const json& object, std::string path, const std::string& file)
+    : object_(object), path_(std::move(path)), file_(file) {
+  if (!object_.is_object()) fail(path_.empty() ? "(top level)" : path_, "expected an object");
+}
+
+void JsonFields::fail(const std::string& at, const std::string& reason) const { throw FieldError(file_, at, reason); }
+
+const json* JsonFields::find(const char* key) {
+  seen_.insert(key);
+  auto it = object_.find(key);
+  return it == object_.end() ? nullptr : &*it;
+}
+
+void JsonFields::finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it)
+    if (!seen_.count(it.key())) fail(field(it.key()), "unknown key");
+}
+
+void JsonFields::pair(const char* key, double& a, double& b, double lo, double hi, bool ordered) {
+  if (const json* v = find(key)) {
+    if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+      fail(field(key), "expected [a, b]");
+    parse((*v)[0], field(key) + "[0]", a, Range::closed(lo, hi));
+    parse((*v)[1], field(key) + "[1]", b, Range::closed(lo, hi));
+    if (ordered && a > b) fail(field(key), "expected [a, b] with a <= b");
+  }
+}
+
+void JsonFields::object_text(const char* key, std::string& out) {
+  if (const json* v = find(key)) {
+    if (!v->is_object()) fail(field(key), "expected a JSON object of model options");
+    out = v->dump();
+  }
+}
+
+void JsonFields::parse(const json& v, const std::string& at, double& out, const Range& range) const {
+  if (!v.is_number()) fail(at, "expected a number, got " + std::string(v.type_name()));
+  out = v.get<double>();
+  if (!std::isfinite(out)) fail(at, "must be finite");
+  check_range(file_, at, out, range);
+}
+
+void JsonFields::parse(const json& v, const std::string& at, float& out, const Range& range) const {
+  if (!v.is_number()) fail(at, "expected a number, got " + std::string(v.type_name()));
+  out = v.get<float>();
+  if (!std::isfinite(out)) fail(at, "must be finite");
+  check_range(file_, at, out, range);
+}
+
+void JsonFields::parse(const json& v, const std::string& at, std::int64_t& out, const Range& range) const {
+  if (!v.is_number_integer()) fail(at, "expected an integer, got " + std::string(v.type_name()));
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t{INT64_MAX})
+    fail(at, range.any ? "integer out of range" : "must be in " + range.text() + " (got " + v.dump() + ")");
+  out = v.get<std::int64_t>();
+  check_range(file_, at, static_cast<double>(out), range);
+}
+
+void JsonFields::parse(const json& v, const std::string& at, int& out, const Range& range) const {
+  std::int64_t wide = 0;
+  parse(v, at, wide, range);
+  if (wide < INT_MIN || wide > INT_MAX) fail(at, "integer " + std::to_string(wide) + " out of range");
+  out = static_cast<int>(wide);
+}
+
+void JsonFields::parse(const json& v, const std::string& at, std::uint64_t& out, const Range&) const {
+  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
+    fail(at, "expected a non-negative integer, got " + std::string(v.type_name()));
+  out = v.get<std::uint64_t>();
+}
+
+void JsonFields::parse(const json& v, const std::string& at, bool& out, const Range&) const {
+  if (!v.is_boolean()) fail(at, "expected true or false, got " + std::string(v.type_name()));
+  out = v.get<bool>();
+}
+
+void JsonFields::parse(const json& v, const std::string& at, std::string& out, const Range&) const {
+  if (!v.is_string()) fail(at, "expected a string, got " + std::string(v.type_name()));
+  out = v.get<std::string>();
+}
+
+void JsonFields::parse(const json& v, const std::string& at, Vec3& out, const Range& range) const {
+  if (!v.is_array() || v.size() != 3) fail(at, "expected an array of 3 numbers");
+  parse(v[0], at + "[0]", out.x, range);
+  parse(v[1], at + "[1]", out.y, range);
+  parse(v[2], at + "[2]", out.z, range);
+}
+
+void JsonFields::parse(const json& v, const std::string& at, std::vector<std::string>& out, const Range&) const {
+  if (!v.is_array()) fail(at, "expected an array of strings, got " + std::string(v.type_name()));
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    items.emplace_back();
+    parse(v[i], at + "[" + std::to_string(i) + "]", items.back(), Range::none());
+  }
+  out = std::move(items);
+}
+
+void write_setting(json& out, const char* key, const std::string& value, Field field, bool omit_empty) {
+  if (field == Field::json_object) out[key] = json::parse(value);
+  else if (field == Field::required || !omit_empty || !value.empty()) out[key] = value;
+}
+
+}  // namespace decant

@@ -29,10 +29,15 @@ struct Execution {
   std::string note;
 };
 
+// The settings of executing a plan an experiment configuration sets ("execution"):
+// X(type, key, default, field, range, unit, meaning) (engine/setting.hpp).
+#define DECANT_EXECUTION_SETTINGS(X)                                                                                \
+  X(int, settle_steps, 50, Field::optional, Range::closed(0, 100'000), "",                                          \
+    "steps with the pourer held still after the plan before judging, so that water in flight lands (in the target " \
+    "or on the floor) before it is counted")
+
 struct ExecutionSettings {
-  // Steps with the pourer held still after the plan before judging, so that water in
-  // flight lands (in the target or on the floor) before it is counted.
-  int settle_steps = 50;
+  DECANT_EXECUTION_SETTINGS(DECANT_SETTING_MEMBER)
 };
 
 // Runs `plan` from the simulation's current state. `observer` sees every engine step.

@@ -17,6 +17,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
 #include "engine/input_limits.hpp"
+#include "engine/json_fields.hpp"
 #include "engine/output_lock.hpp"
 #include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
@@ -35,11 +36,12 @@ namespace fs = std::filesystem;
 
 ExperimentConfig default_experiment_config() {
   ExperimentConfig c;
-  c.skills = {
-      {"move_pourer", "kinematic_move_pourer", "", "{}", 1.0, 0.08},
-      {"pour", "random_forest", "pour_prior", R"({"trees":100,"max_depth":20})", 1.0, 0.3},
-  };
-  c.mde_options = R"({"nu":2.5,"restarts":2})";
+  SkillConfig move{.name = "move_pourer", .model = "kinematic_move_pourer"};
+  move.d_max = 0.08;
+  SkillConfig pour{.name = "pour", .model = "random_forest", .initial_model = "pour_prior"};
+  pour.model_options = R"({"trees":100,"max_depth":20})";
+  pour.d_max = 0.3;
+  c.skills = {move, pour};
   return c;
 }
 
@@ -47,140 +49,64 @@ ExperimentConfig default_experiment_config() {
 
 namespace {
 
-class ConfigReader {
- public:
-  ConfigReader(const json& object, std::string path, const std::string& source)
-      : object_(object), path_(std::move(path)), source_(source) {
-    if (!object_.is_object()) fail(path_.empty() ? "(top level)" : path_, "expected an object");
-  }
-  [[noreturn]] void fail(const std::string& field, const std::string& why) const {
-    throw std::invalid_argument(source_ + ": " + field + ": " + why);
-  }
-  std::string at(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
-  const json* find(const char* key) {
-    seen_.insert(key);
-    auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
-  // A finite number in [lo, hi].
-  void number(const char* key, double& out, double lo, double hi) {
-    if (const json* v = find(key)) {
-      if (!v->is_number()) fail(at(key), "expected a number");
-      out = v->get<double>();
-      check_range(at(key), out, lo, hi);
-    }
-  }
-  // An integer in [lo, hi], read at full width (4294967297 is out of range, not 1).
-  void integer(const char* key, int& out, int lo, int hi) {
-    if (const json* v = find(key)) {
-      if (!v->is_number_integer()) fail(at(key), "expected an integer");
-      const bool too_large = v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi);
-      const std::int64_t wide = too_large ? std::int64_t{hi} + 1 : v->get<std::int64_t>();
-      if (wide < lo || wide > hi)
-        fail(at(key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + v->dump() + ")");
-      out = static_cast<int>(wide);
-    }
-  }
-  void boolean(const char* key, bool& out) {
-    if (const json* v = find(key)) {
-      if (!v->is_boolean()) fail(at(key), "expected true or false");
-      out = v->get<bool>();
-    }
-  }
-  void seed(const char* key, std::uint64_t& out) {
-    if (const json* v = find(key)) {
-      if (!v->is_number_unsigned()) fail(at(key), "expected a non-negative integer");
-      out = v->get<std::uint64_t>();
-    }
-  }
-  void text(const char* key, std::string& out) {
-    if (const json* v = find(key)) {
-      if (!v->is_string()) fail(at(key), "expected a string");
-      out = v->get<std::string>();
-    }
-  }
-  void object_text(const char* key, std::string& out) {
-    if (const json* v = find(key)) {
-      if (!v->is_object()) fail(at(key), "expected a JSON object of model options");
-      out = v->dump();
-    }
-  }
-  // [a, b], both in [lo, hi]; a range (a <= b) unless `ordered` is false.
-  void pair(const char* key, double& a, double& b, double lo, double hi, bool ordered = true) {
-    if (const json* v = find(key)) {
-      if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
-        fail(at(key), "expected [a, b]");
-      a = (*v)[0].get<double>();
-      b = (*v)[1].get<double>();
-      check_range(at(key) + "[0]", a, lo, hi);
-      check_range(at(key) + "[1]", b, lo, hi);
-      if (ordered && a > b) fail(at(key), "expected [a, b] with a <= b");
-    }
-  }
-  void check_range(const std::string& field, double value, double lo, double hi) const {
-    if (!(lo <= value && value <= hi)) {
-      std::ostringstream msg;
-      msg << "must be in [" << lo << ", " << hi << "] (got " << value << ")";
-      fail(field, msg.str());
-    }
-  }
-  void finish() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (!seen_.count(it.key())) fail(at(it.key().c_str()), "unknown key");
-  }
+// Every declared option of one JSON object into `out`, each checked against its range.
+void read_settings(JsonFields& r, ExperimentConfig& out) { DECANT_EXPERIMENT_SETTINGS(DECANT_READ_CHECKED_SETTING) }
+void read_settings(JsonFields& r, SkillConfig& out) { DECANT_SKILL_SETTINGS(DECANT_READ_CHECKED_SETTING) }
+void read_settings(JsonFields& r, PlannerSettings& out) { DECANT_PLANNER_SETTINGS(DECANT_READ_CHECKED_SETTING) }
+void read_settings(JsonFields& r, ExecutionSettings& out) { DECANT_EXECUTION_SETTINGS(DECANT_READ_CHECKED_SETTING) }
 
- private:
-  const json& object_;
-  std::string path_;
-  const std::string& source_;
-  std::set<std::string> seen_;
-};
+// Every declared option of `s` into the JSON object `out`, empty strings included.
+constexpr bool omit_empty = false;
+void write_settings(json& out, const ExperimentConfig& s) { DECANT_EXPERIMENT_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const SkillConfig& s) { DECANT_SKILL_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const PlannerSettings& s) { DECANT_PLANNER_SETTINGS(DECANT_WRITE_SETTING) }
+void write_settings(json& out, const ExecutionSettings& s) { DECANT_EXECUTION_SETTINGS(DECANT_WRITE_SETTING) }
+
+template <class Settings>
+json settings_json(const Settings& s) {
+  json out = json::object();
+  write_settings(out, s);
+  return out;
+}
+
+// The docs rows of one group of options; `prefix` is its JSON path.
+void add_rows(std::string& rows, const std::string& prefix, const ExperimentConfig& defaults) {
+  DECANT_EXPERIMENT_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const SkillConfig& defaults) {
+  DECANT_SKILL_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const PlannerSettings& defaults) {
+  DECANT_PLANNER_SETTINGS(DECANT_SETTING_ROW)
+}
+void add_rows(std::string& rows, const std::string& prefix, const ExecutionSettings& defaults) {
+  DECANT_EXECUTION_SETTINGS(DECANT_SETTING_ROW)
+}
 
 }  // namespace
 
 // Every number is checked against the range it is meant for before any work, so that a
 // bad value fails at once, not after minutes of collection (README, "Input limits").
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
-  constexpr int kMaxGoals = 100'000;
+  const json root = parse_json_text(text, source);
   ExperimentConfig c = default_experiment_config();
-  ConfigReader r(root, "", source);
-  r.text("scene", c.scene);
+  JsonFields r(root, "", source);
+  read_settings(r, c);
   if (c.scene.empty()) r.fail("scene", "must name a scene file");
-  r.integer("rounds", c.rounds, 1, kMaxRounds);
-  r.seed("seed", c.seed);
-  r.integer("threads", c.threads, 1, limits::kThreads);
-  r.integer("collect_f", c.collect_f, 0, kMaxGoals);
-  r.integer("collect_mde", c.collect_mde, 2, kMaxGoals);
-  r.number("validation_fraction", c.validation_fraction, 0, 1);
-  if (c.validation_fraction >= 1) r.fail("validation_fraction", "must be in [0, 1)");
-  r.integer("test_goals", c.test_goals, 0, kMaxGoals);
-  r.text("mde_model", c.mde_model);
-  r.object_text("mde_options", c.mde_options);
   if (const json* skills = r.find("skills")) {
     if (!skills->is_object()) r.fail("skills", "expected an object of skills");
     for (auto it = skills->begin(); it != skills->end(); ++it) {
       auto found = std::find_if(c.skills.begin(), c.skills.end(), [&](const SkillConfig& s) { return s.name == it.key(); });
       if (found == c.skills.end()) {
-        c.skills.push_back({it.key(), "", "", "{}", 1.0, 0.1});
+        c.skills.push_back({.name = it.key()});
         found = c.skills.end() - 1;
       }
-      ConfigReader sr(*it, "skills." + it.key(), source);
+      JsonFields sr(*it, "skills." + it.key(), source);
       if (const json* e = sr.find("enabled"); e && !skill_enabled(*e, source, "skills." + it.key() + ".enabled")) {
         c.skills.erase(found);  // "enabled": false drops a default skill
         continue;
       }
-      sr.text("model", found->model);
-      sr.text("initial_model", found->initial_model);
-      sr.object_text("model_options", found->model_options);
-      sr.number("beta", found->beta, 0, 100);
-      sr.number("d_max", found->d_max, 0, 1e6);
-      if (!(found->d_max > 0)) sr.fail(sr.at("d_max"), "must be positive");
+      read_settings(sr, *found);
       sr.finish();
       if (found->model.empty()) r.fail("skills." + it.key() + ".model", "is required");
     }
@@ -188,29 +114,15 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const json* only = r.find("skills_only")) keep_only_skills(*only, c.skills, source);
   if (c.skills.empty()) r.fail("skills", "no skill is left to plan with");
   if (const json* p = r.find("planner")) {
-    ConfigReader pr(*p, "planner", source);
-    PlannerSettings& s = c.planner;
-    pr.number("weight", s.weight, 0, 1000);
-    pr.integer("samples_per_skill", s.samples_per_skill, 1, 100'000);
-    pr.integer("max_expansions", s.max_expansions, 1, 10'000'000);
-    pr.integer("max_depth", s.max_depth, 1, 1000);
-    pr.number("timeout_seconds", s.timeout_seconds, 0, 7 * 86400.0);
-    if (!(s.timeout_seconds > 0)) pr.fail(pr.at("timeout_seconds"), "must be positive");
-    pr.number("duplicate_distance", s.duplicate_distance, 0, 10);
+    JsonFields pr(*p, "planner", source);
+    read_settings(pr, c.planner);
     // Every expansion keeps samples_per_skill children per skill: bound the search's memory.
-    if (static_cast<double>(s.samples_per_skill) * s.max_expansions > 1e7)
+    if (static_cast<double>(c.planner.samples_per_skill) * c.planner.max_expansions > 1e7)
       pr.fail("planner", "samples_per_skill x max_expansions must be at most 10 million edges per plan");
-    pr.number("simulated_edge_cost", s.simulated_edge_cost, 0, 1e6);
-    if (const json* v = pr.find("simulation_budget_steps")) {
-      if (!v->is_number_integer() || v->get<std::int64_t>() < 0 || v->get<std::int64_t>() > 1'000'000'000'000)
-        pr.fail("planner.simulation_budget_steps", "expected an integer in 0..10^12");
-      s.simulation_budget_steps = v->get<std::int64_t>();
-    }
-    pr.number("simulation_budget_seconds", s.simulation_budget_seconds, 0, 7 * 86400.0);
     pr.finish();
   }
   if (const json* t = r.find("tasks")) {
-    ConfigReader tr(*t, "tasks", source);
+    JsonFields tr(*t, "tasks", source);
     tr.pair("box_x", c.regions.x_min, c.regions.x_max, -100, 100);
     tr.pair("box_z", c.regions.z_min, c.regions.z_max, -100, 100);
     tr.pair("water_share", c.regions.share_min, c.regions.share_max, 0, 1);
@@ -225,18 +137,9 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     tr.finish();
   }
   if (const json* e = r.find("execution")) {
-    ConfigReader er(*e, "execution", source);
-    er.integer("settle_steps", c.execution.settle_steps, 0, 100'000);
+    JsonFields er(*e, "execution", source);
+    read_settings(er, c.execution);
     er.finish();
-  }
-  r.boolean("simulator", c.simulator);
-  r.boolean("allow_unfitted", c.allow_unfitted);
-  if (const json* p = r.find("plugins")) {
-    if (!p->is_array()) r.fail("plugins", "expected an array of paths");
-    for (const json& v : *p) {
-      if (!v.is_string()) r.fail("plugins", "expected an array of paths");
-      c.plugins.push_back(v.get<std::string>());
-    }
   }
   r.finish();
   return c;
@@ -254,49 +157,29 @@ ExperimentConfig load_experiment_config(const std::string& path) {
 
 std::string experiment_config_to_json(const ExperimentConfig& c) {
   json skills = json::object();
-  for (const SkillConfig& s : c.skills)
-    skills[s.name] = {{"model", s.model},
-                      {"initial_model", s.initial_model},
-                      {"model_options", json::parse(s.model_options)},
-                      {"beta", s.beta},
-                      {"d_max", s.d_max}};
+  for (const SkillConfig& s : c.skills) skills[s.name] = settings_json(s);
   mark_dropped_defaults(skills, c.skills);
-  const json root = {
-      {"scene", c.scene},
-      {"rounds", c.rounds},
-      {"seed", c.seed},
-      {"threads", c.threads},
-      {"collect_f", c.collect_f},
-      {"collect_mde", c.collect_mde},
-      {"validation_fraction", c.validation_fraction},
-      {"test_goals", c.test_goals},
-      {"mde_model", c.mde_model},
-      {"mde_options", json::parse(c.mde_options)},
-      {"skills", skills},
-      {"planner",
-       {{"weight", c.planner.weight},
-        {"samples_per_skill", c.planner.samples_per_skill},
-        {"max_expansions", c.planner.max_expansions},
-        {"max_depth", c.planner.max_depth},
-        {"timeout_seconds", c.planner.timeout_seconds},
-        {"duplicate_distance", c.planner.duplicate_distance},
-        {"simulated_edge_cost", c.planner.simulated_edge_cost},
-        {"simulation_budget_steps", c.planner.simulation_budget_steps},
-        {"simulation_budget_seconds", c.planner.simulation_budget_seconds}}},
-      {"tasks",
-       {{"box_x", {c.regions.x_min, c.regions.x_max}},
-        {"box_z", {c.regions.z_min, c.regions.z_max}},
-        {"water_share", {c.regions.share_min, c.regions.share_max}},
-        {"box_tolerance", c.box_limits.tolerance},
-        {"water_tolerance", c.water_limits.tolerance},
-        {"max_spill", c.box_limits.max_spill},
-        {"pour_point", {c.pour_point.x, c.pour_point.z}}}},
-      {"execution", {{"settle_steps", c.execution.settle_steps}}},
-      {"simulator", c.simulator},
-      {"allow_unfitted", c.allow_unfitted},
-      {"plugins", c.plugins},
-  };
+  json root = settings_json(c);
+  root["skills"] = skills;
+  root["planner"] = settings_json(c.planner);
+  root["tasks"] = {{"box_x", {c.regions.x_min, c.regions.x_max}},
+                   {"box_z", {c.regions.z_min, c.regions.z_max}},
+                   {"water_share", {c.regions.share_min, c.regions.share_max}},
+                   {"box_tolerance", c.box_limits.tolerance},
+                   {"water_tolerance", c.water_limits.tolerance},
+                   {"max_spill", c.box_limits.max_spill},
+                   {"pour_point", {c.pour_point.x, c.pour_point.z}}};
+  root["execution"] = settings_json(c.execution);
   return root.dump(2) + "\n";
+}
+
+std::string experiment_options_markdown() {
+  std::string rows = "| key | default | range | meaning |\n|---|---|---|---|\n";
+  add_rows(rows, "", ExperimentConfig{});
+  add_rows(rows, "skills.<name>.", SkillConfig{});
+  add_rows(rows, "planner.", PlannerSettings{});
+  add_rows(rows, "execution.", ExecutionSettings{});
+  return rows;
 }
 
 // --- Summaries ------------------------------------------------------------------------

@@ -15,53 +15,86 @@
 
 namespace decant::planning {
 
+// Rounds an experiment may run (configuration and --rounds), and goals per phase.
+inline constexpr int kMaxRounds = 100;
+inline constexpr int kMaxGoals = 100'000;
+
+// Every experiment option is declared once: X(type, key, default, field, range, unit,
+// meaning) (engine/setting.hpp). From these lists (and DECANT_PLANNER_SETTINGS,
+// DECANT_EXECUTION_SETTINGS) come the structs' defaults, the reader and writer of the
+// configuration (experiment.cpp) with its range checks, and the option table of
+// planners/README.md (experiment_options_markdown; a test compares the two).
+// `skills.<name>`: one skill's models and precondition; the defaults of a skill the
+// configuration adds (default_experiment_config() has the paper's two).
+#define DECANT_SKILL_SETTINGS(X)                                                                        \
+  X(std::string, model, "", Field::optional, Range::none(), "",                                         \
+    "the effect model once fitted (e.g. `random_forest`); required for a skill the configuration adds") \
+  X(std::string, initial_model, "", Field::optional, Range::none(), "",                                 \
+    "the model before `model` has data (e.g. `pour_prior`); empty: `model` from the start")             \
+  X(std::string, model_options, "{}", Field::json_object, Range::none(), "",                            \
+    "options of `model` (a JSON object)")                                                               \
+  X(double, beta, 1.0, Field::optional, Range::closed(0, 100), "",                                      \
+    "β of the precondition μ + β·σ < d_max")                                                            \
+  X(double, d_max, 0.1, Field::optional, Range::above(0, 1e6), "",                                      \
+    "d_max of the precondition")
+
+// The top level (besides `skills`, `skills_only`, `planner`, `tasks` and `execution`).
+#define DECANT_EXPERIMENT_SETTINGS(X)                                                                               \
+  X(std::string, scene, "scenes/pour_water.json", Field::optional, Range::none(), "",                               \
+    "the scene file")                                                                                               \
+  X(int, rounds, 1, Field::optional, Range::closed(1, kMaxRounds), "",                                              \
+    "rounds of D_MDE collection, fitting and testing (round 1 collects D_f first)")                                 \
+  X(std::uint64_t, seed, 0, Field::optional, Range::none(), "",                                                     \
+    "every goal and sampler seed derives from it")                                                                  \
+  X(int, threads, 2, Field::optional, Range::closed(1, limits::kThreads), "",                                       \
+    "engine threads (results do not depend on it)")                                                                 \
+  X(int, collect_f, 20, Field::optional, Range::closed(0, kMaxGoals), "",                                           \
+    "N_f: WaterInBox goals planned with the prior models (the data the Pour model learns from)")                    \
+  X(int, collect_mde, 100, Field::optional, Range::closed(2, kMaxGoals), "",                                        \
+    "N_MDE: goals alternating BoxAtLocation and WaterInBox, planned with the updated models")                       \
+  X(double, validation_fraction, 0.1, Field::optional, Range::below(0, 1), "",                                      \
+    "share of D_MDE held out to validate the MDEs")                                                                 \
+  X(int, test_goals, 50, Field::optional, Range::closed(0, kMaxGoals), "",                                          \
+    "test goals per task, planned with and without preconditions")                                                  \
+  X(std::string, mde_model, "gaussian_process_mde", Field::optional, Range::none(), "",                             \
+    "the MDE of every skill")                                                                                       \
+  X(std::string, mde_options, R"({"nu":2.5,"restarts":2})", Field::json_object, Range::none(), "",                  \
+    "options of `mde_model` (a JSON object)")                                                                       \
+  X(bool, simulator, false, Field::optional, Range::none(), "",                                                     \
+    "adds the third test planner, \"ours + simulator\": the engine as every skill's model of last resort")          \
+  X(bool, allow_unfitted, false, Field::optional, Range::none(), "",                                                \
+    "a model or MDE the data cannot fit (fewer than two distinct transitions) is listed in the results instead of " \
+    "stopping the experiment")                                                                                      \
+  X(std::vector<std::string>, plugins, {}, Field::optional, Range::none(), "",                                      \
+    "extra plugin libraries or folders")
+
 struct SkillConfig {
   std::string name;
-  std::string model;          // effect model used once fitted (e.g. "random_forest")
-  std::string initial_model;  // used before `model` has data (e.g. "pour_prior"); may be empty
-  std::string model_options = "{}";
-  double beta = 1.0, d_max = 0.1;
+  DECANT_SKILL_SETTINGS(DECANT_SETTING_MEMBER)
 };
 
 struct ExperimentConfig {
-  std::string scene = "scenes/pour_water.json";
-  int rounds = 1;
-  std::uint64_t seed = 0;
-  int threads = 2;
-  int collect_f = 20;      // N_f goals (WaterInBox: the data the Pour model learns from)
-  int collect_mde = 100;   // N_MDE goals, alternating BoxAtLocation and WaterInBox
-  double validation_fraction = 0.1;
-  int test_goals = 50;     // per task, planned with and without preconditions
+  DECANT_EXPERIMENT_SETTINGS(DECANT_SETTING_MEMBER)
   std::vector<SkillConfig> skills;
-  std::string mde_model = "gaussian_process_mde";
-  std::string mde_options = "{}";
   PlannerSettings planner;
   GoalRegions regions;
   TaskLimits box_limits, water_limits;
   PourPoint pour_point;
   ExecutionSettings execution;
-  std::vector<std::string> plugins;  // extra plugin libraries or folders
-  // A third test planner, "ours + simulator" (kSimulatorPlanner): "ours" with the engine
-  // as every skill's model of last resort (planners/simulator_model.hpp). Off by default:
-  // it costs a simulator MDE fit per skill and seconds of simulation per search.
-  bool simulator = false;
-  // A model or MDE that cannot be fitted (fewer than two distinct transitions)
-  // stops the experiment unless this is set; then the results list it (`unfitted`).
-  bool allow_unfitted = false;
 };
 
-// Rounds an experiment may run (configuration and --rounds).
-inline constexpr int kMaxRounds = 100;
 // The name of the third planner in records, results and the study.
 inline constexpr const char* kSimulatorPlanner = "ours+simulator";
 
 // The paper's settings: beta = 1, d_max = 0.08 m for MovePourer and 0.3 for Pour.
 ExperimentConfig default_experiment_config();
 // A JSON object overriding any of the defaults; unknown keys and values out of their
-// range are errors naming the field (std::invalid_argument).
+// range are errors naming the field (FieldError, a std::invalid_argument).
 ExperimentConfig load_experiment_config(const std::string& path);
 ExperimentConfig parse_experiment_config(const std::string& json_text, const std::string& source);
 std::string experiment_config_to_json(const ExperimentConfig& config);
+// The rows of the option table in planners/README.md, from the declarations.
+std::string experiment_options_markdown();
 
 // One goal planned (and, if a plan was found, executed).
 struct GoalRecord {

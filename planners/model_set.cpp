@@ -10,6 +10,7 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/input_limits.hpp"
+#include "engine/json_fields.hpp"
 #include "planners/diagnostics.hpp"
 
 namespace decant::planning {
@@ -249,81 +250,45 @@ void ModelSet::write_manifest(const fs::path& path, int round) const {
 
 namespace {
 
-[[noreturn]] void manifest_error(const std::string& source, const std::string& field, const std::string& why) {
-  throw std::invalid_argument(source + ": " + field + ": " + why);
-}
-
-std::string manifest_text(const json& j, const char* key, const std::string& source, const std::string& at) {
-  if (!j.contains(key)) manifest_error(source, at + "." + key, "is required");
-  if (!j[key].is_string()) manifest_error(source, at + "." + key, "expected a string");
-  return j[key].get<std::string>();
-}
-
-double manifest_number(const json& j, const char* key, double lo, double hi, const std::string& source,
-                       const std::string& at) {
-  if (!j.contains(key)) manifest_error(source, at + "." + key, "is required");
-  if (!j[key].is_number()) manifest_error(source, at + "." + key, "expected a number");
-  const double v = j[key].get<double>();
-  if (!(lo <= v && v <= hi))
-    manifest_error(source, at + "." + key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
 // A model file named relative to the manifest, inside its folder.
-std::string manifest_file(const json& j, const char* key, const std::string& source, const std::string& at) {
-  const std::string name = manifest_text(j, key, source, at);
+void read_manifest_file(JsonFields& r, const char* key, std::string& name) {
+  r.require(key, name);
   const fs::path p(name);
   if (name.size() > 4096 || name.find('\0') != std::string::npos || p.is_absolute() ||
       std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".."; }))
-    manifest_error(source, at + "." + key, "must be a path inside the manifest's folder");
-  return name;
+    r.fail(r.field(key), "must be a path inside the manifest's folder");
 }
 
 }  // namespace
 
 Manifest parse_manifest(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
-  if (!root.is_object()) manifest_error(source, "(top level)", "expected an object");
-  for (auto it = root.begin(); it != root.end(); ++it)
-    if (it.key() != "round" && it.key() != "skills") manifest_error(source, it.key(), "unknown key");
+  const json root = parse_json_text(text, source);
+  JsonFields r(root, "", source);
   Manifest m;
-  const json round = root.contains("round") ? root["round"] : json();
-  // Compared as unsigned, at full width: no narrowing turns 4294967297 into 1.
-  if (!round.is_number_unsigned() || round.get<std::uint64_t>() < 1 ||
-      round.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxRounds))
-    manifest_error(source, "round", "expected an integer in 1.." + std::to_string(kMaxRounds));
-  m.round = static_cast<int>(round.get<std::uint64_t>());
-  if (!root.contains("skills") || !root["skills"].is_object()) manifest_error(source, "skills", "expected an object");
-  static const std::set<std::string> known{"model", "model_file", "model_options", "deviation_estimator",
-                                           "deviation_file", "beta", "d_max", "simulator_deviation_file"};
-  for (auto it = root["skills"].begin(); it != root["skills"].end(); ++it) {
-    const std::string at = "skills." + it.key();
-    const json& j = it.value();
-    if (!j.is_object()) manifest_error(source, at, "expected an object");
-    for (auto k = j.begin(); k != j.end(); ++k)
-      if (!known.count(k.key())) manifest_error(source, at + "." + k.key(), "unknown key");
+  r.require("round", m.round, Range::closed(1, kMaxRounds));
+  const json* skills = r.find("skills");
+  if (!skills || !skills->is_object()) r.fail("skills", "expected an object");
+  for (auto it = skills->begin(); it != skills->end(); ++it) {
+    JsonFields sr(it.value(), "skills." + it.key(), source);
     ManifestEntry e;
-    e.model = manifest_text(j, "model", source, at);
-    if (e.model.empty()) manifest_error(source, at + ".model", "must name a model");
-    e.model_file = manifest_file(j, "model_file", source, at);
-    if (!j.contains("model_options") || !j["model_options"].is_object())
-      manifest_error(source, at + ".model_options", "expected a JSON object");
-    e.model_options = j["model_options"].dump();
-    e.deviation_estimator = manifest_text(j, "deviation_estimator", source, at);
-    e.deviation_file = manifest_file(j, "deviation_file", source, at);
+    sr.require("model", e.model);
+    if (e.model.empty()) sr.fail(sr.field("model"), "must name a model");
+    read_manifest_file(sr, "model_file", e.model_file);
+    if (!sr.has("model_options")) sr.fail(sr.field("model_options"), "is required");
+    sr.object_text("model_options", e.model_options);
+    sr.require("deviation_estimator", e.deviation_estimator);
+    read_manifest_file(sr, "deviation_file", e.deviation_file);
     if (e.deviation_estimator.empty() != e.deviation_file.empty())
-      manifest_error(source, at + ".deviation_file", "a deviation estimator and its file come together");
-    if (j.contains("simulator_deviation_file"))  // only where the simulator's MDE was fitted
-      e.simulator_deviation_file = manifest_file(j, "simulator_deviation_file", source, at);
-    e.beta = manifest_number(j, "beta", 0, 100, source, at);
-    e.d_max = manifest_number(j, "d_max", 0, 1e6, source, at);
+      sr.fail(sr.field("deviation_file"), "a deviation estimator and its file come together");
+    if (sr.has("simulator_deviation_file"))  // only where the simulator's MDE was fitted
+      read_manifest_file(sr, "simulator_deviation_file", e.simulator_deviation_file);
+    sr.known("simulator_deviation_file");
+    sr.require("beta", e.beta, Range::closed(0, 100));
+    sr.require("d_max", e.d_max, Range::closed(0, 1e6));
+    sr.finish();
     m.skills.emplace(it.key(), e);
   }
+  r.finish();
   return m;
 }
 

@@ -15,6 +15,7 @@
 #include "engine/model.hpp"
 #include "engine/plugin/effect_model.hpp"
 #include "engine/plugin/skill.hpp"
+#include "engine/setting.hpp"
 #include "planners/task.hpp"
 
 namespace decant::planning {
@@ -54,23 +55,32 @@ struct SkillEntry {
   double d_max = 0.1;
 };
 
+// The planner's settings an experiment configuration sets ("planner"), declared once:
+// X(type, key, default, field, range, unit, meaning) (engine/setting.hpp).
+#define DECANT_PLANNER_SETTINGS(X)                                                                               \
+  X(double, weight, 10.0, Field::optional, Range::closed(0, 1000), "",                                           \
+    "f = g + weight · h (the authors' water runs)")                                                              \
+  X(int, samples_per_skill, 100, Field::optional, Range::closed(1, 100'000), "",                                 \
+    "parameters sampled per skill and expansion")                                                                \
+  X(int, max_expansions, 100, Field::optional, Range::closed(1, 10'000'000), "",                                 \
+    "expansions per search")                                                                                     \
+  X(int, max_depth, 6, Field::optional, Range::closed(1, 1000), "",                                              \
+    "plan length limit")                                                                                         \
+  X(double, timeout_seconds, 80.0, Field::optional, Range::above(0, 7 * 86400.0), "s",                           \
+    "a safety cap per search: results are deterministic unless it hits")                                         \
+  X(double, duplicate_distance, 0.03, Field::optional, Range::closed(0, 10), "",                                 \
+    "L2 distance in state space below which a node is a duplicate of a closed one")                              \
+  X(double, simulated_edge_cost, 1.0, Field::optional, Range::closed(0, 1e6), "",                                \
+    "an edge the simulator predicts costs 1 + this (every edge costs 1), so a trusted cheap model is preferred") \
+  X(std::int64_t, simulation_budget_steps, 5000, Field::optional, Range::closed(0, 1e12), "",                    \
+    "engine steps per search after which popped simulator edges are dropped instead of simulated (0: no limit)") \
+  X(double, simulation_budget_seconds, 0, Field::optional, Range::closed(0, 7 * 86400.0), "s",                   \
+    "the same as a wall-clock budget (0: no limit; results then depend on the machine's speed)")
+
 struct PlannerSettings {
-  double weight = 10.0;            // f = g + weight * h (the authors' water runs)
-  int samples_per_skill = 100;     // parameters sampled per skill and expansion
-  int max_expansions = 100;
-  int max_depth = 6;               // plan length limit
-  double timeout_seconds = 80.0;   // a safety cap: results are deterministic unless it hits
-  double duplicate_distance = 0.03;  // L2 in state space to a closed node
+  DECANT_PLANNER_SETTINGS(DECANT_SETTING_MEMBER)
   bool use_preconditions = true;
   std::uint64_t seed = 0;
-  // The simulator model: an edge it predicts costs 1 + simulated_edge_cost (every edge
-  // costs 1, an action), so a trusted cheap model is preferred to it. Per search, once
-  // `simulation_budget_steps` engine steps (0: no limit) or `simulation_budget_seconds`
-  // (0: no limit; results then depend on the machine's speed) are spent, popped edges of
-  // the simulator are dropped instead of simulated.
-  double simulated_edge_cost = 1.0;
-  std::int64_t simulation_budget_steps = 5000;
-  double simulation_budget_seconds = 0;
 };
 
 // Where the simulator started an edge from.

@@ -5,6 +5,10 @@
 // accepted; a scene with time_step 1e30 aborted `experiment` in Embree.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
 #include "engine/plugin/registry.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
@@ -37,7 +41,7 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
       {R"({"planner": {"weight": -1}})", "planner.weight"},
       {R"({"skills": {"pour": {"d_max": -1}}})", "skills.pour.d_max"},
       {R"({"skills": {"pour": {"beta": 1e300}}})", "skills.pour.beta"},
-      {R"({"rounds": 4294967297})", "rounds: must be in 1..100"},
+      {R"({"rounds": 4294967297})", "rounds: must be in [1, 100] (got 4294967297)"},
       {R"({"threads": 4294967297})", "threads"},
       {R"({"collect_f": 4294967297})", "collect_f"},
       {R"({"test_goals": -1})", "test_goals"},
@@ -52,6 +56,98 @@ TEST(ConfigLimits, OutOfRangeValuesAreRefusedNamingTheField) {
   EXPECT_EQ(refusal(R"({"tasks": {"pour_point": [0.5, 0.1]}, "threads": 1})"), "");
   // Found by fuzz_experiment_config: 1e400 is out_of_range for the JSON parser, not parse_error.
   EXPECT_NE(refusal(R"({"planner": {"weight": 1001e308}})").find("hostile.json: not valid JSON"), std::string::npos);
+}
+
+// Values just outside one end of a declared range: the end itself when it is open, the
+// next representable value past it when it is closed.
+template <class T>
+std::vector<json> just_outside(const Range& r) {
+  if (r.any) return {};
+  if constexpr (std::is_floating_point_v<T>) {
+    return {r.lo_open ? r.lo : std::nextafter(r.lo, -INFINITY), r.hi_open ? r.hi : std::nextafter(r.hi, INFINITY)};
+  } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    return {static_cast<std::int64_t>(r.lo) - (r.lo_open ? 0 : 1), static_cast<std::int64_t>(r.hi) + (r.hi_open ? 0 : 1)};
+  }
+  return {};
+}
+
+// Every declared range is enforced at both ends, naming the field: the declarations of
+// experiment.hpp (and the planner's and execution's) and the reader cannot drift apart.
+TEST(ConfigLimits, EveryDeclaredRangeIsEnforcedAtBothEnds) {
+  int checked = 0, ranges = 0;
+#define EXPECT_RANGE_ENFORCED(type, key, value, field, range, unit, meaning)                           \
+  ranges += !(range).any;                                                                              \
+  for (const json& v : just_outside<type>(range)) {                                                    \
+    json config = json::object();                                                                      \
+    (path.empty() ? config : path.size() == 1 ? config[path[0]] : config[path[0]][path[1]])[#key] = v; \
+    const std::string message = refusal(config.dump());                                                \
+    EXPECT_NE(message.find("hostile.json: " + prefix + #key + ": must be in"), std::string::npos)      \
+        << config << ": " << message;                                                                  \
+    ++checked;                                                                                         \
+  }
+  {
+    const std::vector<std::string> path;
+    const std::string prefix;
+    DECANT_EXPERIMENT_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+  {
+    const std::vector<std::string> path{"skills", "pour"};
+    const std::string prefix = "skills.pour.";
+    DECANT_SKILL_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+  {
+    const std::vector<std::string> path{"planner"};
+    const std::string prefix = "planner.";
+    DECANT_PLANNER_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+  {
+    const std::vector<std::string> path{"execution"};
+    const std::string prefix = "execution.";
+    DECANT_EXECUTION_SETTINGS(EXPECT_RANGE_ENFORCED)
+  }
+#undef EXPECT_RANGE_ENFORCED
+  EXPECT_EQ(checked, 2 * ranges);  // both ends of each
+  EXPECT_GT(ranges, 0);
+}
+
+// A configuration in which every declared option differs from its default, written and
+// read back, equals the original option by option (an option added to a declaration and
+// not set here fails the first check).
+TEST(ConfigLimits, EveryOptionSurvivesTheWriterAndTheReader) {
+  ExperimentConfig c = default_experiment_config();
+  c.scene = "scenes/pour_water_tall.json", c.rounds = 2, c.seed = 5, c.threads = 3, c.collect_f = 10;
+  c.collect_mde = 20, c.validation_fraction = 0.2, c.test_goals = 5, c.mde_model = "another_mde";
+  c.mde_options = R"({"nu":1.5})", c.simulator = true, c.allow_unfitted = true, c.plugins = {"extra.so"};
+  SkillConfig& pour = c.skills.at(1);
+  pour.model_options = R"({"trees":7})", pour.beta = 2, pour.d_max = 0.25;
+  PlannerSettings& p = c.planner;
+  p.weight = 5, p.samples_per_skill = 50, p.max_expansions = 70, p.max_depth = 4, p.timeout_seconds = 30;
+  p.duplicate_distance = 0.02, p.simulated_edge_cost = 2, p.simulation_budget_steps = 700;
+  p.simulation_budget_seconds = 1;
+  c.execution.settle_steps = 20;
+  const ExperimentConfig again = parse_experiment_config(experiment_config_to_json(c), "again.json");
+#define EXPECT_OPTION_SURVIVES(type, key, value, field, range, unit, meaning) \
+  EXPECT_FALSE(original.key == defaults.key) << #key " is not exercised";     \
+  EXPECT_TRUE(copy.key == original.key) << #key;
+  {
+    const ExperimentConfig &original = c, &copy = again, defaults;
+    DECANT_EXPERIMENT_SETTINGS(EXPECT_OPTION_SURVIVES)
+  }
+  {
+    const SkillConfig &original = pour, &copy = again.skills.at(1), defaults;
+    DECANT_SKILL_SETTINGS(EXPECT_OPTION_SURVIVES)
+  }
+  {
+    const PlannerSettings &original = c.planner, &copy = again.planner, defaults;
+    DECANT_PLANNER_SETTINGS(EXPECT_OPTION_SURVIVES)
+  }
+  {
+    const ExecutionSettings &original = c.execution, &copy = again.execution, defaults;
+    DECANT_EXECUTION_SETTINGS(EXPECT_OPTION_SURVIVES)
+  }
+#undef EXPECT_OPTION_SURVIVES
+  EXPECT_EQ(again.skills.size(), c.skills.size());
+  EXPECT_EQ(experiment_config_to_json(again), experiment_config_to_json(c));
 }
 
 const plugin::PluginRegistry& registry() {

@@ -66,7 +66,8 @@ std::vector<json> just_outside(const Range& r) {
   if constexpr (std::is_floating_point_v<T>) {
     return {r.lo_open ? r.lo : std::nextafter(r.lo, -INFINITY), r.hi_open ? r.hi : std::nextafter(r.hi, INFINITY)};
   } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-    return {static_cast<std::int64_t>(r.lo) - (r.lo_open ? 0 : 1), static_cast<std::int64_t>(r.hi) + (r.hi_open ? 0 : 1)};
+    const auto lo = static_cast<std::int64_t>(r.lo), hi = static_cast<std::int64_t>(r.hi);
+    return {r.lo_open ? lo : lo - 1, r.hi_open ? hi : hi + 1};
   }
   return {};
 }
@@ -75,33 +76,33 @@ std::vector<json> just_outside(const Range& r) {
 // experiment.hpp (and the planner's and execution's) and the reader cannot drift apart.
 TEST(ConfigLimits, EveryDeclaredRangeIsEnforcedAtBothEnds) {
   int checked = 0, ranges = 0;
-#define EXPECT_RANGE_ENFORCED(type, key, value, field, range, unit, meaning)                           \
-  ranges += !(range).any;                                                                              \
-  for (const json& v : just_outside<type>(range)) {                                                    \
-    json config = json::object();                                                                      \
-    (path.empty() ? config : path.size() == 1 ? config[path[0]] : config[path[0]][path[1]])[#key] = v; \
-    const std::string message = refusal(config.dump());                                                \
-    EXPECT_NE(message.find("hostile.json: " + prefix + #key + ": must be in"), std::string::npos)      \
-        << config << ": " << message;                                                                  \
-    ++checked;                                                                                         \
+#define EXPECT_RANGE_ENFORCED(type, key, value, field, range, unit, meaning)                      \
+  ranges += !(range).any;                                                                         \
+  for (const json& v : just_outside<type>(range)) {                                               \
+    json config = json::object();                                                                 \
+    slot(config)[#key] = v;                                                                       \
+    const std::string message = refusal(config.dump());                                           \
+    EXPECT_NE(message.find("hostile.json: " + prefix + #key + ": must be in"), std::string::npos) \
+        << config << ": " << message;                                                             \
+    ++checked;                                                                                    \
   }
   {
-    const std::vector<std::string> path;
+    const auto slot = [](json& config) -> json& { return config; };
     const std::string prefix;
     DECANT_EXPERIMENT_SETTINGS(EXPECT_RANGE_ENFORCED)
   }
   {
-    const std::vector<std::string> path{"skills", "pour"};
+    const auto slot = [](json& config) -> json& { return config["skills"]["pour"]; };
     const std::string prefix = "skills.pour.";
     DECANT_SKILL_SETTINGS(EXPECT_RANGE_ENFORCED)
   }
   {
-    const std::vector<std::string> path{"planner"};
+    const auto slot = [](json& config) -> json& { return config["planner"]; };
     const std::string prefix = "planner.";
     DECANT_PLANNER_SETTINGS(EXPECT_RANGE_ENFORCED)
   }
   {
-    const std::vector<std::string> path{"execution"};
+    const auto slot = [](json& config) -> json& { return config["execution"]; };
     const std::string prefix = "execution.";
     DECANT_EXECUTION_SETTINGS(EXPECT_RANGE_ENFORCED)
   }

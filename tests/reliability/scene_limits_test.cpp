@@ -63,7 +63,8 @@ std::vector<json> just_outside(const Range& r, double spacing) {
     else
       return {below, above};
   } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-    return {static_cast<std::int64_t>(r.lo) - (r.lo_open ? 0 : 1), static_cast<std::int64_t>(r.hi) + (r.hi_open ? 0 : 1)};
+    const auto lo = static_cast<std::int64_t>(r.lo), hi = static_cast<std::int64_t>(r.hi);
+    return {r.lo_open ? lo : lo - 1, r.hi_open ? hi : hi + 1};
   }
   return {};
 }
@@ -74,7 +75,7 @@ TEST(SceneLimits, EveryDeclaredRangeIsEnforcedAtBothEnds) {
   const json shipped = testing::shipped_scene();
   const double spacing = shipped["solver"]["particle_spacing"].get<double>();
   int checked = 0, ranges = 0;
-  const auto expect_refused = [&](json scene, const std::string& field, json& slot, const json& value) {
+  const auto expect_refused = [&](const json& scene, const std::string& field, json& slot, const json& value) {
     slot = value;
     const std::string message = refusal(scene);
     EXPECT_NE(message.find("hostile.json: " + field), std::string::npos) << field << " = " << value << ": " << message;

@@ -26,3 +26,8 @@ if(DECANT_MPI)
   target_compile_definitions(decant PRIVATE DECANT_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 install(TARGETS decant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Rewrites (or with --check verifies) the key tables of scenes/README.md and
+# planners/README.md from the settings' declarations; not installed.
+add_executable(decant_settings_docs settings_docs.cpp)
+target_link_libraries(decant_settings_docs PRIVATE decant_engine decant_planners)

@@ -19,3 +19,7 @@ add_subdirectory(reliability)
 if(DECANT_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# The key tables of scenes/README.md and planners/README.md are those the settings'
+# declarations give (regenerate them with build/bin/decant_settings_docs).
+add_test(NAME settings_docs COMMAND decant_settings_docs --check ${PROJECT_SOURCE_DIR})

@@ -5,9 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <climits>
 #include <cmath>
-#include <numbers>
 #include <set>
 #include <sstream>
 

@@ -22,24 +22,11 @@ inline constexpr int kMaxRounds = 100;
 inline constexpr int kMaxGoals = 100'000;
 
 // Every experiment option is declared once: X(type, key, default, field, range, unit,
-// meaning) (engine/setting.hpp). From these lists (and DECANT_PLANNER_SETTINGS,
+// meaning) (engine/setting.hpp). From these lists (and DECANT_SKILL_SETTINGS in
+// planners/skill_models.hpp, DECANT_PLANNER_SETTINGS,
 // DECANT_EXECUTION_SETTINGS) come the structs' defaults, the reader and writer of the
 // configuration (experiment.cpp) with its range checks, and the option table of
 // planners/README.md (experiment_options_markdown; a test compares the two).
-// `skills.<name>`: one skill's models and precondition; the defaults of a skill the
-// configuration adds (default_experiment_config() has the paper's two).
-#define DECANT_SKILL_SETTINGS(X)                                                                        \
-  X(std::string, model, "", Field::optional, Range::none(), "",                                         \
-    "the effect model once fitted (e.g. `random_forest`); required for a skill the configuration adds") \
-  X(std::string, initial_model, "", Field::optional, Range::none(), "",                                 \
-    "the model before `model` has data (e.g. `pour_prior`); empty: `model` from the start")             \
-  X(std::string, model_options, "{}", Field::json_object, Range::none(), "",                            \
-    "options of `model` (a JSON object)")                                                               \
-  X(double, beta, 1.0, Field::optional, Range::closed(0, 100), "",                                      \
-    "β of the precondition μ + β·σ < d_max")                                                            \
-  X(double, d_max, 0.1, Field::optional, Range::above(0, 1e6), "",                                      \
-    "d_max of the precondition")
-
 // The top level (besides `skills`, `skills_only`, `planner`, `tasks` and `execution`).
 #define DECANT_EXPERIMENT_SETTINGS(X)                                                                               \
   X(std::string, scene, "scenes/pour_water.json", Field::optional, Range::none(), "",                               \
@@ -70,10 +57,6 @@ inline constexpr int kMaxGoals = 100'000;
   X(std::vector<std::string>, plugins, {}, Field::optional, Range::none(), "",                                      \
     "extra plugin libraries or folders")
 
-struct SkillConfig {
-  std::string name;
-  DECANT_SKILL_SETTINGS(DECANT_SETTING_MEMBER)
-};
 
 struct ExperimentConfig {
   DECANT_EXPERIMENT_SETTINGS(DECANT_SETTING_MEMBER)

@@ -6,14 +6,27 @@
 #include <string>
 #include <vector>
 
+#include "engine/setting.hpp"
+
 namespace decant::planning {
+
+// `skills.<name>`: one skill's models and precondition; the defaults of a skill the
+// configuration adds (default_experiment_config() has the paper's two).
+#define DECANT_SKILL_SETTINGS(X)                                                                        \
+  X(std::string, model, "", Field::optional, Range::none(), "",                                         \
+    "the effect model once fitted (e.g. `random_forest`); required for a skill the configuration adds") \
+  X(std::string, initial_model, "", Field::optional, Range::none(), "",                                 \
+    "the model before `model` has data (e.g. `pour_prior`); empty: `model` from the start")             \
+  X(std::string, model_options, "{}", Field::json_object, Range::none(), "",                            \
+    "options of `model` (a JSON object)")                                                               \
+  X(double, beta, 1.0, Field::optional, Range::closed(0, 100), "",                                      \
+    "β of the precondition μ + β·σ < d_max")                                                            \
+  X(double, d_max, 0.1, Field::optional, Range::above(0, 1e6), "",                                      \
+    "d_max of the precondition")
 
 struct SkillConfig {
   std::string name;
-  std::string model;          // effect model used once fitted (e.g. "random_forest")
-  std::string initial_model;  // used before `model` has data (e.g. "pour_prior"); may be empty
-  std::string model_options = "{}";
-  double beta = 1.0, d_max = 0.1;
+  DECANT_SKILL_SETTINGS(DECANT_SETTING_MEMBER)
 };
 
 // The skills the planner uses and the one deviation-estimator type fitted for each.

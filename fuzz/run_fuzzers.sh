@@ -9,7 +9,10 @@
 # The corpus grows in BUILD_DIR/fuzz/corpus/<target> across runs; a finding (crash,
 # sanitizer report, leak, allocation over 2 GiB, 10 s on one input) is saved under
 # BUILD_DIR/fuzz/artifacts/<target>/ and makes the script exit 1. FUZZ_JOBS=N runs N
-# targets at once (default 1). Targets run under nice: the machine may be shared.
+# targets at once (default 1). Targets run under nice: the machine may be shared. The
+# per-input limit is wall-clock time, so a target starved by other work at low priority can
+# hit it on an input that takes milliseconds: on a loaded machine raise FUZZ_TIMEOUT
+# (seconds, default 10) and read the slowest input's time from the table instead.
 set -euo pipefail
 build=${1:?usage: $0 BUILD_DIR SECONDS [TARGET...]}
 seconds=${2:?usage: $0 BUILD_DIR SECONDS [TARGET...]}
@@ -51,7 +54,7 @@ run_one() {  # target
   mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
   local status=0 TIMEFORMAT='%U %S'
   # shellcheck disable=SC2046
-  { time (cd "$root" && nice -n 10 "$build/bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  { time (cd "$root" && nice -n 10 "$build/bin/$t" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
       -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" $(dictionary "$t") \
       "$work/corpus/$t" "$seeds/$t" > "$work/$t.log" 2>&1); } 2> "$work/$t.cpu" || status=$?
   echo "$status" > "$work/$t.status"
@@ -70,10 +73,12 @@ wait
 
 failed=0
 # seconds: wall clock (libFuzzer's -max_total_time); cpu: user + system seconds it got.
-printf '%-24s %7s %7s %12s %8s %8s %7s  %s\n' target seconds cpu executions edges features corpus result
+# slowest: the slowest input's wall-clock seconds.
+printf '%-24s %7s %7s %12s %8s %8s %7s %7s  %s\n' target seconds cpu executions edges features corpus slowest result
 for t in "${targets[@]}"; do
   log="$work/$t.log"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  slowest=$(sed -n 's/^stat::slowest_unit_time_sec: *//p' "$log" | tail -1)
   cpu=$(awk '{printf "%.0f", $1 + $2}' "$work/$t.cpu" 2>/dev/null || true)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   edges=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<< "$last")
@@ -84,7 +89,7 @@ for t in "${targets[@]}"; do
     result="FINDING (see $log and $work/artifacts/$t/)"
     failed=1
   fi
-  printf '%-24s %7s %7s %12s %8s %8s %7s  %s\n' "$t" "$seconds" "${cpu:-?}" "${runs:-?}" "${edges:-?}" \
-    "${features:-?}" "$corpus" "$result"
+  printf '%-24s %7s %7s %12s %8s %8s %7s %7s  %s\n' "$t" "$seconds" "${cpu:-?}" "${runs:-?}" "${edges:-?}" \
+    "${features:-?}" "$corpus" "${slowest:-?}" "$result"
 done
 exit $failed

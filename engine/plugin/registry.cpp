@@ -127,64 +127,88 @@ std::string task_problem(const decant_task_type& t) {
   return {};
 }
 
-decant_status register_skill(void* host, const decant_skill* skill, decant_error* error) noexcept {
+// What differs between the three registered kinds; the procedure is register_one's.
+template <class Struct>
+struct Registered;
+template <>
+struct Registered<decant_skill> {
+  using Handle = Skill;
+  static constexpr const char* noun = "skill";
+  static constexpr const char* struct_name = "decant_skill";
+  static constexpr const char* entry = "register_skill";
+  static constexpr std::size_t v1_size = DECANT_SKILL_V1_SIZE;
+  static std::string problem(const decant_skill& s) { return skill_problem(s); }
+  static std::vector<Skill>& pending(PendingLibrary& p) { return p.skills; }
+  static const Skill* existing(const PluginRegistry& r, const std::string& name) { return r.find_skill(name); }
+};
+template <>
+struct Registered<decant_model_type> {
+  using Handle = ModelType;
+  static constexpr const char* noun = "model";
+  static constexpr const char* struct_name = "decant_model_type";
+  static constexpr const char* entry = "register_model";
+  static constexpr std::size_t v1_size = DECANT_MODEL_TYPE_V1_SIZE;
+  static std::string problem(const decant_model_type& m) { return model_problem(m); }
+  static std::vector<ModelType>& pending(PendingLibrary& p) { return p.models; }
+  static const ModelType* existing(const PluginRegistry& r, const std::string& name) {
+    return r.find_model_type(name);
+  }
+};
+template <>
+struct Registered<decant_task_type> {
+  using Handle = TaskType;
+  static constexpr const char* noun = "task";
+  static constexpr const char* struct_name = "decant_task_type";
+  static constexpr const char* entry = "register_task";
+  static constexpr std::size_t v1_size = DECANT_TASK_TYPE_V1_SIZE;
+  static std::string problem(const decant_task_type& t) { return task_problem(t); }
+  static std::vector<TaskType>& pending(PendingLibrary& p) { return p.tasks; }
+  static const TaskType* existing(const PluginRegistry& r, const std::string& name) {
+    return r.find_task_type(name);
+  }
+};
+
+// The registrar's callback for one kind: checks the header, reads the known prefix, checks
+// the struct, refuses a name taken (by the registry or earlier in this library), queues it.
+template <class Struct>
+decant_status register_one(void* host, const Struct* registered, decant_error* error) noexcept {
+  using Kind = Registered<Struct>;
   auto& pending = *static_cast<PendingLibrary*>(host);
   try {
-    if (!skill) return pending.refuse("register_skill was given NULL", error);
-    if (std::string why = header_problem(*skill, "decant_skill", DECANT_SKILL_V1_SIZE); !why.empty())
+    if (!registered) return pending.refuse(std::string(Kind::entry) + " was given NULL", error);
+    if (std::string why = header_problem(*registered, Kind::struct_name, Kind::v1_size); !why.empty())
       return pending.refuse(why, error);
-    const decant_skill known = copy_known_prefix(skill);
-    if (std::string why = skill_problem(known); !why.empty()) return pending.refuse(why, error);
+    const Struct known = copy_known_prefix(registered);
+    if (std::string why = Kind::problem(known); !why.empty()) return pending.refuse(why, error);
     const std::string name = known.name;
-    if (const Skill* other = pending.registry.find_skill(name))
-      return pending.refuse("skill '" + name + "' is already registered by " + other->library(), error);
-    for (const Skill& other : pending.skills)
-      if (other.name() == name) return pending.refuse("skill '" + name + "' is registered twice by this library", error);
-    pending.skills.emplace_back(known, pending.library);
+    const std::string label = std::string(Kind::noun) + " '" + name + "'";
+    if (const typename Kind::Handle* other = Kind::existing(pending.registry, name))
+      return pending.refuse(label + " is already registered by " + other->library(), error);
+    for (const typename Kind::Handle& other : Kind::pending(pending))
+      if (other.name() == name) return pending.refuse(label + " is registered twice by this library", error);
+    Kind::pending(pending).emplace_back(known, pending.library);
     return DECANT_OK;
   } catch (const std::exception& e) {
-    return pending.refuse(std::string("cannot register a skill: ") + e.what(), error);
+    return pending.refuse(std::string("cannot register a ") + Kind::noun + ": " + e.what(), error);
   }
 }
 
-decant_status register_model(void* host, const decant_model_type* model, decant_error* error) noexcept {
-  auto& pending = *static_cast<PendingLibrary*>(host);
-  try {
-    if (!model) return pending.refuse("register_model was given NULL", error);
-    if (std::string why = header_problem(*model, "decant_model_type", DECANT_MODEL_TYPE_V1_SIZE); !why.empty())
-      return pending.refuse(why, error);
-    const decant_model_type known = copy_known_prefix(model);
-    if (std::string why = model_problem(known); !why.empty()) return pending.refuse(why, error);
-    const std::string name = known.name;
-    if (const ModelType* other = pending.registry.find_model_type(name))
-      return pending.refuse("model '" + name + "' is already registered by " + other->library(), error);
-    for (const ModelType& other : pending.models)
-      if (other.name() == name) return pending.refuse("model '" + name + "' is registered twice by this library", error);
-    pending.models.emplace_back(known, pending.library);
-    return DECANT_OK;
-  } catch (const std::exception& e) {
-    return pending.refuse(std::string("cannot register a model: ") + e.what(), error);
-  }
+template <class Handle>
+const Handle* find_named(const std::vector<Handle>& all, const std::string& name) {
+  for (const Handle& h : all)
+    if (h.name() == name) return &h;
+  return nullptr;
 }
 
-decant_status register_task(void* host, const decant_task_type* task, decant_error* error) noexcept {
-  auto& pending = *static_cast<PendingLibrary*>(host);
-  try {
-    if (!task) return pending.refuse("register_task was given NULL", error);
-    if (std::string why = header_problem(*task, "decant_task_type", DECANT_TASK_TYPE_V1_SIZE); !why.empty())
-      return pending.refuse(why, error);
-    const decant_task_type known = copy_known_prefix(task);
-    if (std::string why = task_problem(known); !why.empty()) return pending.refuse(why, error);
-    const std::string name = known.name;
-    if (const TaskType* other = pending.registry.find_task_type(name))
-      return pending.refuse("task '" + name + "' is already registered by " + other->library(), error);
-    for (const TaskType& other : pending.tasks)
-      if (other.name() == name) return pending.refuse("task '" + name + "' is registered twice by this library", error);
-    pending.tasks.emplace_back(known, pending.library);
-    return DECANT_OK;
-  } catch (const std::exception& e) {
-    return pending.refuse(std::string("cannot register a task: ") + e.what(), error);
-  }
+// Throws std::invalid_argument listing what there is.
+template <class Handle>
+const Handle& named(const std::vector<Handle>& all, const std::string& name, const char* noun,
+                    const char* listed_as) {
+  if (const Handle* h = find_named(all, name)) return *h;
+  std::string known;
+  for (const Handle& h : all) known += (known.empty() ? "" : ", ") + h.name();
+  throw std::invalid_argument("no " + std::string(noun) + " named '" + name + "' (" + listed_as + ": " +
+                              (known.empty() ? "none" : known) + "; see 'decant plugins')");
 }
 
 std::string dl_error() {
@@ -323,8 +347,9 @@ bool PluginRegistry::register_in_process(const std::string& origin, const EntryP
 
 bool PluginRegistry::register_entry_point(const std::string& path, const EntryPoint& register_fn) {
   PendingLibrary pending{*this, path, {}, {}, {}, {}};
-  const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending, &register_skill,
-                                   &register_model, &register_task};
+  const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending,
+                                   &register_one<decant_skill>, &register_one<decant_model_type>,
+                                   &register_one<decant_task_type>};
   decant_error error{};
   decant_status status = DECANT_ERROR;
   try {
@@ -356,46 +381,22 @@ bool PluginRegistry::register_entry_point(const std::string& path, const EntryPo
   return true;
 }
 
-const Skill* PluginRegistry::find_skill(const std::string& name) const {
-  for (const Skill& s : skills_)
-    if (s.name() == name) return &s;
-  return nullptr;
-}
+const Skill* PluginRegistry::find_skill(const std::string& name) const { return find_named(skills_, name); }
 
-const Skill& PluginRegistry::skill(const std::string& name) const {
-  if (const Skill* s = find_skill(name)) return *s;
-  std::string known;
-  for (const Skill& s : skills_) known += (known.empty() ? "" : ", ") + s.name();
-  throw std::invalid_argument("no skill named '" + name + "' (loaded: " + (known.empty() ? "none" : known) +
-                              "; see 'decant plugins')");
-}
+const Skill& PluginRegistry::skill(const std::string& name) const { return named(skills_, name, "skill", "loaded"); }
 
 const ModelType* PluginRegistry::find_model_type(const std::string& name) const {
-  for (const ModelType& m : model_types_)
-    if (m.name() == name) return &m;
-  return nullptr;
+  return find_named(model_types_, name);
 }
 
 const ModelType& PluginRegistry::model_type(const std::string& name) const {
-  if (const ModelType* m = find_model_type(name)) return *m;
-  std::string known;
-  for (const ModelType& m : model_types_) known += (known.empty() ? "" : ", ") + m.name();
-  throw std::invalid_argument("no model named '" + name + "' (loaded: " + (known.empty() ? "none" : known) +
-                              "; see 'decant plugins')");
+  return named(model_types_, name, "model", "loaded");
 }
 
-const TaskType* PluginRegistry::find_task_type(const std::string& name) const {
-  for (const TaskType& t : task_types_)
-    if (t.name() == name) return &t;
-  return nullptr;
-}
+const TaskType* PluginRegistry::find_task_type(const std::string& name) const { return find_named(task_types_, name); }
 
 const TaskType& PluginRegistry::task_type(const std::string& name) const {
-  if (const TaskType* t = find_task_type(name)) return *t;
-  std::string known;
-  for (const TaskType& t : task_types_) known += (known.empty() ? "" : ", ") + t.name();
-  throw std::invalid_argument("no task named '" + name + "' (registered: " + (known.empty() ? "none" : known) +
-                              "; see 'decant plugins')");
+  return named(task_types_, name, "task", "registered");
 }
 
 std::vector<ModelType> PluginRegistry::model_types_for(const std::string& skill_name, ModelKind kind) const {

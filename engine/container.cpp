@@ -17,15 +17,13 @@ struct Quad {
   Vec3 normal;
 };
 
-// Samples the axis-aligned rectangle spanned by corner + u and corner + v on a lattice
-// whose step is at most `spacing`, edges included.
-void sample_rectangle(const Vec3& corner, const Vec3& u, const Vec3& v, float spacing,
-                      std::vector<Vec3>& out) {
-  const int nu = std::max(1, static_cast<int>(std::ceil(length(u) / spacing - 1e-4f)));
-  const int nv = std::max(1, static_cast<int>(std::ceil(length(v) / spacing - 1e-4f)));
+// Samples the rectangle on a lattice whose step is at most `spacing`, edges included.
+void sample_rectangle(const Rectangle& r, float spacing, std::vector<Vec3>& out) {
+  const int nu = std::max(1, static_cast<int>(std::ceil(length(r.u) / spacing - 1e-4f)));
+  const int nv = std::max(1, static_cast<int>(std::ceil(length(r.v) / spacing - 1e-4f)));
   for (int i = 0; i <= nu; ++i)
     for (int j = 0; j <= nv; ++j)
-      out.push_back(corner + u * (static_cast<float>(i) / nu) + v * (static_cast<float>(j) / nv));
+      out.push_back(r.corner + r.u * (static_cast<float>(i) / nu) + r.v * (static_cast<float>(j) / nv));
 }
 
 }  // namespace
@@ -76,22 +74,8 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
 
   // Boundary samples: every face of the solid, rim as four strips; shared edges once.
   std::vector<Vec3> raw;
-  const float s = sample_spacing;
-  sample_rectangle({-A, -B, -t}, {2 * A, 0, 0}, {0, 2 * B, 0}, s, raw);      // outer bottom
-  sample_rectangle({-A, -B, -t}, {0, 2 * B, 0}, {0, 0, H + t}, s, raw);      // outer -x
-  sample_rectangle({A, -B, -t}, {0, 2 * B, 0}, {0, 0, H + t}, s, raw);       // outer +x
-  sample_rectangle({-A, -B, -t}, {2 * A, 0, 0}, {0, 0, H + t}, s, raw);      // outer -y
-  sample_rectangle({-A, B, -t}, {2 * A, 0, 0}, {0, 0, H + t}, s, raw);       // outer +y
-  sample_rectangle({-A, -B, H}, {t, 0, 0}, {0, 2 * B, 0}, s, raw);           // rim -x
-  sample_rectangle({a, -B, H}, {t, 0, 0}, {0, 2 * B, 0}, s, raw);            // rim +x
-  sample_rectangle({-a, -B, H}, {2 * a, 0, 0}, {0, t, 0}, s, raw);           // rim -y
-  sample_rectangle({-a, b, H}, {2 * a, 0, 0}, {0, t, 0}, s, raw);            // rim +y
-  sample_rectangle({-a, -b, 0}, {0, 2 * b, 0}, {0, 0, H}, s, raw);           // inner -x
-  sample_rectangle({a, -b, 0}, {0, 2 * b, 0}, {0, 0, H}, s, raw);            // inner +x
-  sample_rectangle({-a, -b, 0}, {2 * a, 0, 0}, {0, 0, H}, s, raw);           // inner -y
-  sample_rectangle({-a, b, 0}, {2 * a, 0, 0}, {0, 0, H}, s, raw);            // inner +y
-  sample_rectangle({-a, -b, 0}, {2 * a, 0, 0}, {0, 2 * b, 0}, s, raw);       // inner floor
-  const float quantum = s * 1e-3f;
+  for (const Rectangle& r : shape_.surface()) sample_rectangle(r, sample_spacing, raw);
+  const float quantum = sample_spacing * 1e-3f;
   std::set<std::tuple<long, long, long>> seen;
   for (const Vec3& p : raw) {
     const auto key = std::make_tuple(std::lround(p.x / quantum), std::lround(p.y / quantum),

@@ -120,13 +120,9 @@ namespace {
 // Points of the container's boundary sampling (container.cpp: every face of the solid on
 // a grid no coarser than the spacing), counting shared edges twice: an upper bound.
 double boundary_samples_bound(const ContainerDef& c, double spacing) {
-  const double a = c.inner_size.x / 2.0, b = c.inner_size.y / 2.0, H = c.inner_size.z, t = c.wall_thickness;
-  const double A = a + t, B = b + t;
-  const double faces[][2] = {{2 * A, 2 * B}, {2 * B, H + t}, {2 * B, H + t}, {2 * A, H + t}, {2 * A, H + t},
-                             {t, 2 * B},     {t, 2 * B},     {2 * a, t},     {2 * a, t},     {2 * b, H},
-                             {2 * b, H},     {2 * a, H},     {2 * a, H},     {2 * a, 2 * b}};
   double total = 0;
-  for (const auto& f : faces) total += (std::ceil(f[0] / spacing) + 1) * (std::ceil(f[1] / spacing) + 1);
+  for (const Rectangle& r : c.shape().surface())
+    total += (std::ceil(length(r.u) / spacing) + 1) * (std::ceil(length(r.v) / spacing) + 1);
   return total;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/atomic_file.hpp"
+#include "engine/container_shape.hpp"
 #include "engine/csv.hpp"
 #include "planners/plot.hpp"
 
@@ -178,8 +179,12 @@ json to_json(const Distribution& d) {
 
 // The outline of a container's outer box in x and z (upright, at its scene position).
 plot::Series glass_outline(const double position[3], const double inner_size[3], double wall, const char* label) {
-  const double x0 = position[0] - inner_size[0] / 2 - wall, x1 = position[0] + inner_size[0] / 2 + wall;
-  const double z0 = position[2] - wall, z1 = position[2] + inner_size[2];
+  const ContainerShape shape{{static_cast<float>(inner_size[0]), static_cast<float>(inner_size[1]),
+                              static_cast<float>(inner_size[2])},
+                             static_cast<float>(wall)};
+  const Box box = shape.outer_box();
+  const double x0 = position[0] + box.min.x, x1 = position[0] + box.max.x;
+  const double z0 = position[2] + box.min.z, z1 = position[2] + box.max.z;
   plot::Series s{label, plot::kBlack, {x0, x0, x1, x1}, {z1, z0, z0, z1}};
   s.marker = plot::Marker::None;
   return s;

@@ -1,5 +1,5 @@
 // Plugin host overhead: loading the built-in libraries, one skill callback, batched
-// effect-model predictions, and a closed-loop move_pourer run against the same engine
+// effect-model predictions, a task's goal test and heuristic, and a closed-loop move_pourer run against the same engine
 // steps without the host (run from the repository root: it reads scenes/pour_water_tall.json).
 #include <benchmark/benchmark.h>
 
@@ -63,6 +63,25 @@ void BM_KinematicPredictBatch(benchmark::State& bm) {
       benchmark::Counter(static_cast<double>(n * bm.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_KinematicPredictBatch)->Arg(1)->Arg(100)->Arg(10000);
+
+// A task's goal test and heuristic through the C ABI, as the planner calls them once per
+// generated node (compare with the predictions per node above).
+void BM_TaskGoalTestAndHeuristic(benchmark::State& bm, const char* task_name) {
+  const Model model(scenes::pour_water_tall());
+  const auto task = registry().task_type(task_name).create(make_scene_info(model));
+  const std::vector<double> goal = task->sample_goal(1);
+  HighLevelState s{0, 0.03, 0, 1, 0};
+  std::int64_t goals = 0;
+  for (auto _ : bm) {
+    s.x += 1e-9;  // a new state each call
+    goals += task->is_goal(goal, s);
+    benchmark::DoNotOptimize(task->heuristic(goal, s));
+  }
+  benchmark::DoNotOptimize(goals);
+  bm.counters["node_tests_per_s"] = benchmark::Counter(static_cast<double>(bm.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_TaskGoalTestAndHeuristic, box_at_location, "box-at-location");
+BENCHMARK_CAPTURE(BM_TaskGoalTestAndHeuristic, water_in_box, "water-in-box");
 
 // One move_pourer run of 0.2 m through the host: controller call, clamping and a
 // measurement every step.

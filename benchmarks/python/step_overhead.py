@@ -1,12 +1,23 @@
-"""What the Python module costs: sim.step() called from Python once per step against the
-engine stepping in C++ (one sim.step(n) call, and `decant simulate`), on
-scenes/pour_water.json; and reading sim.positions for 2k and 110k particles (a view, so
-the time must not grow with N).
+"""What the Python module costs: stepping scenes/pour_water.json from the same settled state
+five ways, on 2 threads (the scene's setting) and on 1, alternated in one run:
 
-    PYTHONPATH=build/python /usr/bin/python3 benchmarks/python/step_overhead.py build
+  sim.step() from Python once per step, sim.step(200) (the loop in C++), the engine's own
+  loop calling Simulation::step() once per step and 200 steps in one task_arena::execute
+  (bin/step_calls, benchmarks/engine/step_calls.cpp), and `decant simulate` (a fresh process).
 
-Runs are interleaved and repeated, and medians reported, because the machine may be shared.
+All five do the same work: the same scene, start state, substeps and iterations, no frames
+written, nothing measured inside the timed loop. Then the binding's fixed cost (sim.step(0))
+and reading sim.positions for 510 and ~100k particles (a view: the time must not grow with N).
+
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/python/step_overhead.py build [ROUNDS]
+
+Each round runs every way once, in an order rotated from round to round; a way's figure is
+the median over the rounds with a distribution-free 95% interval (order statistics), and the
+ratios are medians of the per-round ratios, so a load that changes between rounds moves both
+sides of a ratio. The load average is printed beside them: on a shared machine the mean step
+includes the time other processes hold the cores, which the median single step does not.
 """
+import math
 import os
 import re
 import statistics
@@ -17,37 +28,68 @@ import timeit
 import decant
 
 BUILD = sys.argv[1] if len(sys.argv) > 1 else "build"
+ROUNDS = int(sys.argv[2]) if len(sys.argv) > 2 else 15
 SCENE = "scenes/pour_water.json"
-STEPS, REPEATS = 200, 5
+STEPS = 200
+THREADS = (2, 1)
+WAYS = ("python_once", "python_n", "cpp_per_call", "cpp_one_execute", "cli")
+LABELS = {
+    "python_once": "sim.step() from Python, once per step",
+    "python_n": f"sim.step({STEPS}): the loop in C++",
+    "cpp_per_call": "C++ loop of Simulation::step()",
+    "cpp_one_execute": f"C++: {STEPS} steps in one task_arena::execute",
+    "cli": "decant simulate (a fresh process)",
+}
 
 
-def settled():
-    sim = decant.Simulation(SCENE, threads=2)
-    sim.step(100)
-    return sim, sim.state_bytes()
+def median_interval(values):
+    """The median and a distribution-free 95% interval for it: order statistics k and n+1-k,
+    k the largest with P(Binomial(n, 1/2) < k) <= 2.5%."""
+    v, n = sorted(values), len(values)
+    k, tail = 0, 0.0
+    while k < n // 2 and tail + math.comb(n, k) / 2 ** n <= 0.025:
+        tail += math.comb(n, k) / 2 ** n
+        k += 1
+    if k == 0:  # too few rounds for a 95% interval
+        return statistics.median(v), v[0], v[-1]
+    return statistics.median(v), v[k - 1], v[n - k]
 
 
-def per_step_python(sim, start):
+def python_once(sim, start):
+    """Mean per step, and each step's own time."""
     sim.restore(start)
-    t = timeit.default_timer()
+    single = []
+    clock = timeit.default_timer
+    t = clock()
     for _ in range(STEPS):
+        s = clock()
         sim.step()
-    return (timeit.default_timer() - t) / STEPS
+        single.append(clock() - s)
+    return (clock() - t) / STEPS, statistics.median(single)
 
 
-def per_step_one_call(sim, start):
+def python_n(sim, start):
     sim.restore(start)
     t = timeit.default_timer()
     sim.step(STEPS)
     return (timeit.default_timer() - t) / STEPS
 
 
-def per_step_cli(start_file):
-    out = subprocess.run([os.path.join(BUILD, "bin", "decant"), "simulate", SCENE, "--quiet", "--threads", "2",
-                          "--steps", str(STEPS), "--from-state", start_file], capture_output=True, text=True,
-                         check=True).stdout
-    steps, seconds = re.search(r"(\d+) steps in ([0-9.]+) s", out).groups()
-    return float(seconds) / int(steps)
+def cpp(threads, start_file):
+    """bin/step_calls, one round: the per-call loop, one execute, the per-call median single step."""
+    out = subprocess.run([os.path.join(BUILD, "bin", "step_calls"), SCENE, "--threads", str(threads), "--steps",
+                          str(STEPS), "--rounds", "1", "--from-state", start_file],
+                         capture_output=True, text=True, check=True).stdout
+    per_call, one_execute, single = (1e-3 * float(x) for x in out.strip().splitlines()[-1].split()[1:])
+    return per_call, one_execute, single
+
+
+def cli(threads, start_file, particles):
+    out = subprocess.run([os.path.join(BUILD, "bin", "decant"), "simulate", SCENE, "--quiet", "--threads",
+                          str(threads), "--steps", str(STEPS), "--from-state", start_file],
+                         capture_output=True, text=True, check=True).stdout
+    rate = float(re.search(r"([0-9.e+]+) particle-steps/s", out).group(1))
+    return particles / rate  # the rate's 3 digits are finer than the printed seconds' 2 decimals
 
 
 def big_scene(spacing):
@@ -61,29 +103,76 @@ def big_scene(spacing):
     return decant.Simulation(scene, threads=2)
 
 
+def load():
+    return " ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
 def main():
-    sim, start = settled()
+    sims = {t: decant.Simulation(SCENE, threads=t) for t in THREADS}
+    sims[2].step(100)  # the water settled in the pourer: the start of every sample
+    start = sims[2].state_bytes()
+    n = sims[2].n_particles
     start_file = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"decant-bench-{os.getpid()}.state")
-    sim.save_state(start_file)
-    python, one_call, cli = [], [], []
+    sims[2].save_state(start_file)
+    for t in THREADS:  # warm: the workspaces sized, the worker threads started
+        sims[t].restore(start)
+        sims[t].step(10)
+
+    mean = {(t, w): [] for t in THREADS for w in WAYS}
+    single = {(t, w): [] for t in THREADS for w in ("python_once", "cpp_per_call")}
+    load_before = load()
     try:
-        for _ in range(REPEATS):  # interleaved: A B C A B C ...
-            python.append(per_step_python(sim, start))
-            one_call.append(per_step_one_call(sim, start))
-            cli.append(per_step_cli(start_file))
+        for r in range(ROUNDS):
+            for t in THREADS:
+                order = ["python", "python_n", "cpp", "cli"]
+                for way in order[r % len(order):] + order[:r % len(order)]:
+                    if way == "python":
+                        m, s = python_once(sims[t], start)
+                        mean[t, "python_once"].append(m)
+                        single[t, "python_once"].append(s)
+                    elif way == "python_n":
+                        mean[t, "python_n"].append(python_n(sims[t], start))
+                    elif way == "cpp":
+                        per_call, one_execute, s = cpp(t, start_file)
+                        mean[t, "cpp_per_call"].append(per_call)
+                        mean[t, "cpp_one_execute"].append(one_execute)
+                        single[t, "cpp_per_call"].append(s)
+                    else:
+                        mean[t, "cli"].append(cli(t, start_file, n))
+            print(f"  round {r + 1}/{ROUNDS} done (load {load()})", file=sys.stderr, flush=True)
     finally:
         os.remove(start_file)
-    p, o, c = (statistics.median(v) for v in (python, one_call, cli))
-    print(f"scenes/pour_water.json, {sim.n_particles} particles, 2 threads, {STEPS} steps x {REPEATS} (medians)")
-    print(f"  sim.step() from Python, once per step : {1e3 * p:.3f} ms per step")
-    print(f"  sim.step({STEPS}), the loop in C++       : {1e3 * o:.3f} ms per step   Python/C++ {p / o:.3f}")
-    print(f"  decant simulate (C++ only)            : {1e3 * c:.3f} ms per step   Python/CLI {p / c:.3f}")
-    call = min(timeit.repeat(lambda: sim.step(0), number=2000, repeat=5)) / 2000
-    print(f"  sim.step(0): the call, refreshing the arrays: {1e6 * call:.1f} us ({100 * call / o:.2f}% of a step)")
 
-    for name, s in (("pour_water", sim), ("tank", big_scene(0.01))):
+    def interval(values, scale=1e3, digits=3):
+        m, lo, hi = median_interval(values)
+        return f"{scale * m:.{digits}f} [{scale * lo:.{digits}f}, {scale * hi:.{digits}f}]"
+
+    print(f"{SCENE}, {n} particles, {STEPS} steps a sample, {ROUNDS} rounds, load average "
+          f"(1, 5, 15 min) {load_before} before and {load()} after")
+    print("medians over the rounds [95% interval]")
+    print(f"{'ms per step (the mean of a sample)':48}" + "".join(f"{f'{t} thread' + 's' * (t > 1):>26}" for t in THREADS))
+    for w in WAYS:
+        print(f"  {LABELS[w]:46}" + "".join(f"{interval(mean[t, w]):>26}" for t in THREADS))
+    print(f"{'ms a single step takes (median of a sample)':48}")
+    for w in ("python_once", "cpp_per_call"):
+        print(f"  {LABELS[w]:46}" + "".join(f"{interval(single[t, w]):>26}" for t in THREADS))
+    print(f"{'sim.step() once per step / this, per round':48}")
+    for w in WAYS[1:]:
+        print(f"  {LABELS[w]:46}" + "".join(
+            f"{interval([a / b for a, b in zip(mean[t, 'python_once'], mean[t, w])], 1, 3):>26}" for t in THREADS))
+    print(f"  {'the same, for the median single step':46}" + "".join(
+        f"{interval([a / b for a, b in zip(single[t, 'python_once'], single[t, 'cpp_per_call'])], 1, 3):>26}"
+        for t in THREADS))
+    print(f"{'2 threads / 1 thread, per round':48}")
+    for w in WAYS:
+        print(f"  {LABELS[w]:46}{interval([a / b for a, b in zip(mean[2, w], mean[1, w])], 1, 3):>26}")
+
+    sim = sims[2]
+    call = min(timeit.repeat(lambda: sim.step(0), number=2000, repeat=5)) / 2000
+    print(f"sim.step(0), the call and refreshing the arrays: {1e6 * call:.2f} us")
+    for s in (sim, big_scene(0.01)):
         access = min(timeit.repeat(lambda: s.positions, number=10000, repeat=5)) / 10000
-        print(f"  sim.positions, {s.n_particles:>7} particles      : {1e6 * access:.2f} us per access")
+        print(f"sim.positions, {s.n_particles:>7} particles: {1e6 * access:.2f} us per access")
 
 
 if __name__ == "__main__":

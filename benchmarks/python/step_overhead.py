@@ -163,6 +163,9 @@ def main():
     print(f"  {'the same, for the median single step':46}" + "".join(
         f"{interval([a / b for a, b in zip(single[t, 'python_once'], single[t, 'cpp_per_call'])], 1, 3):>26}"
         for t in THREADS))
+    print(f"{'the arena entered per step / once, per round':48}" + "".join(
+        f"{interval([a / b for a, b in zip(mean[t, 'cpp_per_call'], mean[t, 'cpp_one_execute'])], 1, 3):>26}"
+        for t in THREADS))
     print(f"{'2 threads / 1 thread, per round':48}")
     for w in WAYS:
         print(f"  {LABELS[w]:46}{interval([a / b for a, b in zip(mean[2, w], mean[1, w])], 1, 3):>26}")

@@ -14,7 +14,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -43,16 +42,20 @@ struct Options {
   int threads = 2, steps = 200, rounds = 5;
 };
 
-int usage(const char* why) {
-  std::fprintf(stderr, "step_calls: %s\nusage: step_calls SCENE [--threads T] [--steps N] [--rounds R] [--from-state FILE]\n",
-               why);
+constexpr const char* kUsage =
+    "usage: step_calls SCENE [--threads T] [--steps N] [--rounds R] [--from-state FILE]\n"
+    "  T threads (default 2), N steps per way and round (default 200), R rounds (default 5);\n"
+    "  FILE a snapshot of `decant simulate --save-state` to start from (default: the scene's initial state)\n";
+
+int usage(const std::string& why) {
+  std::fprintf(stderr, "step_calls: %s\n%s", why.c_str(), kUsage);
   return 2;
 }
 
-bool parse_count(const char* text, int low, int* out) {
+bool parse_count(const char* text, long high, int* out) {
   char* end = nullptr;
   const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || v < low || v > 1000000) return false;
+  if (end == text || *end != '\0' || v < 1 || v > high) return false;
   *out = static_cast<int>(v);
   return true;
 }
@@ -64,15 +67,20 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
-    if (arg == "--from-state" && has_value) {
+    if (arg == "--help" || arg == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    } else if (arg == "--from-state" && has_value) {
       o.from_state = argv[++i];
     } else if ((arg == "--threads" || arg == "--steps" || arg == "--rounds") && has_value) {
       int* field = arg == "--threads" ? &o.threads : arg == "--steps" ? &o.steps : &o.rounds;
-      if (!parse_count(argv[++i], 1, field)) return usage((arg + ": expected a whole number from 1 to 1000000").c_str());
+      const long high = arg == "--threads" ? limits::kThreads : 1'000'000;
+      if (!parse_count(argv[++i], high, field))
+        return usage(arg + ": expected a whole number from 1 to " + std::to_string(high));
     } else if (arg[0] != '-' && o.scene.empty()) {
       o.scene = arg;
     } else {
-      return usage(("unexpected argument " + arg).c_str());
+      return usage("unexpected argument " + arg);
     }
   }
   if (o.scene.empty()) return usage("no SCENE given");

@@ -11,6 +11,9 @@ and reading sim.positions for 510 and ~100k particles (a view: the time must not
 
     PYTHONPATH=build/python /usr/bin/python3 benchmarks/python/step_overhead.py build [ROUNDS]
 
+(ROUNDS defaults to 15; needs build/bin/decant and build/bin/step_calls, which a build with
+the benchmarks makes.)
+
 Each round runs every way once, in an order rotated from round to round; a way's figure is
 the median over the rounds with a distribution-free 95% interval (order statistics), and the
 ratios are medians of the per-round ratios, so a load that changes between rounds moves both

@@ -1,10 +1,8 @@
 #include "engine/cell_grid.hpp"
 
-#include <tbb/parallel_reduce.h>
-#include <tbb/parallel_scan.h>
-
 #include <atomic>
 #include <functional>
+#include <numeric>
 
 #include "engine/assert.hpp"
 #include "engine/parallel.hpp"
@@ -39,16 +37,20 @@ void CellGrid::sort(const float* x, const float* y, const float* z, std::size_t 
     std::atomic_ref<std::uint32_t>(cell_start_[key + 1]).fetch_add(1, std::memory_order_relaxed);
   });
   // Inclusive scan of the counts in start[c + 1]: start[c] becomes the first slot of cell c.
-  tbb::parallel_scan(
-      tbb::blocked_range<std::size_t>(1, cells + 1, kParallelGrain), std::uint32_t{0},
-      [&](const tbb::blocked_range<std::size_t>& r, std::uint32_t sum, bool final) {
-        for (std::size_t c = r.begin(); c != r.end(); ++c) {
-          sum += cell_start_[c];
-          if (final) cell_start_[c] = sum;
-        }
-        return sum;
-      },
-      std::plus<std::uint32_t>());
+  // Blocks of kParallelGrain cells: each block's sum, a serial scan of the sums, then each
+  // block's scan from its offset. Exact integer sums, and no task waits on another (so a
+  // ThreadSanitizer build needs only the loops' fork and join).
+  block_sums_.resize((cells + kParallelGrain - 1) / kParallelGrain);
+  std::uint32_t* const count = cell_start_.data() + 1;
+  const auto block_end = [&](std::size_t b) { return std::min(cells, (b + 1) * kParallelGrain); };
+  parallel_over(block_sums_.size(), [&](std::size_t b) {
+    block_sums_[b] = std::accumulate(count + b * kParallelGrain, count + block_end(b), 0u);
+  });
+  std::exclusive_scan(block_sums_.begin(), block_sums_.end(), block_sums_.begin(), 0u);
+  parallel_over(block_sums_.size(), [&](std::size_t b) {
+    std::inclusive_scan(count + b * kParallelGrain, count + block_end(b), count + b * kParallelGrain,
+                        std::plus<std::uint32_t>(), block_sums_[b]);
+  });
   DECANT_ASSERT(cell_start_[cells] == n, "every point is in one cell");
   parallel_blocks(cells, [&](std::size_t begin, std::size_t end) {
     std::copy(cell_start_.begin() + begin, cell_start_.begin() + end, cell_fill_.begin() + begin);
@@ -67,7 +69,7 @@ void CellGrid::sort(const float* x, const float* y, const float* z, std::size_t 
         for (std::uint32_t* q = p; q > first && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);
     }
   });
-  identity_ = tbb::parallel_reduce(
+  identity_ = fork_join::reduce(
       tbb::blocked_range<std::size_t>(0, n, kParallelGrain), true,
       [&](const tbb::blocked_range<std::size_t>& r, bool same) {
         for (std::size_t k = r.begin(); same && k != r.end(); ++k) same = order_[k] == k;

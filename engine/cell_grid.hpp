@@ -85,6 +85,7 @@ class CellGrid {
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> cell_start_{0, 0};  // cells + 1 entries: cell c is [start[c], start[c+1])
   std::vector<std::uint32_t> cell_fill_;         // next free slot of each cell while sorting
+  std::vector<std::uint32_t> block_sums_;        // points in each kParallelGrain cells, while sorting
   std::vector<std::uint32_t> cell_key_;          // cell of each point
   std::vector<std::uint32_t> order_;
   bool identity_ = true;

@@ -1,7 +1,5 @@
 #include "engine/neighbour_search.hpp"
 
-#include <tbb/parallel_reduce.h>
-
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -25,7 +23,7 @@ void sort_by_cell(Workspace& w, State& state) {
                {std::max(a.max.x, b.max.x), std::max(a.max.y, b.max.y), std::max(a.max.z, b.max.z)}};
   };
   const Box region = n == 0 ? Box{}
-                            : tbb::parallel_reduce(
+                            : fork_join::reduce(
                                   tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
                                   Box{{kFar, kFar, kFar}, {-kFar, -kFar, -kFar}},
                                   [&](const tbb::blocked_range<std::size_t>& r, Box box) {
@@ -57,8 +55,8 @@ std::int64_t find_neighbours(const Model& model, std::span<const PoseTransform> 
 #if DECANT_HAVE_X86_64_V3_PATH
   if (w.simd == SimdPath::X86_64_V3) chunk_lists = &simd_x86_64_v3::find_neighbours_chunk;
 #endif
-  tbb::parallel_for(std::size_t{0}, w.neighbours.chunks(w.n), [&](std::size_t c) { chunk_lists(model, poses, w, c); });
-  return tbb::parallel_reduce(
+  fork_join::for_index(std::size_t{0}, w.neighbours.chunks(w.n), [&](std::size_t c) { chunk_lists(model, poses, w, c); });
+  return fork_join::reduce(
       tbb::blocked_range<std::size_t>(0, w.n, kParallelGrain), std::int64_t{0},
       [&](const tbb::blocked_range<std::size_t>& r, std::int64_t sum) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) sum += w.neighbours.overflowed[i];

@@ -1,9 +1,12 @@
 // Engine (internal): the one way the solver runs a loop in parallel: TBB blocks of [0, n),
 // each index written by exactly one block, so results never depend on the thread count.
+// Other TBB loops of the engine go through common/fork_join.hpp too, so that a
+// ThreadSanitizer build sees their fork and join.
 #pragma once
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "common/fork_join.hpp"
 
 #include <cstddef>
 
@@ -14,8 +17,8 @@ inline constexpr std::size_t kParallelGrain = 256;
 // Runs body(begin, end) over blocks of [0, n) in parallel.
 template <class F>
 void parallel_blocks(std::size_t n, F&& body) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  fork_join::for_range(tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
+                       [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
 }
 
 // Runs f(i) for every i in [0, n) in parallel.

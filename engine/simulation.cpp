@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/fork_join.hpp"
+
 namespace decant {
 
 struct Simulation::Arena {
@@ -38,7 +40,9 @@ void Simulation::check_increment(const PoseIncrement& d) const {
 
 bool Simulation::step(const PoseIncrement& increment) {
   bool accepted = true;
-  arena_->arena.execute([&] { accepted = decant::step(*model_, state_, *workspace_, increment); });
+  // execute() may hand the step to one of the arena's threads: a fork and join for TSan.
+  fork_join::run([&](const auto& task) { arena_->arena.execute(task); },
+                 [&] { accepted = decant::step(*model_, state_, *workspace_, increment); });
   return accepted;
 }
 

@@ -1,12 +1,13 @@
 #include "models/dense_cholesky.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
 #include <vector>
+
+#include "common/fork_join.hpp"
 
 namespace decant {
 namespace {
@@ -33,13 +34,13 @@ bool cholesky_in_place(Eigen::MatrixXd& a) {
     if (llt.info() != Eigen::Success) return false;
     if (k + 1 == tiles) break;
     // Panel: A21 <- A21 L11^-T, one tile row per task.
-    tbb::parallel_for(k + 1, tiles, [&](Eigen::Index i) {
+    fork_join::for_index(k + 1, tiles, [&](Eigen::Index i) {
       auto panel = a.block(start(i), k0, size(i), kb);
       diagonal.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(panel);
     });
     // Trailing update: A22 <- A22 - A21 A21^T, lower tiles only, one tile per task.
     const Eigen::Index remaining = tiles - k - 1;
-    tbb::parallel_for(Eigen::Index{0}, remaining * (remaining + 1) / 2, [&](Eigen::Index pair) {
+    fork_join::for_index(Eigen::Index{0}, remaining * (remaining + 1) / 2, [&](Eigen::Index pair) {
       // Tile (i, j) with j <= i, enumerated row by row.
       Eigen::Index i = 0;
       while ((i + 1) * (i + 2) / 2 <= pair) ++i;
@@ -58,7 +59,7 @@ void inverse_from_cholesky(const Eigen::MatrixXd& l, Eigen::MatrixXd& inverse) {
   const Eigen::Index tiles = (n + kTile - 1) / kTile;
   // Column tile c of K^-1 below the diagonal only needs the trailing factor S = L[c0:, c0:]:
   // rows c0.. of K^-1 e_j are S^-T S^-1 e_(j-c0). Tiles are independent.
-  tbb::parallel_for(Eigen::Index{0}, tiles, [&](Eigen::Index c) {
+  fork_join::for_index(Eigen::Index{0}, tiles, [&](Eigen::Index c) {
     const Eigen::Index c0 = c * kTile, width = std::min(kTile, n - c0), m = n - c0;
     Eigen::MatrixXd x = Eigen::MatrixXd::Zero(m, width);
     x.topRows(width).setIdentity();

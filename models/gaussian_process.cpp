@@ -1,7 +1,6 @@
 #include "models/gaussian_process.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <Eigen/Core>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/fork_join.hpp"
 #include "models/bounded_minimizer.hpp"
 #include "models/dense_cholesky.hpp"
 #include "models/random_number.hpp"
@@ -44,7 +44,7 @@ void build_covariance(const RowMatrix& xs, const MaternKernel& kernel, double di
   const Eigen::Index n = xs.rows();
   const double c = kernel.amplitude();
   k.resize(n, n);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, kColumnChunk), [&](const tbb::blocked_range<Eigen::Index>& r) {
+  fork_join::for_range(tbb::blocked_range<Eigen::Index>(0, n, kColumnChunk), [&](const tbb::blocked_range<Eigen::Index>& r) {
     Eigen::ArrayXd correlation;
     for (Eigen::Index j = r.begin(); j < r.end(); ++j) {
       k(j, j) = c + diagonal_extra;
@@ -125,7 +125,7 @@ LogMarginalLikelihood GaussianProcessRegressor::evaluate(const MaternKernel& ker
   const Eigen::Index chunks = (n + kColumnChunk - 1) / kColumnChunk;
   // Per chunk: [d/dlog c, d/dlog l_k..., d/dlog noise] partial sums.
   Eigen::MatrixXd partial = Eigen::MatrixXd::Zero(2 + length_terms, chunks);
-  tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
+  fork_join::for_index(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
     auto sums = partial.col(chunk);
     Eigen::ArrayXd correlation, factor;
     const Eigen::Index j_end = std::min(n, (chunk + 1) * kColumnChunk);
@@ -223,7 +223,7 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
       return -lml.value;
     };
     std::vector<MinimizerResult> runs(starts.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, starts.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    fork_join::for_range(tbb::blocked_range<std::size_t>(0, starts.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t s = r.begin(); s < r.end(); ++s) runs[s] = minimize_with_bounds(negative_lml, starts[s], lower, upper);
     });
     std::size_t best = 0;
@@ -285,7 +285,7 @@ void GaussianProcessRegressor::predict(const RowMatrix& inputs, RowMatrix& mean,
   if (std) std->resize(rows, m);
   const double prior = kernel_.amplitude() + (kind == PredictiveStd::WithNoise ? kernel_.noise() : 0.0);
   constexpr Eigen::Index kBlock = 64;
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, rows, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
+  fork_join::for_range(tbb::blocked_range<Eigen::Index>(0, rows, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
     const Eigen::Index b = r.end() - r.begin();
     Eigen::MatrixXd k_star(n, b);  // one column per query point
     for (Eigen::Index q = 0; q < b; ++q) {

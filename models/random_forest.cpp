@@ -1,7 +1,6 @@
 #include "models/random_forest.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -10,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/fork_join.hpp"
 #include "models/random_number.hpp"
 #include "models/training_values.hpp"
 
@@ -312,7 +312,7 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
   data.targets = outputs.data();
   data.columns.resize(data.features * n);
   data.sorted.resize(data.features * n);
-  tbb::parallel_for(std::size_t{0}, data.features, [&](std::size_t f) {
+  fork_join::for_index(std::size_t{0}, data.features, [&](std::size_t f) {
     float* column = &data.columns[f * n];
     for (std::size_t i = 0; i < n; ++i) column[i] = static_cast<float>(inputs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(f)));
     std::uint32_t* order = &data.sorted[f * n];
@@ -323,7 +323,7 @@ void RandomForestRegressor::fit(const RowMatrix& inputs, const RowMatrix& output
   });
 
   std::vector<Tree> trees(static_cast<std::size_t>(options_.trees));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, trees.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+  fork_join::for_range(tbb::blocked_range<std::size_t>(0, trees.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
       // Tree t's stream draws its bootstrap, then the order features are tried in.
       RandomNumberGenerator rng(options_.seed, t);
@@ -408,7 +408,7 @@ RowMatrix RandomForestRegressor::predict(const RowMatrix& inputs) const {
   const Eigen::Index n = inputs.rows();
   RowMatrix out = RowMatrix::Zero(n, outputs_);
   constexpr Eigen::Index kBlock = 256;  // samples per task: a tree stays in cache across the block
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
+  fork_join::for_range(tbb::blocked_range<Eigen::Index>(0, n, kBlock), [&](const tbb::blocked_range<Eigen::Index>& r) {
     const auto rows = static_cast<std::size_t>(r.end() - r.begin());
     const auto features = static_cast<std::size_t>(inputs_);
     std::vector<float> x(rows * features);

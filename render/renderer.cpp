@@ -13,8 +13,8 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
+#include "common/fork_join.hpp"
 #include "render/container_mesh.hpp"
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
@@ -387,7 +387,7 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   // the next pixel (the last one of a row is copied as 3). Bands of rows in parallel: on one
   // thread the copy takes about 0.2 ms of a 720x720 frame.
   Image image(width_, height_);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
+  fork_join::for_range(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
       std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];

@@ -5,7 +5,7 @@
 #include <bit>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
+#include "common/fork_join.hpp"
 
 namespace decant::render {
 namespace {
@@ -215,7 +215,7 @@ const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView
     const PixelRect r = disc_rect(s.x, s.y, s.radius + kMargin, raster.width, raster.height);
     for (int b = r.y0 / kBandRows; b <= r.y1 / kBandRows; ++b) bands_[b].members.push_back(rank);
   }
-  tbb::parallel_for(0, bands, [&](int b) {
+  fork_join::for_index(0, bands, [&](int b) {
     visible_in_band(sprites_, order_, bands_[b], raster.width, b * kBandRows,
                     std::min(raster.height, (b + 1) * kBandRows) - 1);
   });

@@ -19,6 +19,9 @@ add_subdirectory(reliability)
 if(DECANT_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+if(DECANT_TSAN)
+  add_subdirectory(tsan)
+endif()
 
 # The key tables of scenes/README.md and planners/README.md are those the settings'
 # declarations give (regenerate them with build/bin/decant_settings_docs).

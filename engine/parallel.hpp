@@ -6,9 +6,9 @@
 
 #include <tbb/blocked_range.h>
 
-#include "common/fork_join.hpp"
-
 #include <cstddef>
+
+#include "common/fork_join.hpp"
 
 namespace decant {
 

@@ -10,12 +10,14 @@
 // No task acquires the join token, so two tasks of one loop stay unordered and a race
 // between them is still reported. In every other build the annotations compile to nothing.
 // (No parallel_scan here: its final pass waits on other tasks' pre-scans, an order that a
-// fork and a join cannot describe.)
+// fork and a join cannot describe. reduce below is built on parallel_for for a like reason.)
 #pragma once
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <tuple>
 #include <utility>
 
@@ -99,10 +101,26 @@ void for_index(Index first, Index last, const F& f) {
   run([&](const auto& task) { tbb::parallel_for(first, last, task); }, f);
 }
 
-// tbb::parallel_reduce(range, identity, body, join), the functional form.
+// tbb::parallel_reduce(range, identity, body, join)'s functional form, with value =
+// body(subrange, value) and join(left, right), over at most kReduceChunks fixed chunks of
+// the range (none smaller than its grain size) that are joined in order on the calling
+// thread. So the result is the same for any thread count, and no join runs inside TBB,
+// where TSan could not tell a join's accesses from TBB's bookkeeping. Value must be
+// default-constructible.
+inline constexpr std::size_t kReduceChunks = 64;
+
 template <class Range, class Value, class Body, class Join>
 Value reduce(const Range& range, const Value& identity, const Body& body, const Join& join) {
-  return run([&](const auto& b, const auto& j) { return tbb::parallel_reduce(range, identity, b, j); }, body, join);
+  const auto first = range.begin();
+  const auto size = static_cast<std::size_t>(range.end() - first);
+  const std::size_t grain = std::max<std::size_t>(1, range.grainsize());
+  const std::size_t chunks = std::clamp<std::size_t>(size / grain, 1, kReduceChunks);
+  const auto bound = [&](std::size_t c) { return first + static_cast<decltype(range.end() - first)>(size * c / chunks); };
+  std::array<Value, kReduceChunks> partial;
+  for_index(std::size_t{0}, chunks, [&](std::size_t c) { partial[c] = body(Range(bound(c), bound(c + 1), grain), identity); });
+  Value result = partial[0];
+  for (std::size_t c = 1; c < chunks; ++c) result = join(result, partial[c]);
+  return result;
 }
 
 }  // namespace decant::fork_join

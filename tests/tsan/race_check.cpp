@@ -2,7 +2,7 @@
 // common/fork_join.hpp must be reported with tests/tsan.supp active, and the same loop
 // without the race must not be. Built only with -DDECANT_TSAN=ON.
 //   tsan_race_check for      the tasks of a parallel_for all add to one int
-//   tsan_race_check reduce   the bodies of a parallel_reduce all add to one int
+//   tsan_race_check reduce   the bodies of a fork_join::reduce all add to one int
 //   tsan_race_check ordered  each task writes its own slot; the caller sums them after the join
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>

@@ -52,6 +52,7 @@ class Reader {
   template <class T>
   void get_array(std::vector<T>& out, std::size_t count) {
     out.resize(count);
+    if (count == 0) return;  // an empty vector's data() may be NULL, which memcpy must not get
     std::memcpy(out.data(), bytes_.data() + offset_, count * sizeof(T));
     offset_ += count * sizeof(T);
   }

@@ -88,6 +88,19 @@ TEST(Snapshot, FileRoundTripIsExactAndTheThreadCountDoesNotChangeTheFingerprint)
   std::filesystem::remove_all(dir);
 }
 
+// A state with no water left (every particle gone) is a valid snapshot; decoding its empty
+// arrays once passed NULL to memcpy (found by fuzz_snapshot; the sanitizer run checks it).
+TEST(Snapshot, AStateWithoutParticlesRoundTrips) {
+  const Simulation sim(load_scene_file(kScene), 1);
+  State empty = sim.state();
+  for (std::vector<float>* a : {&empty.x, &empty.y, &empty.z, &empty.vx, &empty.vy, &empty.vz}) a->clear();
+  empty.id.clear();
+  const State decoded = decode_snapshot(sim.model(), encode_snapshot(sim.model(), empty));
+  EXPECT_EQ(decoded.size(), 0u);
+  EXPECT_EQ(decoded.id.size(), 0u);
+  expect_bitwise_equal(decoded, empty);
+}
+
 // The error message a snapshot raises when decoded for `model`.
 std::string refusal(const Model& model, const std::string& bytes) {
   try {

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 
 namespace fs = std::filesystem;
 
@@ -127,77 +128,57 @@ std::string task_problem(const decant_task_type& t) {
   return {};
 }
 
-// What differs between the three registered kinds; the procedure is register_one's.
-template <class Struct>
-struct Registered;
-template <>
-struct Registered<decant_skill> {
-  using Handle = Skill;
-  static constexpr const char* noun = "skill";
-  static constexpr const char* struct_name = "decant_skill";
-  static constexpr const char* entry = "register_skill";
-  static constexpr std::size_t v1_size = DECANT_SKILL_V1_SIZE;
-  static std::string problem(const decant_skill& s) { return skill_problem(s); }
-  static std::vector<Skill>& pending(PendingLibrary& p) { return p.skills; }
-  static const Skill* existing(const PluginRegistry& r, const std::string& name) { return r.find_skill(name); }
-};
-template <>
-struct Registered<decant_model_type> {
-  using Handle = ModelType;
-  static constexpr const char* noun = "model";
-  static constexpr const char* struct_name = "decant_model_type";
-  static constexpr const char* entry = "register_model";
-  static constexpr std::size_t v1_size = DECANT_MODEL_TYPE_V1_SIZE;
-  static std::string problem(const decant_model_type& m) { return model_problem(m); }
-  static std::vector<ModelType>& pending(PendingLibrary& p) { return p.models; }
-  static const ModelType* existing(const PluginRegistry& r, const std::string& name) {
-    return r.find_model_type(name);
-  }
-};
-template <>
-struct Registered<decant_task_type> {
-  using Handle = TaskType;
-  static constexpr const char* noun = "task";
-  static constexpr const char* struct_name = "decant_task_type";
-  static constexpr const char* entry = "register_task";
-  static constexpr std::size_t v1_size = DECANT_TASK_TYPE_V1_SIZE;
-  static std::string problem(const decant_task_type& t) { return task_problem(t); }
-  static std::vector<TaskType>& pending(PendingLibrary& p) { return p.tasks; }
-  static const TaskType* existing(const PluginRegistry& r, const std::string& name) {
-    return r.find_task_type(name);
-  }
-};
-
-// The registrar's callback for one kind: checks the header, reads the known prefix, checks
-// the struct, refuses a name taken (by the registry or earlier in this library), queues it.
-template <class Struct>
-decant_status register_one(void* host, const Struct* registered, decant_error* error) noexcept {
-  using Kind = Registered<Struct>;
-  auto& pending = *static_cast<PendingLibrary*>(host);
-  try {
-    if (!registered) return pending.refuse(std::string(Kind::entry) + " was given NULL", error);
-    if (std::string why = header_problem(*registered, Kind::struct_name, Kind::v1_size); !why.empty())
-      return pending.refuse(why, error);
-    const Struct known = copy_known_prefix(registered);
-    if (std::string why = Kind::problem(known); !why.empty()) return pending.refuse(why, error);
-    const std::string name = known.name;
-    const std::string label = std::string(Kind::noun) + " '" + name + "'";
-    if (const typename Kind::Handle* other = Kind::existing(pending.registry, name))
-      return pending.refuse(label + " is already registered by " + other->library(), error);
-    for (const typename Kind::Handle& other : Kind::pending(pending))
-      if (other.name() == name) return pending.refuse(label + " is registered twice by this library", error);
-    Kind::pending(pending).emplace_back(known, pending.library);
-    return DECANT_OK;
-  } catch (const std::exception& e) {
-    return pending.refuse(std::string("cannot register a ") + Kind::noun + ": " + e.what(), error);
-  }
-}
-
 template <class Handle>
 const Handle* find_named(const std::vector<Handle>& all, const std::string& name) {
   for (const Handle& h : all)
     if (h.name() == name) return &h;
   return nullptr;
+}
+
+// What differs between the three registered kinds; the procedure is register_one's.
+template <class Struct, class Handle>
+struct Kind {
+  using Registered = Struct;
+  const char* noun;         // in messages
+  const char* struct_name;  // the ABI struct
+  const char* entry;        // the registrar's callback
+  std::size_t v1_size;      // the struct's size in its first release
+  std::string (*problem)(const Struct&);
+  const std::vector<Handle>& (PluginRegistry::*registered)() const;
+  std::vector<Handle> PendingLibrary::*pending;
+};
+constexpr Kind<decant_skill, Skill> kSkill{
+    "skill", "decant_skill", "register_skill", DECANT_SKILL_V1_SIZE,
+    &skill_problem, &PluginRegistry::skills, &PendingLibrary::skills};
+constexpr Kind<decant_model_type, ModelType> kModel{
+    "model", "decant_model_type", "register_model", DECANT_MODEL_TYPE_V1_SIZE,
+    &model_problem, &PluginRegistry::model_types, &PendingLibrary::models};
+constexpr Kind<decant_task_type, TaskType> kTask{
+    "task", "decant_task_type", "register_task", DECANT_TASK_TYPE_V1_SIZE,
+    &task_problem, &PluginRegistry::task_types, &PendingLibrary::tasks};
+
+// The registrar's callback for one kind: checks the header, reads the known prefix, checks
+// the struct, refuses a name taken (by the registry or earlier in this library), queues it.
+template <const auto& kind, class Struct = typename std::remove_cvref_t<decltype(kind)>::Registered>
+decant_status register_one(void* host, const Struct* registered, decant_error* error) noexcept {
+  auto& pending = *static_cast<PendingLibrary*>(host);
+  try {
+    if (!registered) return pending.refuse(std::string(kind.entry) + " was given NULL", error);
+    if (std::string why = header_problem(*registered, kind.struct_name, kind.v1_size); !why.empty())
+      return pending.refuse(why, error);
+    const Struct known = copy_known_prefix(registered);
+    if (std::string why = kind.problem(known); !why.empty()) return pending.refuse(why, error);
+    const std::string name = known.name;
+    const std::string label = std::string(kind.noun) + " '" + name + "'";
+    if (const auto* other = find_named((pending.registry.*kind.registered)(), name))
+      return pending.refuse(label + " is already registered by " + other->library(), error);
+    auto& queued = pending.*kind.pending;
+    if (find_named(queued, name)) return pending.refuse(label + " is registered twice by this library", error);
+    queued.emplace_back(known, pending.library);
+    return DECANT_OK;
+  } catch (const std::exception& e) {
+    return pending.refuse(std::string("cannot register a ") + kind.noun + ": " + e.what(), error);
+  }
 }
 
 // Throws std::invalid_argument listing what there is.
@@ -348,8 +329,7 @@ bool PluginRegistry::register_in_process(const std::string& origin, const EntryP
 bool PluginRegistry::register_entry_point(const std::string& path, const EntryPoint& register_fn) {
   PendingLibrary pending{*this, path, {}, {}, {}, {}};
   const decant_registrar registrar{DECANT_PLUGIN_ABI_VERSION, sizeof(decant_registrar), &pending,
-                                   &register_one<decant_skill>, &register_one<decant_model_type>,
-                                   &register_one<decant_task_type>};
+                                   &register_one<kSkill>, &register_one<kModel>, &register_one<kTask>};
   decant_error error{};
   decant_status status = DECANT_ERROR;
   try {

@@ -7,15 +7,17 @@ find_package(GIF REQUIRED)
 add_library(decant_render STATIC
   camera.cpp
   caption_font.cpp
-  container_mesh.cpp
   filmstrip.cpp
   gif_writer.cpp
+  glass.cpp
   image.cpp
   render_view.cpp
   renderer.cpp
   rollout.cpp
   visible_particles.cpp
 )
+# The glass loop is vectorised: sqrt must not set errno, and a division in a select must not trap.
+set_source_files_properties(glass.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(decant_render
   PUBLIC decant_engine decant_options
   PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF TBB::tbb)

@@ -15,7 +15,7 @@
 #include <tbb/blocked_range.h>
 
 #include "common/fork_join.hpp"
-#include "render/container_mesh.hpp"
+#include "render/glass.hpp"
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
 
@@ -72,7 +72,6 @@ GLint location(GLuint program, const char* name) {
 void set(GLuint program, const char* name, const Colour& c) { glUniform3f(location(program, name), c[0], c[1], c[2]); }
 void set(GLuint program, const char* name, const Vec3& v) { glUniform3f(location(program, name), v.x, v.y, v.z); }
 void set(GLuint program, const char* name, float v) { glUniform1f(location(program, name), v); }
-void set(GLuint program, const char* name, int v) { glUniform1i(location(program, name), v); }
 void set(GLuint program, const char* name, const Mat4& m) {
   glUniformMatrix4fv(location(program, name), 1, GL_FALSE, m.m.data());
 }
@@ -110,67 +109,20 @@ void attribute(GLuint location, int components, std::size_t stride, std::size_t 
 // Light from the upper left, in front of the camera (view space: x right, y up, z to the eye).
 const Vec3 kLight = Vec3{-0.35f, 0.6f, 0.72f} / length(Vec3{-0.35f, 0.6f, 0.72f});
 
-struct EdgeVertex {
-  std::array<float, 4> clip;
-  float offset_pixels;
-  float view_depth;
-};
-
-// Each edge as a screen-aligned quad `half_width` (+1 px of fringe) either side of the line,
-// capped square (half_width past its ends) so that edges meet cleanly at corners.
-std::vector<EdgeVertex> edge_quads(const std::vector<std::array<Vec3, 2>>& edges, const Mat4& clip_of,
-                                   const Camera& camera, int width, int height, float half_width) {
-  std::vector<EdgeVertex> out;
-  const Vec3 f = camera.forward();
-  const float reach = half_width + 1, min_w = camera.orthographic ? 0.0f : camera.near_plane;
-  for (const auto& edge : edges) {
-    std::array<float, 4> c[2] = {clip_of.transform(edge[0]), clip_of.transform(edge[1])};
-    float depth[2] = {dot(edge[0] - camera.eye, f), dot(edge[1] - camera.eye, f)};
-    if (!camera.orthographic) {  // cut the part behind the near plane
-      if (c[0][3] < min_w && c[1][3] < min_w) continue;
-      for (int k = 0; k < 2; ++k)
-        if (c[k][3] < min_w) {
-          const float s = (min_w - c[k][3]) / (c[1 - k][3] - c[k][3]);
-          for (int m = 0; m < 4; ++m) c[k][m] += s * (c[1 - k][m] - c[k][m]);
-          depth[k] += s * (depth[1 - k] - depth[k]);
-        }
-    }
-    float sx[2], sy[2];
-    for (int k = 0; k < 2; ++k) {
-      sx[k] = (c[k][0] / c[k][3] + 1) * 0.5f * width;
-      sy[k] = (c[k][1] / c[k][3] + 1) * 0.5f * height;
-    }
-    const float dx = sx[1] - sx[0], dy = sy[1] - sy[0], len = std::sqrt(dx * dx + dy * dy);
-    if (len < 1e-3f) continue;  // seen end-on
-    const float ux = dx / len, uy = dy / len, nx = -uy, ny = ux;
-    EdgeVertex corner[4];
-    for (int k = 0; k < 2; ++k)
-      for (int side = 0; side < 2; ++side) {
-        const float sign = side ? 1.0f : -1.0f, along = k ? half_width : -half_width;
-        const float px = sx[k] + ux * along + nx * sign * reach, py = sy[k] + uy * along + ny * sign * reach;
-        const float w = c[k][3];
-        corner[k * 2 + side] = {{(px / width * 2 - 1) * w, (py / height * 2 - 1) * w, c[k][2], w}, sign * reach,
-                                depth[k]};
-      }
-    for (int k : {0, 1, 3, 0, 3, 2}) out.push_back(corner[k]);
-  }
-  return out;
-}
-
 }  // namespace
 
 struct Renderer::Gl {
   OSMesaContext context = nullptr;
   std::array<std::uint8_t, 4> unused_buffer{};  // OSMesa needs a buffer; we draw into framebuffers
-  // The opaque pass draws into colour + depth; glass and edges into the same colour while
-  // they sample the depth texture (so it is never attached while read).
-  GLuint opaque_fbo = 0, glass_fbo = 0, colour_texture = 0, depth_texture = 0;
+  // OpenGL draws the opaque surfaces (water, floor) into colour + depth; the glass is
+  // composited over them on the CPU (render/glass.hpp).
+  GLuint fbo = 0, colour_texture = 0, depth_texture = 0;
   GLuint floor_program = 0, particle_program = 0;
-  std::array<GLuint, 2> glass_programs{}, edge_programs{};  // perspective, orthographic
-  GLuint floor_vao = 0, particle_vao = 0, glass_vao = 0, edge_vao = 0;
-  GLuint floor_buffer = 0, particle_buffer = 0, glass_buffer = 0, edge_buffer = 0;
+  GLuint floor_vao = 0, particle_vao = 0;
+  GLuint floor_buffer = 0, particle_buffer = 0;
   float max_point_size = 1;
-  std::vector<std::uint8_t> readback;
+  std::vector<std::uint8_t> readback;  // RGBA, rows bottom to top
+  std::vector<float> depth;            // window depth, rows bottom to top
   std::vector<float> particles;  // x, y, z, speed of the particles drawn, nearest first
   ParticleCuller culler;
 
@@ -220,66 +172,6 @@ struct Renderer::Gl {
     upload(particle_buffer, particles);
     glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(drawn.size()));
   }
-
-  // Farthest container first, each one's glass then its edges, blended over what is behind.
-  void draw_containers(const RenderView& view, const Camera& camera, const Mat4& view_matrix,
-                       const Mat4& view_projection, const Style& style, int width, int height) {
-    glBindFramebuffer(GL_FRAMEBUFFER, glass_fbo);
-    glDisable(GL_DEPTH_TEST);
-    glDepthMask(GL_FALSE);
-    glEnable(GL_BLEND);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, depth_texture);
-    const GLuint glass_program = glass_programs[camera.orthographic], edge_program = edge_programs[camera.orthographic];
-    for (GLuint program : {glass_program, edge_program}) {
-      set(program, "u_opaque_depth", 0);
-      set(program, "u_near", camera.near_plane);
-      set(program, "u_far", camera.far_plane);
-    }
-    set(glass_program, "u_view", view_matrix);
-    set(glass_program, "u_view_projection", view_projection);
-    set(glass_program, "u_absorption", style.glass_absorption);
-    set(glass_program, "u_light", kLight);
-    set(edge_program, "u_edge_colour", style.edge);
-    set(edge_program, "u_half_width", 0.5f * style.edge_pixels);
-
-    std::vector<std::pair<float, const ContainerView*>> by_distance;
-    for (const ContainerView& c : view.containers) {
-      const Box box = container_world_box(c);
-      by_distance.push_back({length((box.min + box.max) * 0.5f - camera.eye), &c});
-    }
-    std::stable_sort(by_distance.begin(), by_distance.end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (const auto& [distance, c] : by_distance) {
-      const Vec3 eye = c->pose.to_local(camera.eye);
-      // Perspective rays all start at the eye: the boxes' corners relative to it are the same
-      // for every fragment.
-      const Vec3 origin = camera.orthographic ? Vec3{} : eye;
-      const Box outer = c->shape.outer_box(), cavity = c->shape.cavity();
-      set(glass_program, "u_eye_local", eye);
-      set(glass_program, "u_forward_local", c->pose.rotate_to_local(camera.forward()));
-      set(glass_program, "u_outer_min", outer.min - origin);
-      set(glass_program, "u_outer_max", outer.max - origin);
-      set(glass_program, "u_cavity_min", cavity.min - origin);
-      set(glass_program, "u_cavity_max", cavity.max - origin);
-      set(glass_program, "u_cavity_top", cavity.max.z);
-      glUniform2f(glGetUniformLocation(glass_program, "u_cavity_half"), cavity.max.x, cavity.max.y);
-      set(glass_program, "u_glass", style.glass[static_cast<int>(c->role)]);
-      const std::vector<GlassVertex> box = outer_box_triangles(*c);
-      glBindVertexArray(glass_vao);
-      upload(glass_buffer, box);
-      glEnable(GL_CULL_FACE);  // the front faces: one fragment per pixel
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(box.size()));
-      glDisable(GL_CULL_FACE);
-
-      const std::vector<EdgeVertex> edges =
-          edge_quads(container_edges(*c), view_projection, camera, width, height, 0.5f * style.edge_pixels);
-      glUseProgram(edge_program);
-      glBindVertexArray(edge_vao);
-      upload(edge_buffer, edges);
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(edges.size()));
-    }
-  }
 };
 
 Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(std::make_unique<Gl>()) {
@@ -307,43 +199,25 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     g.max_point_size = point_sizes[1];
 
     g.colour_texture = make_texture(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, width, height);
-    g.depth_texture = make_texture(GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, width, height);
-    glGenFramebuffers(1, &g.opaque_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, g.opaque_fbo);
+    g.depth_texture = make_texture(GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT, width, height);
+    glGenFramebuffers(1, &g.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.colour_texture, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.depth_texture, 0);
-    const bool opaque_complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-    glGenFramebuffers(1, &g.glass_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, g.glass_fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.colour_texture, 0);
-    if (!opaque_complete || glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw RenderError("OpenGL: cannot set up the off-screen framebuffers");
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("OpenGL: cannot set up the off-screen framebuffer");
 
     g.floor_program = link(shaders::kFloorVertex, {shaders::kFloorFragment}, "floor");
     g.particle_program = link(shaders::kParticleVertex, {shaders::kParticleFragment}, "particle");
-    for (int lens : {0, 1}) {
-      const char* defines = shaders::kProjectionDefines[lens];
-      g.glass_programs[lens] = link(shaders::kGlassVertex, {shaders::kVersion, defines, shaders::kGlassFragment}, "glass");
-      g.edge_programs[lens] = link(shaders::kEdgeVertex, {shaders::kVersion, defines, shaders::kEdgeFragment}, "edge");
-    }
 
     make_vertex_array(g.floor_vao, g.floor_buffer);
     attribute(0, 3, 3 * sizeof(float), 0);
     make_vertex_array(g.particle_vao, g.particle_buffer);
     attribute(0, 4, 4 * sizeof(float), 0);
-    make_vertex_array(g.glass_vao, g.glass_buffer);
-    attribute(0, 3, sizeof(GlassVertex), offsetof(GlassVertex, world));
-    attribute(1, 3, sizeof(GlassVertex), offsetof(GlassVertex, local));
-    attribute(2, 3, sizeof(GlassVertex), offsetof(GlassVertex, normal));
-    make_vertex_array(g.edge_vao, g.edge_buffer);
-    attribute(0, 4, sizeof(EdgeVertex), offsetof(EdgeVertex, clip));
-    attribute(1, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, offset_pixels));
-    attribute(2, 1, sizeof(EdgeVertex), offsetof(EdgeVertex, view_depth));
     glBindVertexArray(0);
     glEnable(GL_PROGRAM_POINT_SIZE);
-    glCullFace(GL_BACK);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // glass and edges give premultiplied colour
     g.readback.resize(static_cast<std::size_t>(width) * height * 4);
+    g.depth.resize(static_cast<std::size_t>(width) * height);
     if (const GLenum error = glGetError(); error != GL_NO_ERROR)
       throw RenderError("OpenGL error " + std::to_string(error) + " while setting up the renderer");
   } catch (...) {
@@ -359,38 +233,38 @@ Renderer::~Renderer() {
 Image Renderer::render(const RenderView& view, const Camera& camera, const Style& style) {
   Gl& g = *gl_;
   g.make_current();
-  const Mat4 view_matrix = camera.view_matrix();
-  const Mat4 view_projection = camera.projection_matrix(static_cast<float>(width_) / height_) * view_matrix;
+  const Mat4 view_projection = camera.projection_matrix(static_cast<float>(width_) / height_) * camera.view_matrix();
 
   glViewport(0, 0, width_, height_);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.opaque_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
   glClearColor(style.background[0], style.background[1], style.background[2], 1);
   glClearDepth(1);
   glDepthMask(GL_TRUE);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
   // Water first: the depth test then skips the floor's fragments behind it.
   g.draw_water(view, camera, view_projection, style, width_, height_);
   g.draw_floor(view, view_projection, style);
-  if (!view.containers.empty()) g.draw_containers(view, camera, view_matrix, view_projection, style, width_, height_);
 
+  const GlassLayer glass(view, camera, style, kLight, width_, height_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.readback.data());
+  if (!glass.empty()) glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, g.depth.data());
   glBindVertexArray(0);
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     throw RenderError("OpenGL error " + std::to_string(error) + " while rendering");
 
-  // OpenGL's rows run bottom to top. Each pixel is copied as 4 bytes, the 4th overwritten by
-  // the next pixel (the last one of a row is copied as 3). Bands of rows in parallel: on one
-  // thread the copy takes about 0.2 ms of a 720x720 frame.
+  // Bands of rows in parallel: the glass over each row, then the row into the image (OpenGL's
+  // rows run bottom to top). Each pixel is copied as 4 bytes, the 4th overwritten by the next
+  // pixel (the last one of a row is copied as 3).
   Image image(width_, height_);
-  fork_join::for_range(tbb::blocked_range<int>(0, height_, 64), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y) {
-      const std::uint8_t* src = &g.readback[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4];
-      std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(y) * width_ * 3];
+  const OpaqueImage opaque{width_, height_, g.readback.data(), g.depth.data()};
+  fork_join::for_range(tbb::blocked_range<int>(0, height_, 16), [&](const tbb::blocked_range<int>& rows) {
+    if (!glass.empty()) glass.composite_rows(opaque, rows.begin(), rows.end());
+    for (int row = rows.begin(); row < rows.end(); ++row) {
+      const std::uint8_t* src = &g.readback[static_cast<std::size_t>(row) * width_ * 4];
+      std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(height_ - 1 - row) * width_ * 3];
       for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
       std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);
     }

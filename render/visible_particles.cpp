@@ -38,60 +38,47 @@ void sort_by_key(std::vector<std::uint64_t>& items, std::vector<std::uint64_t>& 
 }
 
 // One bit per pixel: set where a drawn sprite surely wins the depth test against anything
-// farther (sprites are drawn at their centre's depth, nearest first). A second mask marks
-// 8x8 tiles that are wholly covered, so that sprites deep inside the water are found hidden
+// farther (sprites are drawn at their centre's depth, nearest first). The bits are kept by
+// 8x8 tile, one 64-bit word each (bit 8 r + c for row r, column c of the tile), so that a
+// wholly covered tile is a word of ones: sprites deep inside the water are found hidden
 // with a few word tests.
 class CoverageMask {
  public:
-  // Clears and uses the buffers of `storage`.
+  // Clears and uses the buffer of `storage`.
   CoverageMask(int width, int height, CullBand& storage)
-      : width_(width), height_(height), words_per_row_((width + 63) / 64), tiles_x_((width + 7) / 8),
-        tiles_y_((height + 7) / 8), bits_(storage.mask_bits), full_tiles_(storage.full_tiles) {
-    bits_.assign(static_cast<std::size_t>(words_per_row_) * height, 0);
-    full_tiles_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_, 0);
+      : tiles_x_((width + 7) / 8), tiles_(storage.mask_tiles) {
+    tiles_.assign(static_cast<std::size_t>(tiles_x_) * ((height + 7) / 8), 0);
   }
 
   bool covered(int row, int x0, int x1) const {  // pixels x0..x1 inclusive
-    const std::uint64_t* words = &bits_[static_cast<std::size_t>(row) * words_per_row_];
-    for (int w = x0 / 64; w <= x1 / 64; ++w) {
-      const std::uint64_t m = mask(w, x0, x1);
-      if ((words[w] & m) != m) return false;
+    const std::uint64_t* tiles = &tiles_[static_cast<std::size_t>(row / 8) * tiles_x_];
+    for (int t = x0 / 8; t <= x1 / 8; ++t) {
+      const std::uint64_t m = mask(row, t, x0, x1);
+      if ((tiles[t] & m) != m) return false;
     }
     return true;
   }
   void cover(int row, int x0, int x1) {
-    std::uint64_t* words = &bits_[static_cast<std::size_t>(row) * words_per_row_];
-    for (int w = x0 / 64; w <= x1 / 64; ++w) words[w] |= mask(w, x0, x1);
+    std::uint64_t* tiles = &tiles_[static_cast<std::size_t>(row / 8) * tiles_x_];
+    for (int t = x0 / 8; t <= x1 / 8; ++t) tiles[t] |= mask(row, t, x0, x1);
   }
   // Whether every tile meeting the pixel rectangle [x0,x1] x [y0,y1] is wholly covered.
   bool tiles_full(int x0, int y0, int x1, int y1) const {
     for (int ty = y0 / 8; ty <= y1 / 8; ++ty)
       for (int tx = x0 / 8; tx <= x1 / 8; ++tx)
-        if (!full_tiles_[static_cast<std::size_t>(ty) * tiles_x_ + tx]) return false;
+        if (tiles_[static_cast<std::size_t>(ty) * tiles_x_ + tx] != ~0ull) return false;
     return true;
-  }
-  // Re-examines the tiles meeting the rectangle after cover() calls.
-  void update_tiles(int x0, int y0, int x1, int y1) {
-    for (int ty = y0 / 8; ty <= y1 / 8; ++ty)
-      for (int tx = x0 / 8; tx <= x1 / 8; ++tx) {
-        std::uint8_t& full = full_tiles_[static_cast<std::size_t>(ty) * tiles_x_ + tx];
-        if (full) continue;
-        const int px0 = tx * 8, px1 = std::min(px0 + 7, width_ - 1), py1 = std::min(ty * 8 + 7, height_ - 1);
-        bool all = true;
-        for (int y = ty * 8; all && y <= py1; ++y) all = covered(y, px0, px1);
-        full = all;
-      }
   }
 
  private:
-  static std::uint64_t mask(int word, int x0, int x1) {
-    const int lo = std::max(x0 - word * 64, 0), hi = std::min(x1 - word * 64, 63);
-    const std::uint64_t upto_hi = hi == 63 ? ~0ull : (2ull << hi) - 1;
-    return upto_hi & ~((1ull << lo) - 1);
+  // The bits of pixels x0..x1 of `row` within tile column t.
+  static std::uint64_t mask(int row, int t, int x0, int x1) {
+    const int lo = std::max(x0 - t * 8, 0), hi = std::min(x1 - t * 8, 7);
+    const std::uint64_t columns = (0xffull >> (7 - hi)) & (0xffull << lo);
+    return columns << (8 * (row % 8));
   }
-  int width_, height_, words_per_row_, tiles_x_, tiles_y_;
-  std::vector<std::uint64_t>& bits_;
-  std::vector<std::uint8_t>& full_tiles_;
+  int tiles_x_;
+  std::vector<std::uint64_t>& tiles_;
 };
 
 // The pixels a disc's rows can touch: [x0,x1] x [y0,y1], clipped; empty if x0 > x1.
@@ -153,9 +140,6 @@ void visible_in_band(const std::vector<Sprite>& sprites, const std::vector<std::
         mask.cover(row - row0, x0, x1);
         return true;
       });
-      const PixelRect r = disc_rect(near.x, near.y, near.radius - kMargin, width, row1 + 1);
-      if (r.x0 <= r.x1 && std::max(r.y0, row0) <= r.y1)
-        mask.update_tiles(r.x0, std::max(r.y0, row0) - row0, r.x1, r.y1 - row0);
     }
     const PixelRect r = disc_rect(s.x, s.y, s.radius + kMargin, width, row1 + 1);
     bool hidden = mask.tiles_full(r.x0, std::max(r.y0, row0) - row0, r.x1, r.y1 - row0);

@@ -29,8 +29,7 @@ struct Sprite {
 // and the coverage mask's buffers.
 struct CullBand {
   std::vector<std::uint32_t> members, visible;
-  std::vector<std::uint64_t> mask_bits;
-  std::vector<std::uint8_t> full_tiles;
+  std::vector<std::uint64_t> mask_tiles;
 };
 }  // namespace detail
 

@@ -30,12 +30,16 @@ std::vector<std::array<Vec3, 2>> container_edges(const ContainerView& c) {
   return edges;
 }
 
-std::uint8_t to_byte(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255 + 0.5f); }
-
 // Premultiplied `colour` with `alpha` over the pixel, as OpenGL blends (ONE, ONE_MINUS_SRC_ALPHA)
-// into 8-bit channels.
-void blend(std::uint8_t* pixel, const Colour& colour, float alpha) {
-  for (int k = 0; k < 3; ++k) pixel[k] = to_byte(colour[k] + pixel[k] * (1 / 255.0f) * (1 - alpha));
+// into 8-bit channels; the pixel's alpha byte is kept.
+void blend(std::uint32_t& pixel, const Colour& colour, float alpha) {
+  std::uint32_t out = pixel & 0xff000000u;
+  for (int k = 0; k < 3; ++k) {
+    const float channel = static_cast<float>((pixel >> (8 * k)) & 255u);
+    out |= static_cast<std::uint32_t>(std::min(colour[k] + channel * (1 / 255.0f) * (1 - alpha), 1.0f) * 255 + 0.5f)
+           << (8 * k);
+  }
+  pixel = out;
 }
 
 // The x interval where a x + b lies in [lo, hi]: all x if a is 0 and b inside, none if outside.
@@ -161,14 +165,9 @@ GlassLayer::DepthToView GlassLayer::depth_to_view() const {
   return orthographic_ ? DepthToView{n, f - n, 1, 0} : DepthToView{n * f, 0, f, n - f};
 }
 
-float GlassLayer::view_depth(float d) const {
-  const DepthToView v = depth_to_view();
-  return (v.a + v.b * d) / (v.c + v.d * d);
-}
-
 void GlassLayer::composite_rows(const OpaqueImage& image, int row0, int row1) const {
   for (int y = row0; y < row1; ++y) {
-    std::uint8_t* rgba = image.rgba + static_cast<std::size_t>(y) * width_ * 4;
+    std::uint32_t* rgba = image.rgba + static_cast<std::size_t>(y) * width_;
     const float* depth = image.depth + static_cast<std::size_t>(y) * width_;
     for (const Container& c : containers_) {
       if (y >= c.y0 && y <= c.y1) composite_glass(c, rgba, depth, y);
@@ -178,7 +177,7 @@ void GlassLayer::composite_rows(const OpaqueImage& image, int row0, int row1) co
   }
 }
 
-void GlassLayer::composite_glass(const Container& c, std::uint8_t* rgba, const float* depth, int y) const {
+void GlassLayer::composite_glass(const Container& c, std::uint32_t* rgba, const float* depth, int y) const {
   const float py = static_cast<float>(y) + 0.5f;
   GlassRow row;
   row.origin = c.origin.at_zero + c.origin.per_y * py;
@@ -196,12 +195,12 @@ void GlassLayer::composite_glass(const Container& c, std::uint8_t* rgba, const f
   for (int first = c.x0; first <= c.x1; first += GlassShade::kPixels) {
     const int n = std::min(GlassShade::kPixels, c.x1 + 1 - first);
     shade_glass_(row, first, n, depth + first, shade);
-    blend_glass_(shade, c.tint, n, rgba + 4 * first);
+    blend_glass_(shade, c.tint, n, rgba + first);
   }
 }
 
 // Anti-aliased by the distance to the line's centre; hidden behind opaque water and floor.
-void GlassLayer::composite_edge(const Edge& e, std::uint8_t* rgba, const float* depth, int y) const {
+void GlassLayer::composite_edge(const Edge& e, std::uint32_t* rgba, const float* depth, int y) const {
   const float py = static_cast<float>(y) + 0.5f, dy = py - e.y, reach = half_width_ + 1;
   // along = ux (px - x) + uy dy in [-half_width, length + half_width], across = -uy (px - x) + ux dy in [-reach, reach]
   float lo = -1e30f, hi = 1e30f;
@@ -210,16 +209,19 @@ void GlassLayer::composite_edge(const Edge& e, std::uint8_t* rgba, const float* 
   if (lo > hi) return;
   const int x0 = std::max(0, static_cast<int>(std::ceil(lo + e.x - 0.5f)));
   const int x1 = std::min(width_ - 1, static_cast<int>(std::floor(hi + e.x - 0.5f)));
+  const DepthToView v = depth_to_view();
+  // The edge's depth is linear along it (perspective: its inverse), from the start of its cap.
+  const float depth_per_pixel = (e.depth1 - e.depth0) / (e.length + 2 * half_width_);
   for (int x = x0; x <= x1; ++x) {
     const float dx = static_cast<float>(x) + 0.5f - e.x;
     const float along = e.ux * dx + e.uy * dy, across = -e.uy * dx + e.ux * dy;
     const float alpha = 0.85f * std::clamp(half_width_ + 0.5f - std::abs(across), 0.0f, 1.0f);
     if (alpha <= 0) continue;
-    const float s = std::clamp((along + half_width_) / (e.length + 2 * half_width_), 0.0f, 1.0f);
-    const float interpolated = e.depth0 + s * (e.depth1 - e.depth0);
-    const float edge_depth = orthographic_ ? interpolated : 1 / interpolated;
-    if (view_depth(depth[x]) < 0.9995f * edge_depth) continue;  // behind water or floor
-    blend(rgba + 4 * x, {edge_colour_[0] * alpha, edge_colour_[1] * alpha, edge_colour_[2] * alpha}, alpha);
+    const float edge = e.depth0 + std::clamp(along + half_width_, 0.0f, e.length + 2 * half_width_) * depth_per_pixel;
+    // Behind water or floor: opaque view depth (a + b d) / (c + d_ d) below 0.9995 times the edge's.
+    const float opaque = v.a + v.b * depth[x], scale = v.c + v.d * depth[x];
+    if (orthographic_ ? opaque < 0.9995f * edge * scale : opaque * edge < 0.9995f * scale) continue;
+    blend(rgba[x], {edge_colour_[0] * alpha, edge_colour_[1] * alpha, edge_colour_[2] * alpha}, alpha);
   }
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -16,11 +17,14 @@
 
 namespace decant::render {
 
-// An image as glReadPixels returns it: rows bottom to top, 4 bytes (RGBA) per pixel, and the
-// window depth (0 near .. 1 far) of each pixel.
+static_assert(std::endian::native == std::endian::little, "OpaqueImage reads RGBA bytes as little-endian words");
+
+// An image as glReadPixels returns it: rows bottom to top, a pixel's RGBA bytes as one word
+// (red in the low byte: x86-64 and ARM64 are little-endian), and the window depth (0 near
+// .. 1 far) of each pixel.
 struct OpaqueImage {
   int width = 0, height = 0;
-  std::uint8_t* rgba = nullptr;
+  std::uint32_t* rgba = nullptr;
   const float* depth = nullptr;
 };
 
@@ -43,11 +47,11 @@ struct GlassShade {
 // The glass loops, one per SIMD path (render/glass_simd.inl).
 namespace simd_baseline {
 void shade_glass(const GlassRow& row, int first, int n, const float* depth, GlassShade& out);
-void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint8_t* rgba);
+void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint32_t* rgba);
 }  // namespace simd_baseline
 namespace simd_x86_64_v3 {
 void shade_glass(const GlassRow& row, int first, int n, const float* depth, GlassShade& out);
-void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint8_t* rgba);
+void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint32_t* rgba);
 }  // namespace simd_x86_64_v3
 
 // A frame's glass: what does not change from pixel to pixel, set up once per frame.
@@ -87,14 +91,13 @@ class GlassLayer {
     std::vector<Edge> edges;
   };
 
-  void composite_glass(const Container& c, std::uint8_t* rgba, const float* depth, int y) const;
-  void composite_edge(const Edge& e, std::uint8_t* rgba, const float* depth, int y) const;
+  void composite_glass(const Container& c, std::uint32_t* rgba, const float* depth, int y) const;
+  void composite_edge(const Edge& e, std::uint32_t* rgba, const float* depth, int y) const;
   // View depth from window depth: (a + b d) / (c + d_ d), one form for both lenses.
   struct DepthToView {
     float a, b, c, d;
   };
   DepthToView depth_to_view() const;
-  float view_depth(float window_depth) const;
 
   std::vector<Container> containers_;  // farthest first
   decltype(&simd_baseline::shade_glass) shade_glass_ = &simd_baseline::shade_glass;

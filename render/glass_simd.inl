@@ -33,9 +33,15 @@ void shade_glass(const GlassRow& row, int first, int n, const float* depth, Glas
     const float px = static_cast<float>(first + i) + 0.5f;
     const float o[3] = {o0.x + ox.x * px, o0.y + ox.y * px, o0.z + ox.z * px};
     const float d[3] = {d0.x + dx.x * px, d0.y + dx.y * px, d0.z + dx.z * px};
+    // One division for the three axes: 1 / d_x = d_y d_z / (d_x d_y d_z).
+    const float s[3] = {abs_of(d[0]) > 1e-9f ? d[0] : 1e-9f, abs_of(d[1]) > 1e-9f ? d[1] : 1e-9f,
+                        abs_of(d[2]) > 1e-9f ? d[2] : 1e-9f};
+    const float product_inverse = 1 / (s[0] * s[1] * s[2]);
+    const float inverses[3] = {s[1] * s[2] * product_inverse, s[0] * s[2] * product_inverse,
+                               s[0] * s[1] * product_inverse};
     float near_t[3], enter_cavity = -1e30f, leave = 1e30f, leave_cavity = 1e30f;
     for (int a = 0; a < 3; ++a) {
-      const float inverse = 1 / (abs_of(d[a]) > 1e-9f ? d[a] : 1e-9f);
+      const float inverse = inverses[a];
       const float t0 = (lo[a] - o[a]) * inverse, t1 = (hi[a] - o[a]) * inverse;
       const float u0 = (c_lo[a] - o[a]) * inverse, u1 = (c_hi[a] - o[a]) * inverse;
       near_t[a] = min_of(t0, t1);
@@ -65,22 +71,28 @@ void shade_glass(const GlassRow& row, int first, int n, const float* depth, Glas
   }
 }
 
-// The shaded pixels over the row's RGBA bytes, as OpenGL blends premultiplied colour
+// The shaded pixels over the row's RGBA words, as OpenGL blends premultiplied colour
 // (ONE, ONE_MINUS_SRC_ALPHA) into 8-bit channels; pixels of alpha below 0.002 are left as
-// they are, as a discarded fragment would leave them.
-void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint8_t* rgba) {
+// they are, as a discarded fragment would leave them, and the alpha byte is kept. One word
+// per pixel, so that a vector holds whole pixels.
+void blend_glass(const GlassShade& shade, const Colour& glass, int n, std::uint32_t* rgba) {
   const float r = glass[0], g = glass[1], b = glass[2];
   const float* alpha = shade.alpha.data();
   const float* tint = shade.tint.data();
   const float* sheen_light = shade.sheen_light.data();
+  auto channel = [](float v) {  // 0..1 (never negative here) to a byte, rounded
+    return static_cast<std::uint32_t>(static_cast<std::int32_t>(min_of(v, 1.0f) * 255 + 0.5f));
+  };
   for (int i = 0; i < n; ++i) {
     const bool drawn = alpha[i] >= 0.002f;
     const float a = drawn ? alpha[i] : 0.0f, t = drawn ? tint[i] : 0.0f, l = drawn ? sheen_light[i] : 0.0f;
     const float keep = (1 - a) * (1 / 255.0f);
-    std::uint8_t* p = rgba + 4 * i;
-    p[0] = static_cast<std::uint8_t>(min_of(r * t + l + p[0] * keep, 1.0f) * 255 + 0.5f);
-    p[1] = static_cast<std::uint8_t>(min_of(g * t + l + p[1] * keep, 1.0f) * 255 + 0.5f);
-    p[2] = static_cast<std::uint8_t>(min_of(b * t + l + p[2] * keep, 1.0f) * 255 + 0.5f);
+    const std::uint32_t p = rgba[i];
+    const float p_r = static_cast<float>(static_cast<std::int32_t>(p & 255u));
+    const float p_g = static_cast<float>(static_cast<std::int32_t>((p >> 8) & 255u));
+    const float p_b = static_cast<float>(static_cast<std::int32_t>((p >> 16) & 255u));
+    rgba[i] = channel(r * t + l + p_r * keep) | channel(g * t + l + p_g * keep) << 8 |
+              channel(b * t + l + p_b * keep) << 16 | (p & 0xff000000u);
   }
 }
 

@@ -121,7 +121,7 @@ struct Renderer::Gl {
   GLuint floor_vao = 0, particle_vao = 0;
   GLuint floor_buffer = 0, particle_buffer = 0;
   float max_point_size = 1;
-  std::vector<std::uint8_t> readback;  // RGBA, rows bottom to top
+  std::vector<std::uint32_t> readback;  // RGBA bytes of a pixel per word, rows bottom to top
   std::vector<float> depth;            // window depth, rows bottom to top
   std::vector<float> particles;  // x, y, z, speed of the particles drawn, nearest first
   ParticleCuller culler;
@@ -216,7 +216,7 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     attribute(0, 4, 4 * sizeof(float), 0);
     glBindVertexArray(0);
     glEnable(GL_PROGRAM_POINT_SIZE);
-    g.readback.resize(static_cast<std::size_t>(width) * height * 4);
+    g.readback.resize(static_cast<std::size_t>(width) * height);
     g.depth.resize(static_cast<std::size_t>(width) * height);
     if (const GLenum error = glGetError(); error != GL_NO_ERROR)
       throw RenderError("OpenGL error " + std::to_string(error) + " while setting up the renderer");
@@ -263,7 +263,7 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   fork_join::for_range(tbb::blocked_range<int>(0, height_, 16), [&](const tbb::blocked_range<int>& rows) {
     if (!glass.empty()) glass.composite_rows(opaque, rows.begin(), rows.end());
     for (int row = rows.begin(); row < rows.end(); ++row) {
-      const std::uint8_t* src = &g.readback[static_cast<std::size_t>(row) * width_ * 4];
+      const auto* src = reinterpret_cast<const std::uint8_t*>(&g.readback[static_cast<std::size_t>(row) * width_]);
       std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(height_ - 1 - row) * width_ * 3];
       for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
       std::memcpy(dst + 3 * (width_ - 1), src + 4 * (width_ - 1), 3);

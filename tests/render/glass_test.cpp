@@ -39,11 +39,13 @@ RenderView one_container(ContainerRole role = ContainerRole::Target) {
 
 // A grey opaque image, every pixel at the given window depth.
 struct Opaque {
-  std::vector<std::uint8_t> rgba = std::vector<std::uint8_t>(kSize * kSize * 4, kBackground);
+  std::vector<std::uint32_t> rgba = std::vector<std::uint32_t>(kSize * kSize, 0xff000000u | kBackground * 0x010101u);
   std::vector<float> depth;
   explicit Opaque(float window_depth) : depth(kSize * kSize, window_depth) {}
   OpaqueImage image() { return {kSize, kSize, rgba.data(), depth.data()}; }
-  const std::uint8_t* pixel(int x, int y) const { return &rgba[(static_cast<std::size_t>(y) * kSize + x) * 4]; }
+  const std::uint8_t* pixel(int x, int y) const {  // its R, G, B, A bytes
+    return reinterpret_cast<const std::uint8_t*>(&rgba[static_cast<std::size_t>(y) * kSize + x]);
+  }
 };
 
 // Window depth of view depth t for the orthographic camera.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "engine/simd_path.hpp"
 
@@ -70,13 +71,10 @@ GlassLayer::GlassLayer(const RenderView& view, const Camera& camera, const Style
   const Vec3 f = camera.forward(), r = camera.right(), u = camera.screen_up();
   const Mat4 clip = camera.projection_matrix(aspect) * camera.view_matrix();
   // The world ray through pixel centre (px, py): origin + t direction, t the view depth.
-  float half_x, half_y;  // perspective: tangents of the half angles; orthographic: half extents
-  if (orthographic_) {
-    half_y = 0.5f * camera.ortho_height;
-  } else {
-    half_y = std::tan(0.5f * camera.fov_y_degrees * 3.14159265358979f / 180);
-  }
-  half_x = half_y * aspect;
+  // Perspective: half_x, half_y are the tangents of the half angles; orthographic: half extents.
+  const float half_y = orthographic_ ? 0.5f * camera.ortho_height
+                                     : std::tan(0.5f * camera.fov_y_degrees * std::numbers::pi_v<float> / 180);
+  const float half_x = half_y * aspect;
   const Vec3 per_x = r * (2 * half_x / width), per_y = u * (2 * half_y / height);
   const Vec3 corner = -r * half_x - u * half_y;  // pixel coordinate (0, 0), relative to the centre
 

@@ -36,7 +36,8 @@ namespace {
 // llvmpipe mallocs a frame's binned commands and frees them once it is drawn, megabytes at
 // 100k particles. With glibc's default, adaptive thresholds those blocks were, depending on
 // the allocation history, handed back to the kernel after every frame and faulted in again
-// on the next: 1600 page faults and twice the time per frame in one build, none in another.
+// on the next: at 100k particles about 1,600 page faults and twice the time per frame in one
+// build, none in another.
 // Keeping freed memory in the heap (blocks under 32 MB are never mmap'ed, up to 64 MB free
 // at the top is kept) makes every frame reuse the last one's memory. Process-wide: it is
 // done once, by the first Renderer. See render/README.md.

@@ -1,5 +1,6 @@
 // Render: the off-screen OpenGL 3.3 core renderer on OSMesa (llvmpipe: no GPU, no display):
-// a floor, water as shaded sphere impostors in one draw call, containers as tinted glass.
+// a floor and water as shaded sphere impostors in one draw call, then containers as tinted
+// glass ray-cast on the CPU over what OpenGL drew (render/glass.hpp).
 #pragma once
 
 #include <memory>

@@ -15,9 +15,11 @@ add_library(decant_render STATIC
   renderer.cpp
   rollout.cpp
   visible_particles.cpp
+  water_sprites.cpp
 )
-# The glass loop is vectorised: sqrt must not set errno, and a division in a select must not trap.
-set_source_files_properties(glass.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The glass and sprite loops are vectorised: sqrt must not set errno, and a division in a
+# select must not trap.
+set_source_files_properties(glass.cpp water_sprites.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(decant_render
   PUBLIC decant_engine decant_options
   PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF TBB::tbb)

@@ -1,8 +1,8 @@
 // Render: the containers' tinted glass and dark edges, composited on the CPU over the opaque
-// image (water and floor) that OpenGL drew, with its depth buffer. Each pixel's ray is cast
-// through the glass solid (outer box minus cavity) up to the first opaque surface, and
-// Beer-Lambert absorption over that length gives the tint; edges are anti-aliased lines
-// hidden behind opaque surfaces. As an llvmpipe fragment shader the same arithmetic cost
+// image (the floor OpenGL drew, the water sprites drawn over it) and its depth buffer. Each
+// pixel's ray is cast through the glass solid (outer box minus cavity) up to the first opaque
+// surface, and Beer-Lambert absorption over that length gives the tint; edges are
+// anti-aliased lines hidden behind opaque surfaces. As an llvmpipe fragment shader the same arithmetic cost
 // about half of a frame (render/README.md).
 #pragma once
 
@@ -19,13 +19,13 @@ namespace decant::render {
 
 static_assert(std::endian::native == std::endian::little, "OpaqueImage reads RGBA bytes as little-endian words");
 
-// An image as glReadPixels returns it: rows bottom to top, a pixel's RGBA bytes as one word
-// (red in the low byte: x86-64 and ARM64 are little-endian), and the window depth (0 near
-// .. 1 far) of each pixel.
+// The opaque surfaces' image, as glReadPixels returns it and the water sprites add to it:
+// rows bottom to top, a pixel's RGBA bytes as one word (red in the low byte: x86-64 and
+// ARM64 are little-endian), and the window depth (0 near .. 1 far) of each pixel.
 struct OpaqueImage {
   int width = 0, height = 0;
   std::uint32_t* rgba = nullptr;
-  const float* depth = nullptr;
+  float* depth = nullptr;
 };
 
 // One row of pixels' rays through one container, and the container, for the glass loop

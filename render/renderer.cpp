@@ -17,12 +17,11 @@
 #include <malloc.h>  // mallopt
 #endif
 
-#include <tbb/blocked_range.h>
-
 #include "common/fork_join.hpp"
 #include "render/glass.hpp"
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
+#include "render/water_sprites.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Mesa's OSMesa never frees a few objects of its own (the screen, a framebuffer per context):
@@ -93,8 +92,6 @@ GLint location(GLuint program, const char* name) {
   return glGetUniformLocation(program, name);
 }
 void set(GLuint program, const char* name, const Colour& c) { glUniform3f(location(program, name), c[0], c[1], c[2]); }
-void set(GLuint program, const char* name, const Vec3& v) { glUniform3f(location(program, name), v.x, v.y, v.z); }
-void set(GLuint program, const char* name, float v) { glUniform1f(location(program, name), v); }
 void set(GLuint program, const char* name, const Mat4& m) {
   glUniformMatrix4fv(location(program, name), 1, GL_FALSE, m.m.data());
 }
@@ -129,6 +126,9 @@ void attribute(GLuint location, int components, std::size_t stride, std::size_t 
                         reinterpret_cast<const void*>(offset));
 }
 
+// Sprites are 1 to 255 pixels across, as llvmpipe's point sprites were.
+constexpr float kMaxSpriteDiameter = 255;
+
 // Light from the upper left, in front of the camera (view space: x right, y up, z to the eye).
 const Vec3 kLight = Vec3{-0.35f, 0.6f, 0.72f} / length(Vec3{-0.35f, 0.6f, 0.72f});
 
@@ -137,17 +137,14 @@ const Vec3 kLight = Vec3{-0.35f, 0.6f, 0.72f} / length(Vec3{-0.35f, 0.6f, 0.72f}
 struct Renderer::Gl {
   OSMesaContext context = nullptr;
   std::array<std::uint8_t, 4> unused_buffer{};  // OSMesa needs a buffer; we draw into framebuffers
-  // OpenGL draws the opaque surfaces (water, floor) into colour + depth; the glass is
-  // composited over them on the CPU (render/glass.hpp).
+  // OpenGL draws the floor into colour + depth; the water sprites (render/water_sprites.hpp)
+  // and the glass (render/glass.hpp) are drawn over it on the CPU.
   GLuint fbo = 0, colour_texture = 0, depth_texture = 0;
-  GLuint floor_program = 0, particle_program = 0;
-  GLuint floor_vao = 0, particle_vao = 0;
-  GLuint floor_buffer = 0, particle_buffer = 0;
-  float max_point_size = 1;
+  GLuint floor_program = 0, floor_vao = 0, floor_buffer = 0;
   std::vector<std::uint32_t> readback;  // RGBA bytes of a pixel per word, rows bottom to top
   std::vector<float> depth;            // window depth, rows bottom to top
-  std::vector<float> particles;  // x, y, z, speed of the particles drawn, nearest first
   ParticleCuller culler;
+  WaterSprites water;
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, unused_buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
@@ -165,35 +162,6 @@ struct Renderer::Gl {
     glBindVertexArray(floor_vao);
     upload(floor_buffer, corners);
     glDrawArrays(GL_TRIANGLES, 0, 6);
-  }
-
-  // The particles that can be seen, nearest first, as sphere impostors in one draw call.
-  void draw_water(const RenderView& view, const Camera& camera, const Mat4& view_projection, const Style& style,
-                  int width, int height) {
-    const std::vector<std::uint32_t>& drawn =
-        culler.front_to_back(view, camera, {width, height, max_point_size}, style.cull_hidden_particles);
-    if (drawn.empty()) return;
-    const bool with_speed = style.colour_by_speed && view.vx.size() == view.size() && view.vy.size() == view.size() &&
-                            view.vz.size() == view.size();
-    particles.resize(drawn.size() * 4);
-    for (std::size_t k = 0; k < drawn.size(); ++k) {
-      const std::uint32_t i = drawn[k];
-      float* p = &particles[k * 4];
-      p[0] = view.x[i];
-      p[1] = view.y[i];
-      p[2] = view.z[i];
-      p[3] = with_speed ? std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i] + view.vz[i] * view.vz[i]) : 0;
-    }
-    set(particle_program, "u_view_projection", view_projection);
-    set(particle_program, "u_point_scale", sprite_point_scale(view, camera, height));
-    set(particle_program, "u_slow", style.water);
-    set(particle_program, "u_fast", style.fast_water);
-    set(particle_program, "u_inverse_speed_scale", with_speed ? 1 / style.speed_for_full_colour : 0.0f);
-    set(particle_program, "u_light", kLight);
-    set(particle_program, "u_half_vector", (kLight + Vec3{0, 0, 1}) / length(kLight + Vec3{0, 0, 1}));
-    glBindVertexArray(particle_vao);
-    upload(particle_buffer, particles);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(drawn.size()));
   }
 };
 
@@ -218,10 +186,6 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
     if (width > max_size || height > max_size)
       throw RenderError("OSMesa cannot render " + std::to_string(width) + "x" + std::to_string(height) +
                         " images: at most " + std::to_string(max_size) + " pixels on a side");
-    GLfloat point_sizes[2] = {1, 1};
-    glGetFloatv(GL_POINT_SIZE_RANGE, point_sizes);
-    g.max_point_size = point_sizes[1];
-
     g.colour_texture = make_texture(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, width, height);
     g.depth_texture = make_texture(GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT, width, height);
     glGenFramebuffers(1, &g.fbo);
@@ -232,14 +196,10 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
       throw RenderError("OpenGL: cannot set up the off-screen framebuffer");
 
     g.floor_program = link(shaders::kFloorVertex, {shaders::kFloorFragment}, "floor");
-    g.particle_program = link(shaders::kParticleVertex, {shaders::kParticleFragment}, "particle");
 
     make_vertex_array(g.floor_vao, g.floor_buffer);
     attribute(0, 3, 3 * sizeof(float), 0);
-    make_vertex_array(g.particle_vao, g.particle_buffer);
-    attribute(0, 4, 4 * sizeof(float), 0);
     glBindVertexArray(0);
-    glEnable(GL_PROGRAM_POINT_SIZE);
     g.readback.resize(static_cast<std::size_t>(width) * height);
     g.depth.resize(static_cast<std::size_t>(width) * height);
     if (const GLenum error = glGetError(); error != GL_NO_ERROR)
@@ -267,26 +227,31 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  // Water first: the depth test then skips the floor's fragments behind it.
-  g.draw_water(view, camera, view_projection, style, width_, height_);
   g.draw_floor(view, view_projection, style);
+  glFlush();  // llvmpipe draws the floor on its threads while the particles are culled
 
+  const SpriteRaster raster{width_, height_, kMaxSpriteDiameter};
+  const std::vector<std::uint32_t>& drawn = g.culler.front_to_back(view, camera, raster, style.cull_hidden_particles);
+  g.water.set(view, g.culler.sprites(), drawn, style, width_, height_);
   const GlassLayer glass(view, camera, style, kLight, width_, height_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.readback.data());
-  if (!glass.empty()) glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, g.depth.data());
+  glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, g.depth.data());
   glBindVertexArray(0);
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     throw RenderError("OpenGL error " + std::to_string(error) + " while rendering");
 
-  // Bands of rows in parallel: the glass over each row, then the row into the image (OpenGL's
-  // rows run bottom to top). Each pixel is copied as 4 bytes, the 4th overwritten by the next
-  // pixel (the last one of a row is copied as 3).
+  // Bands of rows in parallel: the water over the floor, the glass over both, then the rows
+  // into the image (OpenGL's rows run bottom to top). Each pixel is copied as 4 bytes, the
+  // 4th overwritten by the next pixel (the last one of a row is copied as 3).
   Image image(width_, height_);
   const OpaqueImage opaque{width_, height_, g.readback.data(), g.depth.data()};
-  fork_join::for_range(tbb::blocked_range<int>(0, height_, 16), [&](const tbb::blocked_range<int>& rows) {
-    if (!glass.empty()) glass.composite_rows(opaque, rows.begin(), rows.end());
-    for (int row = rows.begin(); row < rows.end(); ++row) {
+  const Vec3 half_vector = (kLight + Vec3{0, 0, 1}) / length(kLight + Vec3{0, 0, 1});
+  fork_join::for_index(0, g.water.bands(), [&](int band) {
+    const int row0 = g.water.first_row(band), row1 = g.water.end_row(band);
+    g.water.draw_band(band, opaque, kLight, half_vector);
+    if (!glass.empty()) glass.composite_rows(opaque, row0, row1);
+    for (int row = row0; row < row1; ++row) {
       const auto* src = reinterpret_cast<const std::uint8_t*>(&g.readback[static_cast<std::size_t>(row) * width_]);
       std::uint8_t* dst = &image.rgb[static_cast<std::size_t>(height_ - 1 - row) * width_ * 3];
       for (int x = 0; x + 1 < width_; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);

@@ -1,6 +1,6 @@
-// Render: the off-screen OpenGL 3.3 core renderer on OSMesa (llvmpipe: no GPU, no display):
-// a floor and water as shaded sphere impostors in one draw call, then containers as tinted
-// glass ray-cast on the CPU over what OpenGL drew (render/glass.hpp).
+// Render: the off-screen renderer, OpenGL 3.3 core on OSMesa (llvmpipe: no GPU, no display)
+// for the floor, then, on the CPU over what OpenGL drew, the water as shaded sphere impostors
+// (render/water_sprites.hpp) and the containers as tinted glass (render/glass.hpp).
 #pragma once
 
 #include <memory>

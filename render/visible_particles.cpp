@@ -6,12 +6,12 @@
 #include <cmath>
 
 #include "common/fork_join.hpp"
+#include "render/disc_rows.hpp"
 
 namespace decant::render {
 namespace {
 
 using detail::CullBand;
-using detail::Sprite;
 
 // A float's bits as an unsigned key with the same order (negative depths first).
 std::uint32_t ordered_bits(float f) {
@@ -81,44 +81,9 @@ class CoverageMask {
   std::vector<std::uint64_t>& tiles_;
 };
 
-// The pixels a disc's rows can touch: [x0,x1] x [y0,y1], clipped; empty if x0 > x1.
-struct PixelRect {
-  int x0, y0, x1, y1;
-};
+using disc::PixelRect;
 
-// floor and ceil without a libm call (x86-64's baseline has no rounding instruction).
-int floor_to_int(float v) {
-  const int i = static_cast<int>(v);
-  return i - (v < static_cast<float>(i));
-}
-int ceil_to_int(float v) { return -floor_to_int(-v); }
-
-PixelRect disc_rect(float cx, float cy, float radius, int width, int height) {
-  return {std::max(0, ceil_to_int(cx - radius - 0.5f)), std::max(0, ceil_to_int(cy - radius - 0.5f)),
-          std::min(width - 1, floor_to_int(cx + radius - 0.5f)), std::min(height - 1, floor_to_int(cy + radius - 0.5f))};
-}
-
-// Calls f(row, x0, x1) for the pixels whose centres lie within `radius` of (cx, cy), in rows
-// [row0, row1] and columns [0, width), until f returns false.
-template <class F>
-void for_each_disc_row(float cx, float cy, float radius, int width, int row0, int row1, F&& f) {
-  if (radius <= 0) return;
-  const PixelRect r = disc_rect(cx, cy, radius, width, row1 + 1);
-  const float r2 = radius * radius;
-  for (int y = std::max(r.y0, row0); y <= r.y1; ++y) {
-    const float dy = static_cast<float>(y) + 0.5f - cy;
-    const float half = std::sqrt(std::max(0.0f, r2 - dy * dy));
-    const int x0 = std::max(0, ceil_to_int(cx - half - 0.5f));
-    const int x1 = std::min(width - 1, floor_to_int(cx + half - 0.5f));
-    if (x0 <= x1 && !f(y, x0, x1)) return;
-  }
-}
-
-// OpenGL computes depths in its own float arithmetic: a sprite only hides those at least
-// kDepthGap farther, so rounding can never turn a hidden sprite into a visible one.
-constexpr float kDepthGap = 2e-5f;
-constexpr float kMargin = 0.1f;  // pixels; OpenGL snaps sprite centres to 1/256 pixel
-constexpr int kBandRows = 64;    // a multiple of the 8-pixel tiles
+constexpr int kBandRows = 64;  // a multiple of the 8-pixel tiles
 
 // The front-to-back pass restricted to the image rows [row0, row1]: `band.members` are the
 // ranks (positions in depth order) of the inside sprites touching these rows, ascending; sets
@@ -132,20 +97,19 @@ void visible_in_band(const std::vector<Sprite>& sprites, const std::vector<std::
   std::size_t next_to_cover = 0;  // visible sprites before this one have been added to the mask
   for (std::uint32_t rank : band.members) {
     const Sprite& s = sprites[order[rank]];
-    for (; next_to_cover < visible.size() && sprites[order[visible[next_to_cover]]].depth < s.depth - kDepthGap;
+    for (; next_to_cover < visible.size() && sprites[order[visible[next_to_cover]]].depth < s.depth;
          ++next_to_cover) {
       const Sprite& near = sprites[order[visible[next_to_cover]]];
-      if (near.radius <= kMargin) continue;
-      for_each_disc_row(near.x, near.y, near.radius - kMargin, width, row0, row1, [&](int row, int x0, int x1) {
+      disc::for_each_row(near.x, near.y, near.radius, width, row0, row1, [&](int row, int x0, int x1) {
         mask.cover(row - row0, x0, x1);
         return true;
       });
     }
-    const PixelRect r = disc_rect(s.x, s.y, s.radius + kMargin, width, row1 + 1);
+    const PixelRect r = disc::rect(s.x, s.y, s.radius, width, row1 + 1);
     bool hidden = mask.tiles_full(r.x0, std::max(r.y0, row0) - row0, r.x1, r.y1 - row0);
     if (!hidden) {
       hidden = true;
-      for_each_disc_row(s.x, s.y, s.radius + kMargin, width, row0, row1, [&](int row, int x0, int x1) {
+      disc::for_each_row(s.x, s.y, s.radius, width, row0, row1, [&](int row, int x0, int x1) {
         hidden = mask.covered(row - row0, x0, x1);
         return hidden;
       });
@@ -156,7 +120,7 @@ void visible_in_band(const std::vector<Sprite>& sprites, const std::vector<std::
 
 }  // namespace
 
-float sprite_point_scale(const RenderView& view, const Camera& camera, int height) {
+float sprite_diameter_scale(const RenderView& view, const Camera& camera, int height) {
   const float aspect = 1;  // P[1][1] does not depend on the aspect ratio
   return view.particle_radius * static_cast<float>(height) * camera.projection_matrix(aspect)(1, 1);
 }
@@ -165,7 +129,7 @@ const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView
                                                                 const SpriteRaster& raster, bool cull) {
   const std::size_t n = view.size();
   const Mat4 clip = camera.projection_matrix(static_cast<float>(raster.width) / raster.height) * camera.view_matrix();
-  const float scale = sprite_point_scale(view, camera, raster.height);
+  const float scale = sprite_diameter_scale(view, camera, raster.height);
   sprites_.assign(n, Sprite{});
   by_depth_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -174,7 +138,7 @@ const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView
     if (c[3] > 0) {
       const float nx = c[0] / c[3], ny = c[1] / c[3];
       s = {(nx + 1) * 0.5f * raster.width, (ny + 1) * 0.5f * raster.height,
-           0.5f * std::clamp(scale / c[3], 1.0f, raster.max_point_size), c[2] / c[3], false};
+           0.5f * std::clamp(scale / c[3], 1.0f, raster.max_sprite_diameter), c[2] / c[3], false};
       s.inside = std::abs(nx) < 1 && std::abs(ny) < 1 && std::abs(s.depth) < 1;
     }
     by_depth_[i] = static_cast<std::uint64_t>(ordered_bits(s.depth)) << 32 | i;
@@ -184,8 +148,8 @@ const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView
   for (std::size_t rank = 0; rank < n; ++rank) order_[rank] = static_cast<std::uint32_t>(by_depth_[rank]);
   if (!cull) return order_;
 
-  // Sprites centred off the image or outside the depth range are left to OpenGL; the others
-  // join the bands of rows their discs touch.
+  // Sprites centred off the image or outside the depth range are kept (the rasteriser clips
+  // or skips them); the others join the bands of rows their discs touch.
   const int bands = (raster.height + kBandRows - 1) / kBandRows;
   if (bands_.size() < static_cast<std::size_t>(bands)) bands_.resize(bands);
   for (int b = 0; b < bands; ++b) bands_[b].members.clear();
@@ -196,7 +160,7 @@ const std::vector<std::uint32_t>& ParticleCuller::front_to_back(const RenderView
       drawn_[rank] = 1;
       continue;
     }
-    const PixelRect r = disc_rect(s.x, s.y, s.radius + kMargin, raster.width, raster.height);
+    const PixelRect r = disc::rect(s.x, s.y, s.radius, raster.width, raster.height);
     for (int b = r.y0 / kBandRows; b <= r.y1 / kBandRows; ++b) bands_[b].members.push_back(rank);
   }
   fork_join::for_index(0, bands, [&](int b) {

@@ -1,6 +1,7 @@
-// Render: which particles to draw, in which order — sorted front to back, without those whose
-// whole sprite is already covered by nearer ones (most of a body of water), so the image is
-// unchanged while llvmpipe rasterises only what can be seen.
+// Render: each particle's sprite in the window, and which to draw, in which order — sorted
+// front to back, without those whose whole sprite is already covered by nearer ones (most of
+// a body of water), so the image is unchanged while only what can be seen is rasterised
+// (render/water_sprites.hpp).
 #pragma once
 
 #include <cstdint>
@@ -13,18 +14,20 @@ namespace decant::render {
 
 struct SpriteRaster {
   int width = 0, height = 0;
-  float max_point_size = 255;  // the implementation's largest gl_PointSize
+  float max_sprite_diameter = 255;  // pixels; sprites are at least 1 pixel across
 };
 
-// Sprite diameter in pixels at clip-space w: 2 r (height / 2) P[1][1] / w, as the shader has it.
-float sprite_point_scale(const RenderView& view, const Camera& camera, int height);
+// Sprite diameter in pixels at clip-space w is this over w: 2 r (height / 2) P[1][1].
+float sprite_diameter_scale(const RenderView& view, const Camera& camera, int height);
 
-namespace detail {
+// A particle's sprite in the window: a disc of pixels (render/disc_rows.hpp) at one depth.
 struct Sprite {
   float x = 0, y = 0, radius = 0;  // window pixels, origin bottom left
   float depth = 2;                 // normalised device z; behind the eye sorts last
-  bool inside = false;             // centre inside the clip volume: OpenGL surely draws it
+  bool inside = false;             // centre inside the clip volume
 };
+
+namespace detail {
 // One band of image rows culled on its own: the sprites touching it, those found visible,
 // and the coverage mask's buffers.
 struct CullBand {
@@ -34,9 +37,10 @@ struct CullBand {
 }  // namespace detail
 
 // Indices into the view's particles, nearest first (ties by index). With `cull`, a particle is
-// left out only when every pixel its sprite could touch (its disc grown by one pixel) lies
-// inside the disc (shrunk by one pixel) of a sprite drawn before it and clearly nearer.
-// Sprites centred off the image or outside the depth range are always kept.
+// left out only when every pixel of its sprite (render/disc_rows.hpp) lies in the sprite of a
+// particle drawn before it and strictly nearer: the rasteriser, drawing nearest first with a
+// strict depth test, would not change that pixel. Sprites centred off the image or outside the
+// depth range are always kept.
 std::vector<std::uint32_t> visible_particles_front_to_back(const RenderView& view, const Camera& camera,
                                                            const SpriteRaster& raster, bool cull = true);
 
@@ -47,9 +51,11 @@ class ParticleCuller {
  public:
   const std::vector<std::uint32_t>& front_to_back(const RenderView& view, const Camera& camera,
                                                   const SpriteRaster& raster, bool cull = true);
+  // Every particle's sprite, by particle index, as of the last call.
+  const std::vector<Sprite>& sprites() const { return sprites_; }
 
  private:
-  std::vector<detail::Sprite> sprites_;
+  std::vector<Sprite> sprites_;
   std::vector<std::uint64_t> by_depth_, scratch_;  // depth key << 32 | index
   std::vector<std::uint32_t> order_, result_;
   std::vector<std::uint8_t> drawn_;

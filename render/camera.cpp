@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "render/render_view.hpp"
+
 namespace decant::render {
 namespace {
 
@@ -91,10 +93,7 @@ Camera fitted_camera(const Box& framing, const Vec3& direction, float aspect, fl
   camera.eye = camera.target + normalised(direction);  // provisional, fixes the axes
   const Vec3 f = camera.forward(), r = camera.right(), u = camera.screen_up();
   const float tan_y = std::tan(0.5f * fov_y_degrees * kDegree) / kFitMargin, tan_x = tan_y * aspect;
-  std::array<Vec3, 8> corners;
-  for (int k = 0; k < 8; ++k)
-    corners[k] = {k & 1 ? framing.max.x : framing.min.x, k & 2 ? framing.max.y : framing.min.y,
-                  k & 4 ? framing.max.z : framing.min.z};
+  const std::array<Vec3, 8> corners = box_corners(framing);
   // Perspective shows the near side larger: fit the distance, then move the target sideways
   // to centre the box's image, a few times over.
   for (int pass = 0; pass < 4; ++pass) {

@@ -12,12 +12,6 @@
 namespace decant::render {
 namespace {
 
-std::array<Vec3, 8> box_corners(const Box& b) {
-  std::array<Vec3, 8> c;
-  for (int k = 0; k < 8; ++k) c[k] = {k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z};
-  return c;
-}
-
 // The solid's edges in world coordinates: the outer box's 12 and the cavity's 12.
 std::vector<std::array<Vec3, 2>> container_edges(const ContainerView& c) {
   std::vector<std::array<Vec3, 2>> edges;
@@ -59,7 +53,9 @@ void restrict_to(float a, float b, float lo, float hi, float& x_lo, float& x_hi)
 GlassLayer::GlassLayer(const RenderView& view, const Camera& camera, const Style& style, const Vec3& light,
                        int width, int height)
     : width_(width), height_(height), orthographic_(camera.orthographic), near_(camera.near_plane),
-      far_(camera.far_plane), absorption_(style.glass_absorption), edge_colour_(style.edge),
+      to_view_(orthographic_ ? DepthToView{near_, camera.far_plane - near_, 1, 0}
+                             : DepthToView{near_ * camera.far_plane, 0, camera.far_plane, near_ - camera.far_plane}),
+      absorption_(style.glass_absorption), edge_colour_(style.edge),
       half_width_(0.5f * style.edge_pixels) {
 #if DECANT_HAVE_X86_64_V3_PATH
   if (best_simd_path() == SimdPath::X86_64_V3) {
@@ -97,20 +93,20 @@ GlassLayer::GlassLayer(const RenderView& view, const Camera& camera, const Style
       c.origin = {pose.to_local(camera.eye), {}, {}};
       c.direction = {pose.rotate_to_local(f + corner), pose.rotate_to_local(per_x), pose.rotate_to_local(per_y)};
     }
-    c.outer = cv.shape.outer_box();
-    c.cavity = cv.shape.cavity();
+    c.solid.outer = cv.shape.outer_box();
+    c.solid.cavity = cv.shape.cavity();
     for (int face = 0; face < 6; ++face) {
       Vec3 normal{};
       (face / 2 == 0 ? normal.x : face / 2 == 1 ? normal.y : normal.z) = face % 2 ? 1.0f : -1.0f;
       const Vec3 n = pose.rotate_to_world(normal);
-      c.sheen_light[face] = std::max(0.0f, dot(n, r) * light.x + dot(n, u) * light.y - dot(n, f) * light.z);
+      c.solid.sheen_light[face] = std::max(0.0f, dot(n, r) * light.x + dot(n, u) * light.y - dot(n, f) * light.z);
     }
     c.tint = style.glass[static_cast<int>(cv.role)];
 
     // The pixels the outer box covers (all of them if it reaches behind the near plane).
     float lo_x = 1e30f, hi_x = -1e30f, lo_y = 1e30f, hi_y = -1e30f;
     bool behind = false;
-    for (const Vec3& p : box_corners(c.outer)) {
+    for (const Vec3& p : box_corners(c.solid.outer)) {
       const auto q = clip.transform(pose.to_world(p));
       if (q[3] < (orthographic_ ? 0.0f : near_)) behind = true;
       const float sx = (q[0] / q[3] + 1) * 0.5f * width, sy = (q[1] / q[3] + 1) * 0.5f * height;
@@ -158,11 +154,6 @@ GlassLayer::GlassLayer(const RenderView& view, const Camera& camera, const Style
   }
 }
 
-GlassLayer::DepthToView GlassLayer::depth_to_view() const {
-  const float n = near_, f = far_;
-  return orthographic_ ? DepthToView{n, f - n, 1, 0} : DepthToView{n * f, 0, f, n - f};
-}
-
 void GlassLayer::composite_rows(const OpaqueImage& image, int row0, int row1) const {
   for (int y = row0; y < row1; ++y) {
     std::uint32_t* rgba = image.rgba + static_cast<std::size_t>(y) * width_;
@@ -182,13 +173,10 @@ void GlassLayer::composite_glass(const Container& c, std::uint32_t* rgba, const 
   row.direction = c.direction.at_zero + c.direction.per_y * py;
   row.origin_per_x = c.origin.per_x;
   row.direction_per_x = c.direction.per_x;
-  row.outer = c.outer;
-  row.cavity = c.cavity;
-  row.sheen_light = c.sheen_light;
+  row.solid = &c.solid;
   row.near = near_;
   row.absorption = absorption_;
-  const DepthToView v = depth_to_view();
-  row.to_view = {v.a, v.b, v.c, v.d};
+  row.to_view = to_view_;
   GlassShade shade;
   for (int first = c.x0; first <= c.x1; first += GlassShade::kPixels) {
     const int n = std::min(GlassShade::kPixels, c.x1 + 1 - first);
@@ -207,7 +195,7 @@ void GlassLayer::composite_edge(const Edge& e, std::uint32_t* rgba, const float*
   if (lo > hi) return;
   const int x0 = std::max(0, static_cast<int>(std::ceil(lo + e.x - 0.5f)));
   const int x1 = std::min(width_ - 1, static_cast<int>(std::floor(hi + e.x - 0.5f)));
-  const DepthToView v = depth_to_view();
+  const DepthToView& v = to_view_;
   // The edge's depth is linear along it (perspective: its inverse), from the start of its cap.
   const float depth_per_pixel = (e.depth1 - e.depth0) / (e.length + 2 * half_width_);
   for (int x = x0; x <= x1; ++x) {
@@ -216,8 +204,8 @@ void GlassLayer::composite_edge(const Edge& e, std::uint32_t* rgba, const float*
     const float alpha = 0.85f * std::clamp(half_width_ + 0.5f - std::abs(across), 0.0f, 1.0f);
     if (alpha <= 0) continue;
     const float edge = e.depth0 + std::clamp(along + half_width_, 0.0f, e.length + 2 * half_width_) * depth_per_pixel;
-    // Behind water or floor: opaque view depth (a + b d) / (c + d_ d) below 0.9995 times the edge's.
-    const float opaque = v.a + v.b * depth[x], scale = v.c + v.d * depth[x];
+    // Behind water or floor: opaque view depth (a + b d) / (c + e d) below 0.9995 times the edge's.
+    const float opaque = v.a + v.b * depth[x], scale = v.c + v.e * depth[x];
     if (orthographic_ ? opaque < 0.9995f * edge * scale : opaque * edge < 0.9995f * scale) continue;
     blend(rgba[x], {edge_colour_[0] * alpha, edge_colour_[1] * alpha, edge_colour_[2] * alpha}, alpha);
   }

@@ -28,15 +28,24 @@ struct OpaqueImage {
   float* depth = nullptr;
 };
 
-// One row of pixels' rays through one container, and the container, for the glass loop
-// (render/glass_simd.inl).
+// View depth from window depth d: (a + b d) / (c + e d), one form for both lenses.
+struct DepthToView {
+  float a = 0, b = 0, c = 1, e = 0;
+};
+
+// A container's glass in its own frame.
+struct GlassSolid {
+  Box outer, cavity;
+  std::array<float, 6> sheen_light{};  // diffuse light of the face the ray enters: -x, +x, -y, +y, -z, +z
+};
+
+// One row of pixels' rays through one container, for the glass loop (render/glass_simd.inl).
 struct GlassRow {
   Vec3 origin, direction;              // at pixel column 0 (its left edge), the container's frame
   Vec3 origin_per_x, direction_per_x;  // change per pixel
-  Box outer, cavity;
-  std::array<float, 6> sheen_light{};  // light of the face the ray enters: -x, +x, -y, +y, -z, +z
+  const GlassSolid* solid = nullptr;
   float near = 0, absorption = 0;
-  std::array<float, 4> to_view{};      // view depth = (a + b d) / (c + d_ d) of window depth d
+  DepthToView to_view;
 };
 // The glass of up to kPixels pixels of a row: alpha (0 where there is none) and the colour
 // premultiplied by it, as tint (times the glass colour) plus a grey sheen.
@@ -84,8 +93,7 @@ class GlassLayer {
   };
   struct Container {
     Linear origin, direction;
-    Box outer, cavity;
-    std::array<float, 6> sheen_light{};  // diffuse light of the face the ray enters: -x, +x, -y, +y, -z, +z
+    GlassSolid solid;
     Colour tint{};
     int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // pixels the glass can cover
     std::vector<Edge> edges;
@@ -93,18 +101,14 @@ class GlassLayer {
 
   void composite_glass(const Container& c, std::uint32_t* rgba, const float* depth, int y) const;
   void composite_edge(const Edge& e, std::uint32_t* rgba, const float* depth, int y) const;
-  // View depth from window depth: (a + b d) / (c + d_ d), one form for both lenses.
-  struct DepthToView {
-    float a, b, c, d;
-  };
-  DepthToView depth_to_view() const;
 
   std::vector<Container> containers_;  // farthest first
   decltype(&simd_baseline::shade_glass) shade_glass_ = &simd_baseline::shade_glass;
   decltype(&simd_baseline::blend_glass) blend_glass_ = &simd_baseline::blend_glass;
   int width_, height_;
   bool orthographic_;
-  float near_, far_;
+  float near_;
+  DepthToView to_view_;
   float absorption_;
   Colour edge_colour_;
   float half_width_;

@@ -18,14 +18,15 @@ float abs_of(float a) { return a < 0 ? -a : a; }
 void shade_glass(const GlassRow& row, int first, int n, const float* depth, GlassShade& out) {
   // Copies, so that the stores to `out` cannot alias them.
   const Vec3 o0 = row.origin, ox = row.origin_per_x, d0 = row.direction, dx = row.direction_per_x;
-  const float lo[3] = {row.outer.min.x, row.outer.min.y, row.outer.min.z};
-  const float hi[3] = {row.outer.max.x, row.outer.max.y, row.outer.max.z};
-  const float c_lo[3] = {row.cavity.min.x, row.cavity.min.y, row.cavity.min.z};
-  const float c_hi[3] = {row.cavity.max.x, row.cavity.max.y, row.cavity.max.z};
-  const float light_x0 = row.sheen_light[0], light_x1 = row.sheen_light[1], light_y0 = row.sheen_light[2],
-              light_y1 = row.sheen_light[3], light_z0 = row.sheen_light[4], light_z1 = row.sheen_light[5];
+  const GlassSolid& solid = *row.solid;
+  const float lo[3] = {solid.outer.min.x, solid.outer.min.y, solid.outer.min.z};
+  const float hi[3] = {solid.outer.max.x, solid.outer.max.y, solid.outer.max.z};
+  const float c_lo[3] = {solid.cavity.min.x, solid.cavity.min.y, solid.cavity.min.z};
+  const float c_hi[3] = {solid.cavity.max.x, solid.cavity.max.y, solid.cavity.max.z};
+  const float light_x0 = solid.sheen_light[0], light_x1 = solid.sheen_light[1], light_y0 = solid.sheen_light[2],
+              light_y1 = solid.sheen_light[3], light_z0 = solid.sheen_light[4], light_z1 = solid.sheen_light[5];
   const float near = row.near, absorption = row.absorption;
-  const float va = row.to_view[0], vb = row.to_view[1], vc = row.to_view[2], vd = row.to_view[3];
+  const float va = row.to_view.a, vb = row.to_view.b, vc = row.to_view.c, vd = row.to_view.e;
   float* alpha = out.alpha.data();
   float* tint = out.tint.data();
   float* sheen_light = out.sheen_light.data();

@@ -64,6 +64,12 @@ RenderView make_render_view(const Frame& frame, float particle_spacing, const Bo
   return view;
 }
 
+std::array<Vec3, 8> box_corners(const Box& b) {
+  std::array<Vec3, 8> c;
+  for (int k = 0; k < 8; ++k) c[k] = {k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z};
+  return c;
+}
+
 Box container_world_box(const ContainerView& c) { return world_bounds(c.shape.outer_box(), c.pose); }
 
 Box box_union(const Box& a, const Box& b) {

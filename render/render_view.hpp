@@ -2,6 +2,7 @@
 // boxes and poses, the floor — viewed from a (Model, State) or from a PLY Frame, never copied.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -39,6 +40,8 @@ RenderView make_render_view(const Model& model, const State& state);
 // A frame carries no spacing or domain: give the scene's (or the engine defaults).
 RenderView make_render_view(const Frame& frame, float particle_spacing, const Box& bounds);
 
+// A box's 8 corners: bit 0 of k picks max.x, bit 1 max.y, bit 2 max.z.
+std::array<Vec3, 8> box_corners(const Box& b);
 // The axis-aligned world box of a container's solid (outer walls, rim to floor slab).
 Box container_world_box(const ContainerView& container);
 // Union of the containers' boxes and the particles; the domain when both are empty.

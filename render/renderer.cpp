@@ -9,13 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <initializer_list>
-#include <mutex>
 #include <string>
 #include <vector>
-
-#if defined(__GLIBC__)
-#include <malloc.h>  // mallopt
-#endif
 
 #include "common/fork_join.hpp"
 #include "render/glass.hpp"
@@ -31,24 +26,6 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 
 namespace decant::render {
 namespace {
-
-// llvmpipe mallocs a frame's binned commands and frees them once it is drawn, megabytes at
-// 100k particles. With glibc's default, adaptive thresholds those blocks were, depending on
-// the allocation history, handed back to the kernel after every frame and faulted in again
-// on the next: at 100k particles about 1,600 page faults and twice the time per frame in one
-// build, none in another.
-// Keeping freed memory in the heap (blocks under 32 MB are never mmap'ed, up to 64 MB free
-// at the top is kept) makes every frame reuse the last one's memory. Process-wide: it is
-// done once, by the first Renderer. See render/README.md.
-void keep_freed_memory_for_reuse() {
-#if defined(__GLIBC__)
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 64 << 20);
-  });
-#endif
-}
 
 // `parts` are concatenated, as glShaderSource does.
 GLuint compile(GLenum kind, std::initializer_list<const char*> parts, const char* name) {
@@ -172,7 +149,6 @@ Renderer::Renderer(int width, int height) : width_(width), height_(height), gl_(
                             OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                             OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
   Gl& g = *gl_;
-  keep_freed_memory_for_reuse();
   g.context = OSMesaCreateContextAttribs(attributes, nullptr);
   if (!g.context)
     throw RenderError("OSMesa cannot create an OpenGL 3.3 core context (Mesa's llvmpipe is needed; "

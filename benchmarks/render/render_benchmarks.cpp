@@ -91,7 +91,7 @@ void BM_RenderPourWater(benchmark::State& bm) {
 // closest to the uncontended time; it is reported beside mean and median.
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
-// Wall-clock time: llvmpipe rasterises on its own threads. Arguments {particles, 3/4 view?}.
+// Wall-clock time: llvmpipe and TBB work on their own threads. Arguments {particles, 3/4 view?}.
 BENCHMARK(BM_RenderDamBreakAtRest)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)
     ->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_RenderDamBreakCollapsing)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond)

@@ -1,8 +1,8 @@
 // Render: the water's sphere impostors, rasterised on the CPU into the opaque image that
 // OpenGL drew (the floor) with a depth test, in bands of rows that can run in parallel.
 // llvmpipe's fixed cost per point sprite (vertex work, binning, a fragment shader per 4x4
-// block) made the water about half of a 10k-particle frame; a sprite is a few dozen pixels
-// of a few multiplies each (render/README.md).
+// block) made the water about half of a 10k-particle frame; here a sprite is about a hundred
+// pixels of a few dozen operations each (render/README.md).
 #pragma once
 
 #include <algorithm>

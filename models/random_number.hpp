@@ -4,14 +4,16 @@
 
 #include <cstdint>
 
+#include "engine/plugin/decant_random.hpp"
+
 namespace decant {
 
 class RandomNumberGenerator {
  public:
   // `stream` separates independent generators drawn from one seed (e.g. one per tree).
   explicit RandomNumberGenerator(std::uint64_t seed, std::uint64_t stream = 0) {
-    std::uint64_t x = seed ^ (0x9E3779B97F4A7C15ull * (stream + 1));
-    for (auto& word : state_) word = splitmix64(x);
+    std::uint64_t x = seed ^ (sdk::kSplitMix64Increment * (stream + 1));
+    for (auto& word : state_) word = sdk::splitmix64_next(x);
   }
 
   std::uint64_t next() {
@@ -46,12 +48,6 @@ class RandomNumberGenerator {
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  static std::uint64_t splitmix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
 
   std::uint64_t state_[4];
 };

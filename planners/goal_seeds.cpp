@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "engine/plugin/decant_random.hpp"
+
 namespace decant::planning {
 
 namespace {
@@ -12,12 +14,7 @@ enum Role : std::uint64_t { kGoal = 0, kPlanner = 1 };
 
 std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
   std::uint64_t z = seed;
-  for (std::uint64_t p : parts) {
-    z += 0x9e3779b97f4a7c15ull * (p + 1);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-  }
+  for (std::uint64_t p : parts) z = sdk::splitmix64_mix(z + sdk::kSplitMix64Increment * (p + 1));
   return z;
 }
 

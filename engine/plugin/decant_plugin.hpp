@@ -12,6 +12,7 @@
 #include <string>
 
 #include "decant_plugin.h"
+#include "decant_random.hpp"
 
 namespace decant::sdk {
 
@@ -47,17 +48,12 @@ decant_status guarded(decant_error* error, F&& f) noexcept {
   }
 }
 
-// A small seeded random source for samplers: splitmix64, so one seed gives the same
-// numbers with every compiler and standard library.
+// A small seeded random source for samplers: SplitMix64 (decant_random.hpp), so one seed
+// gives the same numbers with every compiler and standard library.
 class Random {
  public:
   explicit Random(uint64_t seed) : state_(seed) {}
-  uint64_t next() {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  uint64_t next() { return splitmix64_next(state_); }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double uniform(double lower, double upper) { return lower + (upper - lower) * uniform(); }
 

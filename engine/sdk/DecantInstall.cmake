@@ -7,6 +7,7 @@ set(DECANT_PACKAGE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/Decant")
 install(FILES
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.h
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_plugin.hpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/decant_random.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_skill.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_model.hpp
   ${PROJECT_SOURCE_DIR}/engine/plugin/decant_task.hpp

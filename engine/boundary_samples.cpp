@@ -16,27 +16,26 @@ WorldBoundarySamples make_world_boundary_samples(const Model& model) {
   }
   b.offset.push_back(offset);
   b.position_mass.assign(offset + 1, {kFar, kFar, kFar, 0.0f});  // the sentinel at `offset`
-  b.velocity.assign(offset + 1, {});
-  const float mass_ratio = model.rest_density() / model.particle_mass();
+  b.normal.assign(offset + 1, {});
   for (std::size_t c = 0; c < model.containers().size(); ++c) {
-    const auto& volumes = model.containers()[c].boundary_volumes();
-    for (std::size_t k = 0; k < volumes.size(); ++k) b.position_mass[b.offset[c] + k].w = volumes[k] * mass_ratio;
+    const auto& masses = model.containers()[c].boundary_masses();
+    for (std::size_t k = 0; k < masses.size(); ++k) b.position_mass[b.offset[c] + k].w = masses[k];
   }
   return b;
 }
 
-void place_boundary_samples(const Model& model, std::span<const PoseTransform> from,
-                            std::span<const PoseTransform> to, float dt, WorldBoundarySamples& b) {
-  DECANT_ASSERT(from.size() == model.containers().size() && to.size() == from.size(), "one pose per container");
+void place_boundary_samples(const Model& model, std::span<const PoseTransform> poses, WorldBoundarySamples& b) {
+  DECANT_ASSERT(poses.size() == model.containers().size(), "one pose per container");
   for (std::size_t c = 0; c < model.containers().size(); ++c) {
     const auto& samples = model.containers()[c].boundary_samples();
+    const auto& normals = model.containers()[c].boundary_normals();
     const std::uint32_t offset = b.offset[c];
-    const PoseTransform &xa = from[c], &xb = to[c];
+    const PoseTransform& pose = poses[c];
     parallel_over(samples.size(), [&](std::size_t k) {
-      const Vec3 pb = xb.to_world(samples[k]), pa = xa.to_world(samples[k]);
-      Packed4& p = b.position_mass[offset + k];
-      p = {pb.x, pb.y, pb.z, p.w};
-      b.velocity[offset + k] = {(pb.x - pa.x) / dt, (pb.y - pa.y) / dt, (pb.z - pa.z) / dt, 0.0f};
+      const Vec3 p = pose.to_world(samples[k]), n = pose.rotate_to_world(normals[k]);
+      Packed4& q = b.position_mass[offset + k];
+      q = {p.x, p.y, p.z, q.w};
+      b.normal[offset + k] = {n.x, n.y, n.z, 0.0f};
     });
   }
 }

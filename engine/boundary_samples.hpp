@@ -1,4 +1,4 @@
-// Engine (internal): the containers' boundary samples (Akinci et al. 2012) in world space:
+// Engine (internal): the containers' boundary samples (engine/container.hpp) in world space:
 // laid out once per Model, moved with their containers every substep.
 #pragma once
 
@@ -8,12 +8,10 @@
 
 namespace decant {
 
-// The samples of every container of the model with their volumes, positions unset.
+// The samples of every container of the model with their masses, positions unset.
 WorldBoundarySamples make_world_boundary_samples(const Model& model);
 
-// Places each container's samples at its pose `to`, with the velocity of the move from
-// pose `from` over dt.
-void place_boundary_samples(const Model& model, std::span<const PoseTransform> from,
-                            std::span<const PoseTransform> to, float dt, WorldBoundarySamples& samples);
+// Places each container's samples, and turns their normals, at its pose.
+void place_boundary_samples(const Model& model, std::span<const PoseTransform> poses, WorldBoundarySamples& samples);
 
 }  // namespace decant

@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
-#include <tuple>
 
 #include "engine/cell_grid.hpp"
 #include "engine/embree_mesh.hpp"
-#include "engine/kernels.hpp"
 
 namespace decant {
 namespace {
@@ -17,14 +14,7 @@ struct Quad {
   Vec3 normal;
 };
 
-// Samples the rectangle on a lattice whose step is at most `spacing`, edges included.
-void sample_rectangle(const Rectangle& r, float spacing, std::vector<Vec3>& out) {
-  const int nu = std::max(1, static_cast<int>(std::ceil(length(r.u) / spacing - 1e-4f)));
-  const int nv = std::max(1, static_cast<int>(std::ceil(length(r.v) / spacing - 1e-4f)));
-  for (int i = 0; i <= nu; ++i)
-    for (int j = 0; j <= nv; ++j)
-      out.push_back(r.corner + r.u * (static_cast<float>(i) / nu) + r.v * (static_cast<float>(j) / nv));
-}
+void set_component(Vec3& v, int axis, float value) { (axis == 0 ? v.x : axis == 1 ? v.y : v.z) = value; }
 
 }  // namespace
 
@@ -72,47 +62,69 @@ ContainerGeometry::ContainerGeometry(const ContainerDef& def, float sample_spaci
   }
   embree_ = std::make_unique<EmbreeMesh>(vertices_, triangles_, normals);
 
-  // Boundary samples: every face of the solid, rim as four strips; shared edges once.
-  std::vector<Vec3> raw;
-  for (const Rectangle& r : shape_.surface()) sample_rectangle(r, sample_spacing, raw);
-  const float quantum = sample_spacing * 1e-3f;
-  std::set<std::tuple<long, long, long>> seen;
-  for (const Vec3& p : raw) {
-    const auto key = std::make_tuple(std::lround(p.x / quantum), std::lround(p.y / quantum),
-                                     std::lround(p.z / quantum));
-    if (seen.insert(key).second) samples_.push_back(p);
+  // Boundary samples: behind every face, the fluid lattice continued into the solid in
+  // `layers` layers, each sample carrying the mass of the fluid of its cell.
+  const int layers = boundary_layer_count(sample_spacing, smoothing_radius);
+  const std::array<SolidFace, 14> faces = shape_.faces();
+  std::vector<std::uint32_t> face_of;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const SolidFace& face = faces[f];
+    const int u = (face.axis + 1) % 3, v = (face.axis + 2) % 3;
+    std::vector<float> cu, wu, cv, wv;
+    boundary_layer_cells(component(face.lo, u), component(face.hi, u), sample_spacing, layers, u < 2 && face.reach[u],
+                         cu, wu);
+    boundary_layer_cells(component(face.lo, v), component(face.hi, v), sample_spacing, layers, v < 2 && face.reach[v],
+                         cv, wv);
+    for (int k = 0; k < layers; ++k)
+      for (std::size_t i = 0; i < cu.size(); ++i)
+        for (std::size_t j = 0; j < cv.size(); ++j) {
+          Vec3 p;
+          set_component(p, face.axis, face.plane() - face.side * (static_cast<float>(k) + 0.5f) * sample_spacing);
+          set_component(p, u, cu[i]);
+          set_component(p, v, cv[j]);
+          samples_.push_back(p);
+          masses_.push_back(wu[i] * wv[j] / (sample_spacing * sample_spacing));
+          face_of.push_back(static_cast<std::uint32_t>(f));
+        }
+  }
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    faces_[f] = faces[f];
+    group_bits_[f] = 0;
+    for (std::size_t g = 0; g < faces.size(); ++g)
+      if (faces[g].group == faces[f].group) group_bits_[f] |= 1u << g;
   }
 
-  // Store the samples in grid-cell order (padded for vector loads), then give each its
-  // volume 1 / sum_k W(x_b - x_k).
+  // Store the samples in grid-cell order, padded for vector loads.
   grid_ = std::make_unique<CellGrid>();
   grid_->fit(outer_.expanded(smoothing_radius), smoothing_radius);
-  auto split_coordinates = [&] {
-    sample_x_.clear();
-    sample_y_.clear();
-    sample_z_.clear();
-    for (const Vec3& p : samples_) {
-      sample_x_.push_back(p.x);
-      sample_y_.push_back(p.y);
-      sample_z_.push_back(p.z);
-    }
-    for (int k = 0; k < kSamplePadding; ++k)
-      for (auto* v : {&sample_x_, &sample_y_, &sample_z_}) v->push_back(1e10f);
-  };
-  split_coordinates();
-  grid_->sort(sample_x_.data(), sample_y_.data(), sample_z_.data(), samples_.size());
-  samples_ = grid_->sorted(samples_);
-  split_coordinates();
-  grid_->sort(sample_x_.data(), sample_y_.data(), sample_z_.data(), samples_.size());
-  const Kernels kernels(smoothing_radius);
-  volumes_.resize(samples_.size());
-  for (std::size_t i = 0; i < samples_.size(); ++i) {
-    float sum = 0;
-    grid_->for_each_near(samples_[i], [&](std::uint32_t k) {
-      sum += kernels.poly6(length_squared(samples_[i] - samples_[k]));
-    });
-    volumes_[i] = 1.0f / sum;
+  std::vector<float> x, y, z;
+  for (const Vec3& p : samples_) {
+    x.push_back(p.x);
+    y.push_back(p.y);
+    z.push_back(p.z);
   }
+  grid_->sort(x.data(), y.data(), z.data(), samples_.size());
+  samples_ = grid_->sorted(samples_);
+  masses_ = grid_->sorted(masses_);
+  face_of = grid_->sorted(face_of);
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    normals_.push_back(faces[face_of[i]].normal());
+    sample_x_.push_back(samples_[i].x);
+    sample_y_.push_back(samples_[i].y);
+    sample_z_.push_back(samples_[i].z);
+    sample_face_bit_.push_back(1u << face_of[i]);
+  }
+  for (int k = 0; k < kSamplePadding; ++k) {
+    for (auto* v : {&sample_x_, &sample_y_, &sample_z_}) v->push_back(1e10f);
+    sample_face_bit_.push_back(0);
+  }
+}
+
+std::uint32_t ContainerGeometry::faces_seen_from(const Vec3& local) const {
+  std::uint32_t bits = 0;
+  for (std::size_t f = 0; f < faces_.size(); ++f)
+    if (faces_[f].over(local)) bits |= group_bits_[f];
+  return bits;
 }
 
 ContainerGeometry::~ContainerGeometry() = default;

@@ -62,10 +62,22 @@ class ContainerGeometry {
   std::optional<SurfaceHit> first_hit(const Vec3& from, const Vec3& to) const;
   std::optional<ClosestPoint> closest_point(const Vec3& p, float max_distance) const;
 
-  // Boundary samples on the surface (Akinci et al. 2012) with their volumes
-  // V_b = 1 / sum_k W(x_b - x_k); a sample acts on the fluid with mass rho0 * V_b.
+  // Boundary samples (after Akinci et al. 2012, who sample the surface): behind each face
+  // the fluid's seeding lattice continued into the solid, in as many layers of one spacing
+  // as reach within the kernel support of a particle on the face, at depths (k + 1/2)
+  // spacing. Each has the mass of the fluid its cell would hold, relative to a particle's
+  // (1 for a cell of one spacing cubed). A particle on the lattice half a spacing from a
+  // face then has exactly the kernel sum of a particle inside the fluid: the rest state is
+  // the lattice up to the walls, and a container holds its volume.
   const std::vector<Vec3>& boundary_samples() const { return samples_; }
-  const std::vector<float>& boundary_volumes() const { return volumes_; }
+  const std::vector<float>& boundary_masses() const { return masses_; }
+  // The outward normal of each sample's face: a wall pushes the water along it only.
+  const std::vector<Vec3>& boundary_normals() const { return normals_; }
+  // A particle sees the samples of a face only from the fluid's side of it and over it (so
+  // the layers behind one side of a thin wall do not act through it on the other, and the
+  // layers of two faces meeting at an edge are not counted twice): the bit of every face
+  // seen from the local point p, over faces() of the shape.
+  std::uint32_t faces_seen_from(const Vec3& local) const;
   // The samples' grid (cell size h): the samples are stored in its cell order.
   const CellGrid& boundary_grid() const { return *grid_; }
   // The samples as separate coordinate arrays, followed by `kSamplePadding` far-away
@@ -74,6 +86,7 @@ class ContainerGeometry {
   const std::vector<float>& sample_x() const { return sample_x_; }
   const std::vector<float>& sample_y() const { return sample_y_; }
   const std::vector<float>& sample_z() const { return sample_z_; }
+  const std::vector<std::uint32_t>& sample_face_bit() const { return sample_face_bit_; }  // 0 for the padding
 
  private:
   std::string name_;
@@ -84,8 +97,12 @@ class ContainerGeometry {
   std::vector<Vec3> vertices_;
   std::vector<Triangle> triangles_;
   std::vector<Vec3> samples_;
-  std::vector<float> volumes_;
+  std::vector<float> masses_;
+  std::vector<Vec3> normals_;
   std::vector<float> sample_x_, sample_y_, sample_z_;
+  std::vector<std::uint32_t> sample_face_bit_;
+  std::array<SolidFace, 14> faces_{};
+  std::array<std::uint32_t, 14> group_bits_{};
   std::unique_ptr<EmbreeMesh> embree_;
   std::unique_ptr<CellGrid> grid_;
 };

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <random>
 
+#include "engine/solver.hpp"
+
 namespace decant {
 namespace {
 
@@ -86,6 +88,7 @@ State make_initial_state(const Model& model) {
   state.id.resize(n);
   std::iota(state.id.begin(), state.id.end(), 0u);
   for (const ContainerDef& c : model.scene().containers) state.container_poses.push_back(c.pose());
+  if (s.jitter > 0 && n > 0) relax_seeding(model, state);
   return state;
 }
 

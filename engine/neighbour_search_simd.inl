@@ -39,20 +39,29 @@ constexpr std::array<std::array<std::uint8_t, 4>, 16> kSetBitPositions = [] {
 // branch. At most `capacity` - kSlack entries are kept; more only raise `count`, which the
 // caller reports. Reads up to 7 candidates past `end`, which the callers' padding makes
 // safe. Both paths compute r^2 with the same IEEE operations (this file is compiled
-// without FMA contraction), so they find the same neighbours.
+// without FMA contraction), so they find the same neighbours. With `tags`, a candidate is
+// kept only if its tag shares a bit with `seen` (a boundary sample's face, the faces the
+// particle sees).
+template <bool Tagged>
 inline int append_in_range(const float* __restrict px, const float* __restrict py, const float* __restrict pz,
-                           std::uint32_t skip, float xi, float yi, float zi, float h2, std::uint32_t begin,
-                           std::uint32_t end, std::uint32_t offset, std::uint32_t* __restrict list, int capacity,
-                           int count) {
+                           const std::uint32_t* __restrict tags, std::uint32_t seen, std::uint32_t skip, float xi,
+                           float yi, float zi, float h2, std::uint32_t begin, std::uint32_t end, std::uint32_t offset,
+                           std::uint32_t* __restrict list, int capacity, int count) {
   const int last_write = capacity - kSlack;
 #if DECANT_SIMD_AVX2
   const __m256 x = _mm256_set1_ps(xi), y = _mm256_set1_ps(yi), z = _mm256_set1_ps(zi), radius2 = _mm256_set1_ps(h2);
+  const __m256i seen_bits = _mm256_set1_epi32(static_cast<int>(seen));
   for (std::uint32_t j0 = begin; j0 < end; j0 += 8) {
     const __m256 dx = _mm256_sub_ps(x, _mm256_loadu_ps(px + j0));
     const __m256 dy = _mm256_sub_ps(y, _mm256_loadu_ps(py + j0));
     const __m256 dz = _mm256_sub_ps(z, _mm256_loadu_ps(pz + j0));
     const __m256 r2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
     unsigned bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(r2, radius2, _CMP_LT_OQ)));
+    if constexpr (Tagged) {
+      const __m256i shared = _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(tags + j0)), seen_bits);
+      bits &= ~static_cast<unsigned>(
+          _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(shared, _mm256_setzero_si256()))));
+    }
     if (end - j0 < 8) bits &= (1u << (end - j0)) - 1u;
     if (skip - j0 < 8) bits &= ~(1u << (skip - j0));
     const __m256i lanes = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kSetBitPositions[bits])));
@@ -62,12 +71,17 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
   }
 #elif defined(__SSE2__)
   const __m128 x = _mm_set1_ps(xi), y = _mm_set1_ps(yi), z = _mm_set1_ps(zi), radius2 = _mm_set1_ps(h2);
+  const __m128i seen_bits = _mm_set1_epi32(static_cast<int>(seen));
   for (std::uint32_t j0 = begin; j0 < end; j0 += 4) {
     const __m128 dx = _mm_sub_ps(x, _mm_loadu_ps(px + j0));
     const __m128 dy = _mm_sub_ps(y, _mm_loadu_ps(py + j0));
     const __m128 dz = _mm_sub_ps(z, _mm_loadu_ps(pz + j0));
     const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
     unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(r2, radius2)));
+    if constexpr (Tagged) {
+      const __m128i shared = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tags + j0)), seen_bits);
+      bits &= ~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(shared, _mm_setzero_si128()))));
+    }
     if (end - j0 < 4) bits &= (1u << (end - j0)) - 1u;
     if (skip - j0 < 4) bits &= ~(1u << (skip - j0));
     std::uint32_t* out = list + std::min(count, last_write);
@@ -79,7 +93,7 @@ inline int append_in_range(const float* __restrict px, const float* __restrict p
   for (std::uint32_t j = begin; j < end; ++j) {
     const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
     list[std::min(count, last_write)] = offset + j;
-    count += (dx * dx + dy * dy + dz * dz < h2) & (j != skip);
+    count += (dx * dx + dy * dy + dz * dz < h2) & (j != skip) & (!Tagged || (tags[j] & seen) != 0);
   }
 #endif
   return count;
@@ -119,8 +133,8 @@ void find_neighbours_chunk(const Model& model, std::span<const PoseTransform> po
     const int run_count = w.grid.runs_near(p, runs);
     int count = 0;
     for (int r = 0; r < run_count; ++r)
-      count = append_in_range(px, py, pz, static_cast<std::uint32_t>(i), xi, yi, zi, h2, runs[r].begin, runs[r].end, 0,
-                              list, kCapacity, count);
+      count = append_in_range<false>(px, py, pz, nullptr, 0, static_cast<std::uint32_t>(i), xi, yi, zi, h2,
+                                     runs[r].begin, runs[r].end, 0, list, kCapacity, count);
     bool overflow = count > kNeighbourCap;
     nl.fluid_count[i] = static_cast<std::uint8_t>(pad_list(list, count, kCapacity, fluid_sentinel));
 
@@ -135,12 +149,15 @@ void find_neighbours_chunk(const Model& model, std::span<const PoseTransform> po
       if (local.x > in.min.x + h && local.x < in.max.x - h && local.y > in.min.y + h && local.y < in.max.y - h &&
           local.z > in.min.z + h)
         continue;  // deep inside the cavity: no wall within h
+      const std::uint32_t seen = geom.faces_seen_from(local);
+      if (seen == 0) continue;
       const std::uint32_t offset = w.boundary.offset[c];
       const float *sx = geom.sample_x().data(), *sy = geom.sample_y().data(), *sz = geom.sample_z().data();
+      const std::uint32_t* tags = geom.sample_face_bit().data();
       const int sample_runs = geom.boundary_grid().runs_near(local, runs);
       for (int r = 0; r < sample_runs; ++r)
-        bcount = append_in_range(sx, sy, sz, ~0u, local.x, local.y, local.z, h2, runs[r].begin, runs[r].end, offset,
-                                 blist, kCapacity, bcount);
+        bcount = append_in_range<true>(sx, sy, sz, tags, seen, ~0u, local.x, local.y, local.z, h2, runs[r].begin,
+                                       runs[r].end, offset, blist, kCapacity, bcount);
     }
     overflow = overflow || bcount > kNeighbourCap;
     nl.boundary_count[i] = static_cast<std::uint8_t>(pad_list(blist, bcount, kCapacity, boundary_sentinel));

@@ -132,7 +132,9 @@ void density_block(const StepContext& c, std::size_t begin, std::size_t end) {
       const V dx = xi - x, dy = yi - y, dz = zi - z;
       const PairTerms t = pair_terms(dx, dy, dz, h, h2);
       w_sum += mass * t.poly6;
-      const V s = mass * t.spiky;
+      // Twice: the position pass moves the particle by its lambda against the sample's
+      // gradient twice (its own and its mirror image's), so lambda's Newton step counts it so.
+      const V s = (mass + mass) * t.spiky;
       gx += s * dx;
       gy += s * dy;
       gz += s * dz;
@@ -146,7 +148,9 @@ void density_block(const StepContext& c, std::size_t begin, std::size_t end) {
     const float gix = kf * sx, giy = kf * sy, giz = kf * sz;
     const float sum_grad = kf * kf * g2 + gix * gix + giy * giy + giz * giz;
     const float constraint = std::max(rho / k.rest_density - 1.0f, 0.0f);
-    q[i] = {pi.x, pi.y, pi.z, -constraint / (sum_grad + k.lambda_epsilon)};
+    const float lambda = -constraint / (sum_grad + k.lambda_epsilon);
+    q[i] = {pi.x, pi.y, pi.z, lambda};
+    c.w.lambda_sum[i] += lambda;
   }
 }
 
@@ -187,14 +191,23 @@ void position_range(const StepContext& c, std::size_t begin, std::size_t end) {
       sy += s * dy;
       sz += s * dz;
     }
+    // A boundary sample acts as the fluid it stands in for would: as the particle's mirror
+    // image across the wall, with the particle's own lambda, and with s_corr (which would
+    // otherwise push the water next to a wall into it). It pushes along its face's normal
+    // only: the samples' lattice would otherwise be a corrugated floor that the water rubs
+    // over; slip is left to the collision's wall friction.
+    const Packed4* bn = w.boundary.normal.data();
     for (int n = 0; n < l.boundary_count; n += kWidth) {
-      V x, y, z, mass;
+      V x, y, z, mass, nx, ny, nz, unused;
       gather(b, l.boundary + n, x, y, z, mass);
+      gather(bn, l.boundary + n, nx, ny, nz, unused);
       const V dx = xi - x, dy = yi - y, dz = zi - z;
-      const V s = li * mass * pair_terms(dx, dy, dz, h, h2).spiky;
-      sx += s * dx;
-      sy += s * dy;
-      sz += s * dz;
+      const PairTerms t = pair_terms(dx, dy, dz, h, h2);
+      const V s = mass * (li + li - tensile_scale * power<TensileN>(t.poly6 * inv_w_dq)) * t.spiky *
+                  (dx * nx + dy * ny + dz * nz);
+      sx += s * nx;
+      sy += s * ny;
+      sz += s * nz;
     }
     const auto [dx, dy, dz, unused] = sum_lanes(sx, sy, sz, splat(0));
     qx[i] = pi.x + kf * dx;
@@ -251,7 +264,8 @@ void vorticity_block(const StepContext& c, std::size_t begin, std::size_t end) {
   }
 }
 
-// The state's velocities: XSPH viscosity (fluid and boundary), the |omega| gradient for
+// The state's velocities: XSPH viscosity among the particles (walls are left to the
+// collision's friction), the |omega| gradient for
 // vorticity confinement and Akinci's cohesion; the disabled terms compile away.
 template <bool Vorticity, bool Cohesion>
 void velocity_range(const StepContext& c, std::size_t begin, std::size_t end) {
@@ -259,8 +273,6 @@ void velocity_range(const StepContext& c, std::size_t begin, std::size_t end) {
   const PbfConstants& k = c.k;
   const Packed4* p = w.p4.data();
   const Packed4* v = Vorticity ? w.vw4.data() : w.v4.data();  // w: |omega| with vorticity
-  const Packed4* b = w.boundary.position_mass.data();
-  const Packed4* bv = w.boundary.velocity.data();
   const V h = splat(k.h), h2 = splat(k.h2), h6_64 = splat(k.h2 * k.h2 * k.h2 / 64.0f);
   const float kg = k.volume * k.spiky;
   const float xk = k.viscosity * k.poly6 * k.volume;
@@ -296,17 +308,6 @@ void velocity_range(const StepContext& c, std::size_t begin, std::size_t end) {
         cy += spline * dy;
         cz += spline * dz;
       }
-    }
-    for (int n = 0; n < l.boundary_count; n += kWidth) {
-      V x, y, z, mass, vx, vy, vz, unused;
-      gather(b, l.boundary + n, x, y, z, mass);
-      gather(bv, l.boundary + n, vx, vy, vz, unused);
-      const V dx = xi - x, dy = yi - y, dz = zi - z;
-      const V d = vmax(h2 - (dx * dx + dy * dy + dz * dz), splat(0.0f));
-      const V wb = mass * d * d * d;
-      sx += (vx - vxi) * wb;
-      sy += (vy - vyi) * wb;
-      sz += (vz - vzi) * wb;
     }
     const auto [fx, fy, fz, unused] = sum_lanes(sx, sy, sz, splat(0));
     float ux = vi.x + xk * fx, uy = vi.y + xk * fy, uz = vi.z + xk * fz;

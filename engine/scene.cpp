@@ -117,15 +117,6 @@ std::array<std::int64_t, 3> fluid_block_lattice(const FluidBlockDef& block, floa
 
 namespace {
 
-// Points of the container's boundary sampling (container.cpp: every face of the solid on
-// a grid no coarser than the spacing), counting shared edges twice: an upper bound.
-double boundary_samples_bound(const ContainerDef& c, double spacing) {
-  double total = 0;
-  for (const Rectangle& r : c.shape().surface())
-    total += (std::ceil(length(r.u) / spacing) + 1) * (std::ceil(length(r.v) / spacing) + 1);
-  return total;
-}
-
 std::int64_t clamp_count(double n) { return n < 9e18 ? static_cast<std::int64_t>(n) : kManyParticles; }
 
 // Each declared setting of `settings` against its range; `prefix` is its JSON path.
@@ -168,13 +159,13 @@ bool boxes_overlap(const FluidBlockDef& p, const FluidBlockDef& q) {
 }  // namespace
 
 ParticleBudget particle_budget(const SceneDef& scene) {
-  const double d = scene.solver.particle_spacing;
   double fluid = 0, boundary = 0;
   for (const FluidBlockDef& b : scene.fluid_blocks) {
     const auto n = fluid_block_lattice(b, scene.solver.particle_spacing);
     fluid += static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]);
   }
-  for (const ContainerDef& c : scene.containers) boundary += boundary_samples_bound(c, d);
+  for (const ContainerDef& c : scene.containers)
+    boundary += boundary_sample_count(c.shape(), scene.solver.particle_spacing, scene.solver.smoothing_radius);
   return {clamp_count(fluid), clamp_count(boundary)};
 }
 

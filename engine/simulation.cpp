@@ -43,7 +43,12 @@ bool Simulation::step(const PoseIncrement& increment) {
   // execute() may hand the step to one of the arena's threads: a fork and join for TSan.
   fork_join::run([&](const auto& task) { arena_->arena.execute(task); },
                  [&] { accepted = decant::step(*model_, state_, *workspace_, increment); });
+  stepped_ = true;
   return accepted;
+}
+
+std::vector<float> Simulation::pressures() const {
+  return stepped_ ? workspace_pressures(*model_, *workspace_) : std::vector<float>{};
 }
 
 }  // namespace decant

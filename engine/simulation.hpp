@@ -22,8 +22,11 @@ class Simulation {
 
   const Model& model() const { return *model_; }
   const State& state() const { return state_; }
-  void set_state(const State& state) { state_ = state; }
-  void reset() { state_ = make_initial_state(*model_); }
+  void set_state(const State& state) {
+    state_ = state;
+    stepped_ = false;
+  }
+  void reset() { set_state(make_initial_state(*model_)); }
   int threads() const { return threads_; }
   SimdPath simd_path() const { return workspace_simd_path(*workspace_); }
 
@@ -35,6 +38,9 @@ class Simulation {
   Measurement measure() const { return decant::measure(*model_, state_); }
   HighLevelState high_level_state() const { return decant::high_level_state(*model_, measure()); }
   const StageProfile& profile() const { return workspace_profile(*workspace_); }
+  // The pressure of each particle in the last step (engine/solver.hpp), in state order;
+  // empty before the first step or after set_state.
+  std::vector<float> pressures() const;
   void reset_profile() { reset_workspace_profile(*workspace_); }
 
  private:
@@ -42,6 +48,7 @@ class Simulation {
   State state_;
   WorkspacePtr workspace_;
   int threads_ = 1;
+  bool stepped_ = false;  // the workspace holds the last step of this state
   struct Arena;  // a tbb::task_arena of `threads_` threads
   std::unique_ptr<Arena> arena_;
 };

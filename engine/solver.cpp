@@ -49,6 +49,16 @@ WorkspacePtr make_workspace(const Model& model, SimdPath simd) {
 }
 
 const StageProfile& workspace_profile(const Workspace& workspace) { return workspace.profile; }
+
+std::vector<float> workspace_pressures(const Model& model, const Workspace& workspace) {
+  // Jacobi PBF moves a particle by (m / rho0) sum_j (lambda_i + lambda_j) grad W, SPH's
+  // pressure by -dt^2 m sum_j (p_i + p_j) / rho0^2 grad W: so p = -rho0 lambda / dt^2.
+  const double dt = model.solver().time_step / std::max(1, model.solver().substeps);
+  const double scale = -model.rest_density() / (dt * dt);
+  std::vector<float> p(workspace.n);
+  for (std::size_t i = 0; i < workspace.n; ++i) p[i] = static_cast<float>(scale * workspace.lambda_sum[i]);
+  return p;
+}
 void reset_workspace_profile(Workspace& workspace) { workspace.profile.reset(); }
 SimdPath workspace_simd_path(const Workspace& workspace) { return workspace.simd; }
 
@@ -100,7 +110,7 @@ void resize_for(Workspace& w, std::size_t n) {
   w.n = n;
   // Sentinel slots [n, n + kLanes): far away, at rest, with no pressure or vorticity.
   for (auto* v : {&w.px, &w.py, &w.pz, &w.qx, &w.qy, &w.qz}) v->assign(n + kLanes, kFar);
-  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.density, &w.wx, &w.wy, &w.wz, &w.scratch}) v->assign(n + kLanes, 0.0f);
+  for (auto* v : {&w.ox, &w.oy, &w.oz, &w.density, &w.lambda_sum, &w.wx, &w.wy, &w.wz, &w.scratch}) v->assign(n + kLanes, 0.0f);
   for (auto* v : {&w.p4, &w.q4}) v->assign(n + 1, {kFar, kFar, kFar, 0.0f});
   for (auto* v : {&w.v4, &w.vw4}) v->assign(n + 1, {});
   NeighbourLists& nl = w.neighbours;
@@ -147,7 +157,7 @@ void substep(const StepContext& c) {
       w.py[i] = state.y[i] + dt * state.vy[i];
       w.pz[i] = state.z[i] + dt * state.vz[i];
     });
-    place_boundary_samples(model, w.from, w.to, dt, w.boundary);
+    place_boundary_samples(model, w.to, w.boundary);
   }
   {
     StageTimer t(w.profile, Stage::Collision);
@@ -162,6 +172,7 @@ void substep(const StepContext& c) {
   {
     StageTimer t(w.profile, Stage::Neighbours);
     w.profile.neighbour_overflows += find_neighbours(model, w.to, w);
+    std::fill(w.lambda_sum.begin(), w.lambda_sum.end(), 0.0f);
   }
   for (int it = 0; it < model.solver().iterations; ++it) {
     {
@@ -269,7 +280,7 @@ std::vector<float> compute_densities(const Model& model, const State& state) {
   std::copy(state.y.begin(), state.y.end(), w->py.begin());
   std::copy(state.z.begin(), state.z.end(), w->pz.begin());
   set_transforms(state.container_poses, w->to);
-  place_boundary_samples(model, w->to, w->to, 1.0f, w->boundary);
+  place_boundary_samples(model, w->to, w->boundary);
   sort_by_cell(*w, sorted);
   find_neighbours(model, w->to, *w);
   const PbfConstants constants = pbf_constants(model, model.solver().time_step);
@@ -281,6 +292,43 @@ std::vector<float> compute_densities(const Model& model, const State& state) {
   std::vector<float> density(state.size());
   for (std::size_t k = 0; k < state.size(); ++k) density[index_of_id[sorted.id[k]]] = w->density[k];
   return density;
+}
+
+void relax_seeding(const Model& model, State& state) {
+  constexpr int kPasses = 20;
+  WorkspacePtr w = make_workspace(model);
+  resize_for(*w, state.size());
+  std::copy(state.x.begin(), state.x.end(), w->px.begin());
+  std::copy(state.y.begin(), state.y.end(), w->py.begin());
+  std::copy(state.z.begin(), state.z.end(), w->pz.begin());
+  set_transforms(state.container_poses, w->to);
+  place_boundary_samples(model, w->to, w->boundary);
+  sort_by_cell(*w, state);
+  find_neighbours(model, w->to, *w);
+  PbfConstants constants = pbf_constants(model, model.solver().time_step / std::max(1, model.solver().substeps));
+  constants.tensile_scale = 0;  // only the overlaps are undone: no artificial pressure
+  const StepContext c{.model = model, .state = state, .w = *w, .k = constants};
+  const PbfKernels& kernels = pbf_kernels(w->simd);
+  for (int pass = 0; pass < kPasses; ++pass) {
+    pack_positions(*w);
+    run_kernel(kernels.density, c);
+    run_kernel(kernels.position, c);
+    const ParticleMove move{.fx = w->px.data(), .fy = w->py.data(), .fz = w->pz.data(),
+                            .x = w->qx.data(), .y = w->qy.data(), .z = w->qz.data(), .n = w->n};
+    collide(model, w->to, w->to, move);
+    w->px.swap(w->qx);
+    w->py.swap(w->qy);
+    w->pz.swap(w->qz);
+  }
+  // Back in seeding (id) order, at rest.
+  std::vector<std::uint32_t> at(state.size());
+  for (std::size_t k = 0; k < state.size(); ++k) at[state.id[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    state.x[i] = w->px[at[i]];
+    state.y[i] = w->py[at[i]];
+    state.z[i] = w->pz[at[i]];
+    state.id[i] = static_cast<std::uint32_t>(i);
+  }
 }
 
 RestStatistics rest_statistics(const Model& model, const State& state) {

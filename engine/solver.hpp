@@ -52,6 +52,10 @@ WorkspacePtr make_workspace(const Model& model, SimdPath simd = best_simd_path()
 const StageProfile& workspace_profile(const Workspace& workspace);
 void reset_workspace_profile(Workspace& workspace);
 SimdPath workspace_simd_path(const Workspace& workspace);
+// Each particle's pressure (Pa) in the last substep of the last step, in the order of the
+// state that step left: what its density constraint pushed with, summed over the
+// iterations (zero where the water is not compressed, as at a free surface).
+std::vector<float> workspace_pressures(const Model& model, const Workspace& workspace);
 
 // Advances `state` by one time step. The controllable container's pose changes by
 // `increment` spread evenly over the substeps. Returns false (and holds the pose) when
@@ -63,6 +67,12 @@ bool step(const Model& model, State& state, Workspace& workspace, const PoseIncr
 // Whether the controllable container may take this pose (no intersection with another
 // container, above the floor, inside the bounds).
 bool pose_allowed(const Model& model, const State& state, const Pose& candidate);
+
+// Undoes the overlaps of a jittered seeding: density-constraint passes (without s_corr)
+// with collision and without gravity, so that a jittered block starts at or below rest
+// density, at rest, instead of exploding (make_initial_state calls it when the scene has
+// jitter). The particles keep their ids and order.
+void relax_seeding(const Model& model, State& state);
 
 // Per-particle SPH density (fluid + boundary contributions), in state order.
 std::vector<float> compute_densities(const Model& model, const State& state);

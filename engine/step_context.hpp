@@ -50,10 +50,10 @@ struct NeighbourLists {
 // one far-away sentinel sample of zero mass.
 struct WorldBoundarySamples {
   std::vector<std::uint32_t> offset;  // first sample of each container, then the total
-  // Position, and the sample's mass rho0 V_b relative to a particle's mass: the weight its
-  // kernel terms carry beside a particle's.
+  // Position, and the sample's mass relative to a particle's: the weight its kernel terms
+  // carry beside a particle's.
   std::vector<Packed4> position_mass;
-  std::vector<Packed4> velocity;  // w unused
+  std::vector<Packed4> normal;  // the outward normal of the sample's face; w unused
   std::uint32_t sentinel() const { return offset.back(); }
 };
 
@@ -66,6 +66,7 @@ struct Workspace {
   // velocity and |vorticity|.
   std::vector<Packed4> p4, q4, v4, vw4;
   std::vector<float> density;
+  std::vector<float> lambda_sum;  // the substep's lambdas summed over its iterations: the pressure it applied
   std::vector<float> wx, wy, wz;  // vorticity
   std::vector<float> scratch;
   std::vector<std::uint32_t> scratch_ids;

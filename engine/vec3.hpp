@@ -80,6 +80,7 @@ struct PoseTransform {
     const float dx = w.x - x, dz = w.z - z;
     return {c * dx - s * dz, w.y - y, s * dx + c * dz};
   }
+  Vec3 rotate_to_world(const Vec3& v) const { return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z}; }
 };
 
 // A pose change of the controllable container during one step.

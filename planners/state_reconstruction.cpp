@@ -45,9 +45,9 @@ Pose StateReconstruction::parking_pose(float tilt) const {
 
 // Candidate particle sites, in the holder's frame, the order in which water fills them:
 // lowest first (in the world, at `tilt` for the pourer), then nearest the middle. Sites
-// are a spacing apart and a spacing from the walls and the floor, as the scene's fluid
-// blocks are seeded (half a spacing inside a block that is half a spacing off the walls):
-// a particle nearer a wall starts compressed and is thrown out. The top is open.
+// are on the seeding lattice, a spacing apart and half a spacing from the walls and the
+// floor, as a fluid block that fills a container is seeded: the water's rest state. The
+// top is open.
 std::vector<Vec3> StateReconstruction::lattice(Holder holder, float tilt) const {
   const Model& model = sim_.model();
   const float d = model.solver().particle_spacing;
@@ -73,11 +73,11 @@ std::vector<Vec3> StateReconstruction::lattice(Holder holder, float tilt) const 
     auto count = [d](float extent, float margin) {
       return std::max(1, static_cast<int>(std::floor((extent - 2 * margin) / d + 1e-4f)) + 1);
     };
-    const int nx = count(size.x, d), ny = count(size.y, d), nz = count(size.z + d, d);  // no margin at the top
+    const int nx = count(size.x, d / 2), ny = count(size.y, d / 2), nz = count(size.z + d, d / 2);  // open top
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i)
-          sites.push_back({(i - 0.5f * (nx - 1)) * d, (j - 0.5f * (ny - 1)) * d, (k + 1) * d});
+          sites.push_back({(i - 0.5f * (nx - 1)) * d, (j - 0.5f * (ny - 1)) * d, (k + 0.5f) * d});
     if (holder == Holder::Target) {
       const Pose& p = scene_state_.container_poses[c];
       for (Vec3& v : sites) v = p.to_world(v);

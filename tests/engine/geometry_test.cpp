@@ -2,10 +2,13 @@
 // Embree's segment and closest-point queries on it agree with the analytic geometry.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <map>
 #include <utility>
 
 #include "engine/container.hpp"
+#include "engine/kernels.hpp"
 
 namespace decant {
 namespace {
@@ -64,15 +67,107 @@ TEST(ContainerMesh, ClosestPointIsOnTheNearestSurface) {
   EXPECT_NEAR(outside->distance, 0.005f, 1e-6f);
 }
 
-TEST(ContainerMesh, BoundarySamplesLieOnTheSurfaceAndHavePositiveVolumes) {
-  const ContainerGeometry g(glass(), 0.018f, 0.033f);
+// Boundary layers (engine/container.hpp): every sample lies behind its face within the
+// layers' depth, with the mass of the fluid of its cell; the water in the cavity sees none
+// inside the cavity (the layers behind a thin wall's outer face reach into it).
+TEST(BoundaryLayers, SamplesLieBehindTheirFacesWithTheMassOfTheirCell) {
+  const float spacing = 0.018f, support = 0.033f;
+  const ContainerGeometry g(glass(), spacing, support);
+  const int layers = boundary_layer_count(spacing, support);
+  ASSERT_EQ(layers, 2);  // at depths 0.5 and 1.5 spacings: 1.5 < 1.83 < 2.5
   ASSERT_GT(g.boundary_samples().size(), 1000u);
+  EXPECT_EQ(static_cast<double>(g.boundary_samples().size()), boundary_sample_count(g.shape(), spacing, support));
+  const std::array<SolidFace, 14> faces = g.shape().faces();
+  double cavity_mass = 0;
   for (std::size_t i = 0; i < g.boundary_samples().size(); ++i) {
-    const auto cp = g.closest_point(g.boundary_samples()[i], 1e-3f);
-    ASSERT_TRUE(cp.has_value()) << "sample " << i << " is off the surface";
-    EXPECT_LT(cp->distance, 1e-5f);
-    EXPECT_GT(g.boundary_volumes()[i], 0.0f);
+    const Vec3& p = g.boundary_samples()[i];
+    const int f = std::countr_zero(g.sample_face_bit()[i]);
+    ASSERT_LT(f, 14);
+    const float depth = faces[f].side * (faces[f].plane() - component(p, faces[f].axis));
+    const float k = depth / spacing - 0.5f;  // the layer: 0, 1, ...
+    EXPECT_NEAR(k, std::round(k), 1e-3f) << "sample " << i;
+    EXPECT_GE(k, -1e-3f);
+    EXPECT_LT(k, layers - 0.5f);
+    EXPECT_GT(g.boundary_masses()[i], 0.0f);
+    EXPECT_LE(g.boundary_masses()[i], 1.0f + 1e-6f);
+    if (g.sample_face_bit()[i] & g.faces_seen_from({0, 0, 0.1f})) {
+      EXPECT_FALSE(g.inner_box().contains(p)) << "sample " << i << " in the cavity acts on it";
+    } else if (g.inner_box().contains(p)) {
+      cavity_mass += g.boundary_masses()[i];
+    }
   }
+  EXPECT_GT(cavity_mass, 0.0) << "the thin walls' outer layers should reach into the cavity (else the test is moot)";
+}
+
+// A particle on the seeding lattice half a spacing from a wall, from two walls (an edge)
+// or from three (a corner of the floor) sees the fluid missing beyond them replaced by the
+// layers: its kernel sum is the lattice interior's. This is what makes the lattice, walls
+// included, the rest state.
+TEST(BoundaryLayers, NextToWallsEdgesAndCornersTheKernelSumIsTheLatticeInterior) {
+  const float s = 0.01f;
+  ContainerDef def;
+  def.name = "tank";
+  def.inner_size = {0.2f, 0.16f, 0.1f};  // whole spacings, so the lattice fills it exactly
+  def.wall_thickness = 0.015f;
+  for (const float ratio : {1.6f, 1.82f, 2.2f}) {
+    const Kernels k(ratio * s);
+    const ContainerGeometry g(def, s, ratio * s);
+    auto lattice_sum = [&](const Vec3& p, bool in_tank) {
+      double sum = 0;
+      for (int i = -3; i <= 3; ++i)
+        for (int j = -3; j <= 3; ++j)
+          for (int l = -3; l <= 3; ++l) {
+            const Vec3 q = p + Vec3(i * s, j * s, l * s);
+            if (!in_tank || g.inner_box().contains(q)) sum += k.poly6(length_squared(q - p));
+          }
+      return sum;
+    };
+    const Box in = g.inner_box();
+    const Vec3 places[] = {
+        {0.005f, 0.005f, 0.055f},                            // the middle, away from walls
+        {0.005f, 0.005f, in.min.z + s / 2},                   // on the floor
+        {in.min.x + s / 2, 0.005f, 0.055f},                   // at the -x wall
+        {0.005f, in.max.y - s / 2, 0.055f},                   // at the +y wall
+        {in.min.x + s / 2, 0.005f, in.min.z + s / 2},         // floor and -x wall
+        {in.max.x - s / 2, in.min.y + s / 2, 0.055f},         // +x and -y walls
+        {in.min.x + s / 2, in.max.y - s / 2, in.min.z + s / 2}};  // a corner of the floor
+    const double interior = lattice_sum(places[0], false);
+    for (const Vec3& p : places) {
+      const std::uint32_t seen = g.faces_seen_from(p);
+      double sum = lattice_sum(p, true);
+      for (std::size_t b = 0; b < g.boundary_samples().size(); ++b)
+        if (g.sample_face_bit()[b] & seen)
+          sum += g.boundary_masses()[b] * k.poly6(length_squared(g.boundary_samples()[b] - p));
+      EXPECT_NEAR(sum / interior, 1.0, 1e-4) << "h = " << ratio << " spacings, at " << p.x << " " << p.y << " " << p.z;
+    }
+  }
+}
+
+// The layers behind one face act only on its side and over it: through a thin wall, over
+// a rim, past an edge the water sees what a thick solid would show it there.
+TEST(BoundaryLayers, AParticleSeesTheFacesItIsOver) {
+  const ContainerGeometry g(glass(), 0.018f, 0.033f);
+  const std::array<SolidFace, 14> faces = g.shape().faces();
+  auto sees = [&](const Vec3& p, int face) { return (g.faces_seen_from(p) >> face) & 1u; };
+  enum { kOuterMinusX = 1, kRimFirst = 5, kInnerMinusX = 9, kInnerPlusX = 10, kFloor = 13 };
+  // Inside the cavity: the floor and the four inner walls, no outer face and no rim.
+  const Vec3 inside{0.1f, 0.05f, 0.01f};
+  for (int f = 9; f <= 13; ++f) EXPECT_TRUE(sees(inside, f)) << f;
+  for (int f = 0; f < 9; ++f) EXPECT_FALSE(sees(inside, f)) << f;
+  // Above the -x rim: the rim's four strips (one plane), not the inner or outer wall.
+  const Vec3 above_rim{-0.14f, 0.0f, 0.29f};
+  for (int f = kRimFirst; f < kRimFirst + 4; ++f) EXPECT_TRUE(sees(above_rim, f)) << f;
+  EXPECT_FALSE(sees(above_rim, kInnerMinusX));
+  EXPECT_FALSE(sees(above_rim, kOuterMinusX));
+  // Outside the -x wall, below the rim: its outer face, not the inner face behind it.
+  const Vec3 outside{-0.16f, 0.0f, 0.1f};
+  EXPECT_TRUE(sees(outside, kOuterMinusX));
+  EXPECT_FALSE(sees(outside, kInnerMinusX));
+  EXPECT_FALSE(sees(outside, kFloor));
+  // Past the corner of two outer faces: neither of them.
+  EXPECT_EQ(g.faces_seen_from({-0.16f, -0.13f, 0.1f}) & 0b11111u, 0u);
+  EXPECT_TRUE(sees(inside, kInnerPlusX));
+  for (const SolidFace& f : faces) EXPECT_NEAR(length(f.normal()), 1.0f, 1e-6f);
 }
 
 TEST(PoseTransforms, LocalAndWorldAreInverse) {

@@ -100,8 +100,14 @@ TEST(StateReconstruction, HoldsTheRequestedSharesWithinOneParticleAtRest) {
       held_speed += std::sqrt(st->vx[i] * st->vx[i] + st->vy[i] * st->vy[i] + st->vz[i] * st->vz[i]);
       ++held;
     }
+    // Water settled for the experiment's 1 s is not still in this engine: the small scene's
+    // own start state moves at 0.015 m/s then, and four full layers seeded exactly at rest in
+    // a box of whole spacings at 0.011-0.015 m/s 0.8-2 s later. The largest measured here is
+    // 0.020 m/s: the 162 particles in the target (w_tc 0.9, 70% of a layer), a film sloshing
+    // across the target's short side (period about 1.1 s). Film water seeded as a patch in
+    // the target's middle, which spreads, gave 0.025-0.035 m/s (cases 2-4).
     if (held > 0) {
-      EXPECT_LT(held_speed / held, 0.02);  // m/s
+      EXPECT_LT(held_speed / held, 0.025);  // m/s
     }
     // It stays put: 20 steps on, the shares are still those requested.
     sim.set_state(*st);

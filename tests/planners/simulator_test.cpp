@@ -39,7 +39,13 @@ TEST(SimulatorModel, PredictsExactlyWhatAnExecutionFromTheSameStateGives) {
   const decant_scene_info info = plugin::make_scene_info(sim.model());
   SimulatorModel simulator(scene, 1);  // one thread: results do not depend on it
   // A move to the pour region, then a pour, each predicted from the previous prediction.
-  const std::vector<double> move{0.29, 0.405}, pour{1.2};
+  // The 180 particles stand 0.027 m deep in the 0.19 m wide, 0.12 m deep pourer (N s^3 / A).
+  // Tilted slowly to 1.4 rad, still water keeps the triangle below the lip, in 2D
+  // 0.12^2 / (2 tan 1.4) = 0.0012 m^2 of its 0.0052 m^2, and particles (centres at least
+  // half a spacing under the water's surface) about a half-spacing strip along that
+  // surface more, 0.0011 m^2: about half is kept, so more than a fifth is poured (measured:
+  // 51%; at 1.2 rad, where still water keeps 54% and particles about 75%, 16%).
+  const std::vector<double> move{0.29, 0.405}, pour{1.4};
   const SimulatorModel::Prediction p1 = simulator.predict(testing::built_plugins().skill("move_pourer"), start, move);
   const SimulatorModel::Prediction p2 = simulator.predict(testing::built_plugins().skill("pour"), *p1.state, pour);
   EXPECT_GT(p2.outcome.s_next.w_tc, 0.2);  // it poured

@@ -9,6 +9,7 @@
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
+#include "engine/snapshot.hpp"
 #include "engine/solver.hpp"
 #include "tests/engine/test_support.hpp"
 
@@ -100,22 +101,40 @@ TEST(SimulateCommand, ExportWritesFramesAndMeasurementsAndHonoursActions) {
   std::filesystem::remove_all(dir);
 }
 
-// With h = 2.9 spacings (the most a scene may ask), a particle inside the water has about
-// 4/3 pi 2.9^3 = 102 neighbours, more than a list keeps: the summary says so.
+// Water crowded to half its spacing (a state no scene seeds; scenes only allow a kernel
+// radius of a couple of spacings, so a lattice never overflows a list) continued from a
+// snapshot: with the default h = 1.82 spacings, 3.64 of these half spacings, each of the
+// 4 x 4 x 4 core of an 8 x 8 x 8 block has at least 163 other particles within h (counted
+// on the lattice), more than a list keeps: the summary says so.
 TEST(SimulateCommand, TheSummaryReportsNeighbourListsOverTheirCap) {
   const auto dir = testing::temporary_directory("overflow");
-  SceneDef scene;
-  scene.solver.smoothing_radius = 2.9f * scene.solver.particle_spacing;
-  const float half = 4 * scene.solver.particle_spacing;
-  scene.fluid_blocks.push_back({{-half, -half, 0.1f}, {half, half, 0.1f + 2 * half}});  // 8 x 8 x 8
-  const std::string path = write_file(dir / "crowded.json", scene_to_json(scene));
-  const auto r = testing::run_command(testing::decant_binary() + " simulate " + path + " --steps 2 --quiet");
+  const SceneDef scene;  // no containers, no water: it all comes from the snapshot
+  const std::string path = write_file(dir / "empty.json", scene_to_json(scene));
+  const Model model(parse_scene_json(scene_to_json(scene), path));
+  const float a = scene.solver.particle_spacing / 2;
+  ASSERT_GT(scene.solver.smoothing_radius, 3.6f * a) << "the count of 163 assumes h of at least 3.6 half spacings";
+  State crowded;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        crowded.x.push_back(i * a);
+        crowded.y.push_back(j * a);
+        crowded.z.push_back(0.1f + k * a);
+      }
+  crowded.vx.assign(crowded.size(), 0.0f);
+  crowded.vy.assign(crowded.size(), 0.0f);
+  crowded.vz.assign(crowded.size(), 0.0f);
+  for (std::uint32_t i = 0; i < crowded.size(); ++i) crowded.id.push_back(i);
+  const std::string snapshot = (dir / "crowded.snap").string();
+  save_snapshot(snapshot, model, crowded);
+  const auto r = testing::run_command(testing::decant_binary() + " simulate " + path + " --from-state " + snapshot +
+                                      " --steps 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string prefix = "neighbour lists over their cap of " + std::to_string(kNeighbourCap) + ": ";
   const std::size_t at = r.output.find(prefix);
   ASSERT_NE(at, std::string::npos) << r.output;
   const long long overflows = std::stoll(r.output.substr(at + prefix.size()));
-  EXPECT_GT(overflows, 2 * 64) << "at least the 4 x 4 x 4 core, on both steps";  // 2 substeps each
+  EXPECT_GE(overflows, 64) << "at least the 4 x 4 x 4 core, in the first substep";
   EXPECT_NE(r.output.find("neighbours left out"), std::string::npos) << r.output;
   std::filesystem::remove_all(dir);
 }

@@ -131,8 +131,8 @@ TEST(StateReconstruction, HoldsTheRequestedSharesWithinOneParticleAtRest) {
 }
 
 TEST(StateReconstruction, RebuildsTheReferenceScenesFullPourer) {
-  // 510 particles, six layers deep: seeded nearer the floor than a spacing, water is
-  // thrown out of the glass while it settles.
+  // 510 particles: four full layers of the pourer's 10 x 11 sites and 70 on top, which
+  // must all stay in the glass while they settle.
   const SceneDef scene = load_scene_file("scenes/pour_water.json");
   Simulation sim(scene, 2);
   StateReconstruction reconstruction(sim);

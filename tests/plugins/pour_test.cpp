@@ -32,10 +32,16 @@ TEST(Pour, FromInsideTheRegionMovesWaterIntoTheTargetAndReturnsUpright) {
   EXPECT_NEAR(run.s_next.theta, 0.0, 1e-4);
   EXPECT_NEAR(run.s_next.x, kRegionX, 1e-4);
   EXPECT_NEAR(run.s_next.z, kRegionZ, 1e-4);
-  // Tilted slowly to 0.8 rad the glass keeps what lies below its lip: about half (in 2D, a
-  // 0.19 m wide, 0.12 m deep glass filled to 0.0765 m keeps 48%).
-  EXPECT_NEAR(run.s_next.w_cc, 0.5, 0.05);
-  EXPECT_GT(run.s_next.w_tc, 0.45);
+  // Tilted slowly to 0.8 rad the glass keeps what lies below its lip. In 2D, still water
+  // 0.0765 m deep (510 particles of 0.01815 m over the 0.19075 x 0.2089 m floor) in the
+  // 0.19 m wide, 0.12 m deep glass keeps 48%. Particles keep more: their centres rest half
+  // a spacing under the water's surface, and must pass half a spacing over the rim (its
+  // boundary layers hold them off it as the walls do), a strip of half a spacing to one
+  // spacing along the surface above the lip's line: they keep 58% to 69% (the same 2D
+  // integral; measured: 66%). Before the wall fix the water stood higher, and kept 50%.
+  EXPECT_GT(run.s_next.w_cc, 0.58);
+  EXPECT_LT(run.s_next.w_cc, 0.69);
+  EXPECT_NEAR(run.s_next.w_tc, 1 - run.s_next.w_cc, 0.01) << "what left the pourer landed in the target";
   EXPECT_LT(run.spilled, 0.01);
 }
 

@@ -55,6 +55,23 @@ TEST(PourWaterScene, FluidAndStepAreTheReferencesWithTheAuthorsParticleCount) {
   EXPECT_FLOAT_EQ(s.viscosity, 0.1f);
   const Model model(scene());
   EXPECT_EQ(make_initial_state(model).size(), static_cast<std::size_t>(kBlockX * kBlockUp * kBlockDepth));
+  // Seeded on the lattice from the pourer's floor: half a spacing above it, as many columns
+  // and rows as its 10.51 x 11.51 spacings of floor hold (10 x 11), centred, so the 0.51
+  // spacings of slack sit a quarter of a spacing at each wall (each outer particle 0.755
+  // spacings from its wall): four layers and 70 particles (10 x 7) on top.
+  const State start = make_initial_state(model);
+  const float floor = pourer().position.z, d = s.particle_spacing;
+  const auto [lowest, highest] = std::minmax_element(start.z.begin(), start.z.end());
+  EXPECT_NEAR(*lowest - floor, d / 2, 1e-6);
+  EXPECT_NEAR(*highest - floor, 4.5f * d, 1e-5);
+  for (const std::vector<float>* axis : {&start.x, &start.y}) {
+    const float inner = axis == &start.x ? pourer().inner_size.x : pourer().inner_size.y;
+    const float centre = axis == &start.x ? pourer().position.x : pourer().position.y;
+    const auto [lo, hi] = std::minmax_element(axis->begin(), axis->end());
+    const int columns = static_cast<int>(std::floor(inner / d));
+    EXPECT_NEAR(*lo - (centre - inner / 2), (inner - (columns - 1) * d) / 2, 1e-5);
+    EXPECT_NEAR((centre + inner / 2) - *hi, (inner - (columns - 1) * d) / 2, 1e-5);
+  }
   // The fork's action bounds: 0.11 m and 0.1 rad per 0.01 s step.
   EXPECT_NEAR(model.max_step_translation(), 0.11, 1e-6);
   EXPECT_NEAR(model.max_step_rotation(), 0.1, 1e-6);
@@ -72,10 +89,14 @@ TEST(PourWaterScene, WaterSettlesAtRestInThePourer) {
   EXPECT_LT(rest.max_density_error, 0.03);
   EXPECT_LT(rest.mean_speed, 0.02) << "m/s";
   EXPECT_DOUBLE_EQ(sim.measure().fraction_in[scene().controllable_index()], 1.0);
-  // The highest particle rests more than a spacing below the rim (measured: 0.10 m above
-  // the floor of the 0.12 m deep pourer).
+  // Water resting half a spacing off the walls and floor fills the floor without gaps: N
+  // particles of spacing s over the floor's area A stand N s^3 / A = 0.0765 m deep, and the
+  // highest particle is within half a spacing of that (measured: 0.075 m above the floor;
+  // before the wall fix, which kept water 0.7-0.9 spacings off walls, 0.10 m).
+  const double depth = s.size() * std::pow(kRest, 3) / (pourer().inner_size.x * pourer().inner_size.y);
   const float top = *std::max_element(s.z.begin(), s.z.end()) - pourer().position.z;
-  EXPECT_LT(top, pourer().inner_size.z - kRest);
+  EXPECT_NEAR(top, depth, kRest / 2);
+  EXPECT_LT(top, pourer().inner_size.z - kRest);  // more than a spacing below the rim
 }
 
 TEST(PourWaterScene, TheEngineRefusesMovesIntoTheTargetOrTheFloor) {

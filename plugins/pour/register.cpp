@@ -7,6 +7,9 @@
 
 namespace {
 
+// theta_d: the authors' upper end, 2.0 rad; the lower end where still water in
+// scenes/pour_water.json (0.0765 m deep) reaches the lip, 0.43 rad. The authors' U(1.2, 2.0)
+// moves 69% or more into the target there, past every WaterInBox goal (README.md).
 constexpr decant_param_spec kParams[] = {
     {"theta_d", 0.45, 2.0, "pour angle, rad (positive tips the pourer towards the target)"},
 };

@@ -25,7 +25,7 @@ constexpr double kPourX = 0.29, kPourZ = 0.405;
 
 const std::vector<std::vector<double>> kMoves{{0.1, 0.03}, {0.25, 0.03}, {0.2, 0.23}, {0.0, 0.43}, {0.3, 0.4},
                                               {0.25, 0.53}, {0.4, 0.53}, {0.5, 0.63}, {0.5, 0.03}};
-const std::vector<double> kAngles{0.45, 0.5, 0.6, 0.7, 0.8, 1.0, 1.2, 1.6, 2.0};
+const std::vector<double> kAngles{0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.8, 0.9, 1.0, 1.2, 1.4, 1.6, 2.0};
 
 // The scene with the pourer's inner-floor centre at (x, z), its water moved along.
 SceneDef pourer_at(SceneDef scene, double x, double z) {
@@ -41,8 +41,10 @@ SceneDef pourer_at(SceneDef scene, double x, double z) {
 }
 
 // The same water volume on a finer lattice: spacing, kernel radius and collision distance
-// scale by `scale`; the pourer is filled layer by layer one spacing off its walls (the
-// last layer partly, in whole rows).
+// scale by `scale`; the pourer is filled layer by layer on the lattice from its floor, as
+// many columns as its inner floor holds, centred (as scenes/pour_water.json: half a
+// spacing off the floor, the slack of a width that is no whole number of spacings shared
+// by its two walls), the last layer partly, in whole rows.
 SceneDef at_resolution(SceneDef scene, double scale) {
   SolverSettings& s = scene.solver;
   const double volume = make_initial_state(Model(scene)).size() * std::pow(s.particle_spacing, 3.0);
@@ -51,10 +53,10 @@ SceneDef at_resolution(SceneDef scene, double scale) {
   s.collision_distance = static_cast<float>(s.collision_distance * scale);
   const double d = s.particle_spacing;
   const ContainerDef& pourer = scene.containers[scene.controllable_index()];
-  const int nx = static_cast<int>(std::floor(pourer.inner_size.x / d - 1));
-  const int ny = static_cast<int>(std::floor(pourer.inner_size.y / d - 1));
+  const int nx = static_cast<int>(std::floor(pourer.inner_size.x / d + 1e-4));
+  const int ny = static_cast<int>(std::floor(pourer.inner_size.y / d + 1e-4));
   const long total = std::lround(volume / (d * d * d)), layers = total / (nx * ny), rest = total - layers * nx * ny;
-  const double x0 = pourer.position.x, y0 = pourer.position.y, z0 = pourer.position.z + d / 2;
+  const double x0 = pourer.position.x, y0 = pourer.position.y, z0 = pourer.position.z;
   auto block = [&](double rows, double from, double to) {
     return FluidBlockDef{{float(x0 - nx * d / 2), float(y0 - rows * d / 2), float(z0 + from * d)},
                          {float(x0 + nx * d / 2), float(y0 + rows * d / 2), float(z0 + to * d)}};

@@ -21,6 +21,7 @@ add_library(decant_engine
   simulation.cpp
   snapshot.cpp
   solver.cpp
+  validation.cpp
 )
 target_link_libraries(decant_engine
   PUBLIC decant_options nlohmann_json::nlohmann_json TBB::tbb Threads::Threads

@@ -30,9 +30,9 @@ namespace decant {
     "density-constraint iterations per substep")                                                                       \
   X(float, particle_spacing, 0.01815f, Field::optional, Range::closed(1e-3, 1), "m",                                   \
     "the seeding lattice and rest distance (0.55 × the kernel radius)")                                                \
-  X(float, smoothing_radius, 0.033f, Field::optional, Range::closed(1.6, 2.2).in_spacings(), "m",                      \
-    "SPH kernel support h, the cell size of the neighbour grid (below 1.6 spacings a block that fills a glass "        \
-    "collapses and splashes, above 2.2 a particle's neighbours outgrow its list)")                                     \
+  X(float, smoothing_radius, 0.033f, Field::optional, Range::closed(1.75, 2.1).in_spacings(), "m",                     \
+    "SPH kernel support h, the cell size of the neighbour grid (below 1.75 spacings a glass filled to its walls "      \
+    "flings drops at its start, above 2.1 a particle's neighbours next to a wall outgrow its list)")                   \
   X(float, viscosity, 0.1f, Field::optional, Range::closed(0, 1), "",                                                  \
     "XSPH blend towards the neighbours' velocity, per substep")                                                        \
   X(float, vorticity, 0.0f, Field::optional, Range::closed(0, 1000), "1/s",                                            \

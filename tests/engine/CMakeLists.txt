@@ -8,3 +8,8 @@ target_link_libraries(engine_allocation_tests PRIVATE decant_engine)
 decant_add_test(snapshot_tests snapshot_test.cpp)
 target_link_libraries(snapshot_tests PRIVATE decant_engine)
 add_dependencies(snapshot_tests decant decant_move_pourer)
+
+# The physics validation cases (engine/validation.hpp): labelled, so that a run can pick
+# them (ctest -L validation) or leave them out.
+decant_add_test(water_validation_tests water_validation_test.cpp)
+target_link_libraries(water_validation_tests PRIVATE decant_engine)

@@ -94,6 +94,9 @@ TEST(SceneValidation, EverySettingSurvivesTheWriterAndTheReader) {
   scene.bounds.min.x = -0.9f, scene.bounds.max.z = 1.4f;
   scene.containers[0].wall_thickness = 0.021f;
   scene.containers[0].angle = 0.05f;
+  // The water is seeded on the pourer's floor and up to its walls: tilted, the floor and
+  // the walls move up to 8 mm into it.
+  for (FluidBlockDef& b : scene.fluid_blocks) b.min.x += 0.01f, b.max.x -= 0.01f, b.min.z += 0.006f, b.max.z += 0.006f;
   scene.camera = "three-quarter";
   validate_scene(scene);
   const SceneDef again = parse_scene_json(scene_to_json(scene), "again.json");

@@ -49,6 +49,8 @@ WorkspacePtr make_workspace(const Model& model, SimdPath simd) {
 }
 
 const StageProfile& workspace_profile(const Workspace& workspace) { return workspace.profile; }
+void reset_workspace_profile(Workspace& workspace) { workspace.profile.reset(); }
+SimdPath workspace_simd_path(const Workspace& workspace) { return workspace.simd; }
 
 std::vector<float> workspace_pressures(const Model& model, const Workspace& workspace) {
   // Jacobi PBF moves a particle by (m / rho0) sum_j (lambda_i + lambda_j) grad W, SPH's
@@ -59,8 +61,6 @@ std::vector<float> workspace_pressures(const Model& model, const Workspace& work
   for (std::size_t i = 0; i < workspace.n; ++i) p[i] = static_cast<float>(scale * workspace.lambda_sum[i]);
   return p;
 }
-void reset_workspace_profile(Workspace& workspace) { workspace.profile.reset(); }
-SimdPath workspace_simd_path(const Workspace& workspace) { return workspace.simd; }
 
 PbfConstants pbf_constants(const Model& model, float dt) {
   const Kernels& k = model.kernels();
@@ -272,17 +272,28 @@ bool step(const Model& model, State& state, Workspace& w, const PoseIncrement& i
   return accepted;
 }
 
-std::vector<float> compute_densities(const Model& model, const State& state) {
+namespace {
+
+// A workspace over `state` as it stands (positions as the predicted ones, the containers
+// at their poses), its particles and `state` sorted by cell and their neighbours found.
+WorkspacePtr workspace_at_rest(const Model& model, State& state) {
   WorkspacePtr w = make_workspace(model);
   resize_for(*w, state.size());
-  State sorted = state;
   std::copy(state.x.begin(), state.x.end(), w->px.begin());
   std::copy(state.y.begin(), state.y.end(), w->py.begin());
   std::copy(state.z.begin(), state.z.end(), w->pz.begin());
   set_transforms(state.container_poses, w->to);
   place_boundary_samples(model, w->to, w->boundary);
-  sort_by_cell(*w, sorted);
+  sort_by_cell(*w, state);
   find_neighbours(model, w->to, *w);
+  return w;
+}
+
+}  // namespace
+
+std::vector<float> compute_densities(const Model& model, const State& state) {
+  State sorted = state;
+  WorkspacePtr w = workspace_at_rest(model, sorted);
   const PbfConstants constants = pbf_constants(model, model.solver().time_step);
   pack_positions(*w);
   run_kernel(pbf_kernels(w->simd).density, {.model = model, .state = sorted, .w = *w, .k = constants});
@@ -296,15 +307,7 @@ std::vector<float> compute_densities(const Model& model, const State& state) {
 
 void relax_seeding(const Model& model, State& state) {
   constexpr int kPasses = 20;
-  WorkspacePtr w = make_workspace(model);
-  resize_for(*w, state.size());
-  std::copy(state.x.begin(), state.x.end(), w->px.begin());
-  std::copy(state.y.begin(), state.y.end(), w->py.begin());
-  std::copy(state.z.begin(), state.z.end(), w->pz.begin());
-  set_transforms(state.container_poses, w->to);
-  place_boundary_samples(model, w->to, w->boundary);
-  sort_by_cell(*w, state);
-  find_neighbours(model, w->to, *w);
+  WorkspacePtr w = workspace_at_rest(model, state);
   PbfConstants constants = pbf_constants(model, model.solver().time_step / std::max(1, model.solver().substeps));
   constants.tensile_scale = 0;  // only the overlaps are undone: no artificial pressure
   const StepContext c{.model = model, .state = state, .w = *w, .k = constants};

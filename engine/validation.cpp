@@ -351,35 +351,45 @@ SceneDef dam_break_column(const SolverSettings& fluid, float a, float width) {
   return scene;
 }
 
-SurgeFront run_dam_break(const SolverSettings& fluid, float a, float width) {
-  const SceneDef scene = dam_break_column(fluid, a, width);
-  Simulation sim(scene, 2);
-  const float s = fluid.particle_spacing, back = -10 * a / 2;
-  const double time_scale = std::sqrt(2 * -fluid.gravity.z / a), dt = fluid.time_step;
-  const int lanes = std::max(1, static_cast<int>(std::lround(width / s)));
-  std::vector<double> t{0}, z{1};
-  while (t.back() < kMartinMoyce.back().T) {
-    sim.step();
-    const State& st = sim.state();
-    std::vector<double> lead(static_cast<std::size_t>(lanes), -1e30);
-    for (std::size_t i = 0; i < st.size(); ++i) {
-      const int lane = std::clamp(static_cast<int>((st.y[i] + width / 2) / s), 0, lanes - 1);
-      lead[static_cast<std::size_t>(lane)] = std::max<double>(lead[static_cast<std::size_t>(lane)], st.x[i]);
-    }
-    std::nth_element(lead.begin(), lead.begin() + lanes / 2, lead.end());
-    t.push_back(t.back() + dt * time_scale);
-    z.push_back((lead[static_cast<std::size_t>(lanes / 2)] + s / 2 - back) / a);
+double surge_front(const std::vector<Vec3>& positions, float spacing, float a, float width) {
+  const int lanes = std::max(1, static_cast<int>(std::lround(width / spacing)));
+  std::vector<double> lead(static_cast<std::size_t>(lanes), -1e30);
+  for (const Vec3& p : positions) {
+    const auto lane = static_cast<std::size_t>(std::clamp(static_cast<int>((p.y + width / 2) / spacing), 0, lanes - 1));
+    lead[lane] = std::max<double>(lead[lane], p.x);
   }
+  std::nth_element(lead.begin(), lead.begin() + lanes / 2, lead.end());
+  const double back = -10.0 * a / 2;
+  return (lead[static_cast<std::size_t>(lanes / 2)] + spacing / 2 - back) / a;
+}
+
+SurgeFront compare_with_martin_moyce(const std::vector<double>& T, const std::vector<double>& Z) {
   SurgeFront f;
   for (const FrontPoint& ref : kMartinMoyce) {
     std::size_t k = 1;
-    while (t[k] < ref.T) ++k;
-    const double u = (ref.T - t[k - 1]) / (t[k] - t[k - 1]);
-    const double zs = z[k - 1] + u * (z[k] - z[k - 1]);
-    f.simulated.push_back({ref.T, zs});
-    f.mean_relative_error += std::abs(zs / ref.Z - 1) / kMartinMoyce.size();
+    while (T[k] < ref.T) ++k;
+    const double u = (ref.T - T[k - 1]) / (T[k] - T[k - 1]);
+    const double z = Z[k - 1] + u * (Z[k] - Z[k - 1]);
+    f.simulated.push_back({ref.T, z});
+    f.mean_relative_error += std::abs(z / ref.Z - 1) / kMartinMoyce.size();
   }
   return f;
+}
+
+SurgeFront run_dam_break(const SolverSettings& fluid, float a, float width) {
+  Simulation sim(dam_break_column(fluid, a, width), 2);
+  const double time_scale = std::sqrt(2 * -fluid.gravity.z / a), dt = fluid.time_step;
+  std::vector<double> T{0}, Z{1};
+  std::vector<Vec3> positions;
+  while (T.back() < kMartinMoyce.back().T) {
+    sim.step();
+    const State& st = sim.state();
+    positions.resize(st.size());
+    for (std::size_t i = 0; i < st.size(); ++i) positions[i] = st.position(i);
+    T.push_back(T.back() + dt * time_scale);
+    Z.push_back(surge_front(positions, fluid.particle_spacing, a, width));
+  }
+  return compare_with_martin_moyce(T, Z);
 }
 
 double geometric_spill_angle(double width, double height, double fill) {

@@ -105,6 +105,12 @@ struct SurgeFront {
   double mean_relative_error = 0;     // mean |Z_sim / Z_ref - 1| over kMartinMoyce
 };
 SurgeFront run_dam_break(const SolverSettings& fluid, float a, float width);
+// The front of dam_break_column's water at positions (x, y): the median over the lanes
+// along y of each lane's leading particle, plus half a spacing, as Z = distance from the
+// back wall / a.
+double surge_front(const std::vector<Vec3>& positions, float spacing, float a, float width);
+// A front Z(T) recorded from T = 0 (Z = 1) against kMartinMoyce, interpolated linearly.
+SurgeFront compare_with_martin_moyce(const std::vector<double>& T, const std::vector<double>& Z);
 
 // ---- A tilting glass --------------------------------------------------------------------
 // The tilt at which still water of depth `fill` first reaches the lip of a glass W wide and

@@ -97,27 +97,13 @@ double naive_dam_break(float s, float a, float width) {
   const Model model(one);
   bench::NaivePbf naive(model);
   const double time_scale = std::sqrt(2 * 9.8 / a), dt = one.solver.time_step;
-  const int lanes = static_cast<int>(std::lround(width / s));
-  std::vector<double> t{0}, z{1};
-  while (t.back() < kMartinMoyce.back().T) {
+  std::vector<double> T{0}, Z{1};
+  while (T.back() < kMartinMoyce.back().T) {
     naive.step();
-    std::vector<double> lead(static_cast<std::size_t>(lanes), -1e30);
-    for (const Vec3& p : naive.positions()) {
-      const int lane = std::clamp(static_cast<int>((p.y + width / 2) / s), 0, lanes - 1);
-      lead[static_cast<std::size_t>(lane)] = std::max<double>(lead[static_cast<std::size_t>(lane)], p.x);
-    }
-    std::nth_element(lead.begin(), lead.begin() + lanes / 2, lead.end());
-    t.push_back(t.back() + dt * time_scale);
-    z.push_back((lead[static_cast<std::size_t>(lanes / 2)] + s / 2 + 5 * a) / a);
+    T.push_back(T.back() + dt * time_scale);
+    Z.push_back(surge_front(naive.positions(), s, a, width));
   }
-  double error = 0;
-  for (const FrontPoint& ref : kMartinMoyce) {
-    std::size_t k = 1;
-    while (t[k] < ref.T) ++k;
-    const double u = (ref.T - t[k - 1]) / (t[k] - t[k - 1]);
-    error += std::abs((z[k - 1] + u * (z[k] - z[k - 1])) / ref.Z - 1) / kMartinMoyce.size();
-  }
-  return error;
+  return compare_with_martin_moyce(T, Z).mean_relative_error;
 }
 
 void dam_break() {

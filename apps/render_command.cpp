@@ -76,7 +76,8 @@ std::vector<std::filesystem::path> ply_frames(const std::string& directory, int 
   // Error codes, not exceptions: an unreadable entry (a symlink loop) is bad input, exit 2.
   std::filesystem::directory_iterator it(directory, ec);
   for (; !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
-    if (it->path().extension() != ".ply") continue;
+    // surface_<step>.ply are the water's meshes of 'decant simulate --export-surface', not frames.
+    if (it->path().extension() != ".ply" || it->path().filename().string().starts_with("surface_")) continue;
     std::error_code entry_error;
     const bool regular = it->is_regular_file(entry_error);
     if (entry_error) throw std::invalid_argument(it->path().string() + ": cannot read: " + entry_error.message());

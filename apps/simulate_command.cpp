@@ -15,6 +15,7 @@
 #include "engine/frames.hpp"
 #include "engine/simulation.hpp"
 #include "engine/snapshot.hpp"
+#include "render/surface_mesh.hpp"
 
 namespace decant::cli {
 
@@ -36,7 +37,7 @@ void print_accounting(const Simulation& sim) {
 
 int simulate_command(int argc, char** argv) {
   return run_guarded("simulate", [&] {
-    std::string scene_path, actions_path, export_dir, from_state, save_state;
+    std::string scene_path, actions_path, export_dir, surface_dir, from_state, save_state;
     int steps = 200, threads = 0, export_every = 10;
     bool quiet = false;
     ArgParser args("simulate", "Steps SCENE and prints where the water is: the fraction inside each container and\n"
@@ -48,6 +49,9 @@ int simulate_command(int argc, char** argv) {
         .option("actions", "FILE", "CSV step,dx,dz,dtheta: pose increments of the controllable container", &actions_path)
         .option("export", "DIR", "write DIR/frame_<step>.ply and DIR/measure.csv (DIR is locked while running)",
                 &export_dir)
+        .option("export-surface", "DIR", "write the water's surface, a closed triangle mesh, to DIR/surface_<step>.ply "
+                                         "(binary PLY) at the --export-every steps; DIR may be the --export DIR",
+                &surface_dir)
         .option("export-every", "K", "export a frame every K steps (default 10)", &export_every, 1, limits::kSteps)
         .option("from-state", "FILE", "start from a snapshot written by --save-state (same scene) instead of "
                                       "the scene's initial state", &from_state)
@@ -77,6 +81,13 @@ int simulate_command(int argc, char** argv) {
       exporter.emplace(export_dir, sim.model(), export_every);
       exporter->maybe_export(sim.state());
     }
+    std::optional<OutputLock> surface_lock;
+    std::optional<render::SurfaceExporter> surfaces;
+    if (!surface_dir.empty()) {
+      surface_lock.emplace(surface_dir);  // held once per process: DIR may be the --export DIR
+      surfaces.emplace(surface_dir, sim.model().solver().particle_spacing, export_every);
+      surfaces->maybe_export(sim.state());
+    }
 
     Progress progress("simulate", steps, false);
     const auto start = std::chrono::steady_clock::now();
@@ -85,6 +96,7 @@ int simulate_command(int argc, char** argv) {
       const PoseIncrement inc = actions ? actions->at(first_step + k) : PoseIncrement{};
       if (!sim.step(inc)) ++rejected;
       if (exporter) exporter->maybe_export(sim.state());
+      if (surfaces) surfaces->maybe_export(sim.state());
       if (!quiet) progress.update(k);
     }
     if (!quiet) progress.finish();
@@ -106,6 +118,7 @@ int simulate_command(int argc, char** argv) {
                 static_cast<long long>(p.neighbour_overflows),
                 p.neighbour_overflows > 0 ? " (neighbours left out: the water is compressed far beyond rest)" : "");
     if (exporter) std::printf("exported %d frames to %s\n", exporter->frames_written(), export_dir.c_str());
+    if (surfaces) std::printf("exported %d surface meshes to %s\n", surfaces->meshes_written(), surface_dir.c_str());
     if (!save_state.empty()) std::printf("saved the state after step %lld to %s\n",
                                          static_cast<long long>(sim.state().step), save_state.c_str());
     return kExitOk;

@@ -14,6 +14,7 @@ add_library(decant_render STATIC
   render_view.cpp
   renderer.cpp
   rollout.cpp
+  surface_mesh.cpp
   visible_particles.cpp
   water_sprites.cpp
 )

@@ -59,8 +59,12 @@ TEST(RenderCommand, RolloutWritesFramesFilmstripAndGif) {
 TEST(RenderCommand, ExportedFramesRenderLikeTheSimulation) {
   const auto dir = temporary_directory("render-frames");
   const auto exported = run_command(decant_binary() + " simulate scenes/pour_water_tall.json --steps 20 --export-every 10 " +
-                                    "--quiet --export " + quoted(dir / "ply"));
+                                    "--quiet --export " + quoted(dir / "ply") + " --export-surface " + quoted(dir / "ply"));
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  // The surface meshes beside the frames are not taken for frames.
+  for (const char* name : {"surface_000000.ply", "surface_000010.ply", "surface_000020.ply"})
+    EXPECT_GT(std::filesystem::file_size(dir / "ply" / name), 1000u) << name;
+  EXPECT_NE(exported.output.find("exported 3 surface meshes"), std::string::npos) << exported.output;
   const auto from_frames = run_command(decant_binary() + " render --frames " + quoted(dir / "ply") +
                                        " scenes/pour_water_tall.json --size 96x64 --quiet --out " + quoted(dir / "a"));
   ASSERT_EQ(from_frames.exit_code, 0) << from_frames.output;

@@ -81,7 +81,8 @@ ModelInstance::ModelInstance(ModelInstance&& other) noexcept
 }
 
 ModelInstance::~ModelInstance() {
-  if (instance_) type_.data_->c.destroy(instance_);
+  if (instance_)
+    detail::destroy_quietly(type_.library(), subject(), "destroy", [this] { type_.data_->c.destroy(instance_); });
 }
 
 std::string ModelInstance::subject() const { return "model '" + type_.name() + "' for skill '" + skill_ + "'"; }

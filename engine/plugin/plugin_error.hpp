@@ -47,5 +47,24 @@ void call_plugin(const std::string& library, const std::string& subject, const c
   if (status != DECANT_OK) throw_callback_failure(library, subject, callback, status, error.message);
 }
 
+// The message of a destroy callback that threw (destroy has no status to return), as
+// call_plugin words it: "plugin L: subject: callback failed: threw ...".
+std::string destroy_failure(const std::string& library, const std::string& subject, const char* callback,
+                            const std::exception_ptr& thrown);
+
+void report_destroy_failure(const std::string& message) noexcept;
+
+// Calls a destroy callback where nothing may be thrown (a destructor): an exception that
+// escapes it is reported on stderr with the message above and the host goes on, since
+// the object is gone either way (the plugin may have leaked what it held).
+template <class Call>
+void destroy_quietly(const std::string& library, const std::string& subject, const char* callback,
+                     Call&& call) noexcept {
+  try {
+    call();
+  } catch (...) {
+    report_destroy_failure(destroy_failure(library, subject, callback, std::current_exception()));
+  }
+}
 }  // namespace detail
 }  // namespace decant::plugin

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "engine/plugin/plugin_error.hpp"
 #include "engine/plugin/scene_info.hpp"
@@ -116,7 +117,22 @@ SkillController::SkillController(SkillController&& other) noexcept
 }
 
 SkillController::~SkillController() {
-  if (controller_) skill_->c.controller_destroy(controller_);
+  if (!controller_) return;
+  void* controller = std::exchange(controller_, nullptr);
+  detail::destroy_quietly(skill_->library, skill_->subject, "controller_destroy",
+                          [&] { skill_->c.controller_destroy(controller); });
+}
+
+void SkillController::finish() {
+  if (!controller_) return;
+  void* controller = std::exchange(controller_, nullptr);
+  try {
+    skill_->c.controller_destroy(controller);
+  } catch (...) {
+    throw PluginError(skill_->library, DECANT_ERROR,
+                      detail::destroy_failure(skill_->library, skill_->subject, "controller_destroy",
+                                              std::current_exception()));
+  }
 }
 
 bool SkillController::observes() const { return skill_->c.controller_observe != nullptr; }

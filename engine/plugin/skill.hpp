@@ -44,6 +44,9 @@ class SkillController {
   bool observes() const;
   // Hands the full observation of this step to the controller (before step()).
   void observe(const decant_observation& observation, std::uint32_t step_index);
+  // Destroys the plugin's controller now; a controller_destroy that throws is a
+  // PluginError like any other callback's (the destructor can only report it on stderr).
+  void finish();
 
  private:
   std::shared_ptr<const SkillData> skill_;

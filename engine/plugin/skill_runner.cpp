@@ -56,6 +56,7 @@ SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const doub
     outcome.terminated = command.done;
     if (observer) observer(sim, step);
   }
+  controller.finish();
   const Measurement m = sim.measure();
   outcome.s_next = high_level_state(sim.model(), m);
   outcome.spilled = m.spilled;

@@ -54,7 +54,8 @@ TaskInstance::TaskInstance(TaskType type, void* instance)
     : type_(std::move(type)), instance_(instance), subject_("task '" + type_.name() + "'") {}
 
 TaskInstance::~TaskInstance() {
-  if (instance_) type_.data_->c.destroy(instance_);
+  if (instance_)
+    detail::destroy_quietly(type_.library(), subject_, "destroy", [this] { type_.data_->c.destroy(instance_); });
 }
 
 std::vector<double> TaskInstance::sample_goal(std::uint64_t seed) const {

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,16 @@ bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
     return true;  // the query sphere shrank
   }
   return false;
+}
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Embree asserts on (or, built without assertions, answers garbage for) a ray or a query
+// that is not finite, so a diverged particle must be stopped here, with a message.
+[[noreturn]] void diverged(const char* query, const Vec3& p) {
+  throw SimulationDiverged(std::string("the simulation diverged: a particle reached a non-finite position or move (") +
+                           query + " at " + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
+                           std::to_string(p.z) + "); the scene's solver settings are outside what it can step");
 }
 
 }  // namespace
@@ -90,6 +101,7 @@ EmbreeMesh::~EmbreeMesh() {
 std::optional<SurfaceHit> EmbreeMesh::first_hit(const Vec3& from, const Vec3& to) const {
   const Vec3 d = to - from;
   const float len = length(d);
+  if (!finite(from) || !finite(d) || !std::isfinite(len)) diverged("segment query", finite(from) ? to : from);
   if (len <= 0.0f) return std::nullopt;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -112,6 +124,7 @@ std::optional<SurfaceHit> EmbreeMesh::first_hit(const Vec3& from, const Vec3& to
 }
 
 std::optional<ClosestPoint> EmbreeMesh::closest_point(const Vec3& p, float max_distance) const {
+  if (!finite(p) || !std::isfinite(max_distance)) diverged("closest-point query", p);
   RTCPointQuery query{};
   query.x = p.x;
   query.y = p.y;

@@ -3,11 +3,19 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "engine/container.hpp"
 
 namespace decant {
+
+// A query with a non-finite point or segment (a diverged particle): thrown instead of
+// handing it to Embree, which aborts on such a ray.
+class SimulationDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class EmbreeMesh {
  public:

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "engine/container.hpp"
+#include "engine/embree_mesh.hpp"
 #include "engine/kernels.hpp"
 
 namespace decant {
@@ -180,6 +181,24 @@ TEST(PoseTransforms, LocalAndWorldAreInverse) {
   // Positive theta tips the top towards +x.
   const Pose tilted{0, 0, 0, 0.5f};
   EXPECT_GT(tilted.to_world({0, 0, 1}).x, 0.4f);
+}
+
+// Reproducer: a non-finite particle (a diverged solve) reached Embree, which aborted the
+// process (`Assertion 'ray.valid()' failed`). Such a query is now an exception with a message.
+TEST(ContainerMesh, ANonFiniteQueryIsAnExceptionNotAnEmbreeAbort) {
+  const ContainerGeometry g(glass(), 0.018f, 0.033f);
+  const float nan = std::nanf(""), inf = INFINITY, big = 3e38f;
+  EXPECT_THROW(g.first_hit({nan, 0.0f, 0.1f}, {0.2f, 0.0f, 0.1f}), SimulationDiverged);
+  EXPECT_THROW(g.first_hit({0.0f, 0.0f, 0.1f}, {0.2f, inf, 0.1f}), SimulationDiverged);
+  EXPECT_THROW(g.first_hit({-big, 0.0f, 0.1f}, {big, 0.0f, 0.1f}), SimulationDiverged);  // the move overflows
+  EXPECT_THROW(g.closest_point({0.0f, nan, 0.1f}, 0.01f), SimulationDiverged);
+  try {
+    g.closest_point({inf, 0.0f, 0.1f}, 0.01f);
+    ADD_FAILURE() << "a closest-point query at infinity reached Embree";
+  } catch (const SimulationDiverged& e) {
+    EXPECT_NE(std::string(e.what()).find("the simulation diverged"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(g.first_hit({0.0f, 0.0f, 0.1f}, {0.2f, 0.0f, 0.1f}).has_value());  // finite queries as before
 }
 
 }  // namespace

@@ -95,7 +95,8 @@ std::vector<std::filesystem::path> ply_frames(const std::string& directory, int 
 
 int render_command(int argc, char** argv) {
   return run_guarded("render", [&] {
-    std::string scene_path, actions_path, frames_dir, out_dir, camera_spec = "side", size_text = "720x720";
+    std::string scene_path, actions_path, frames_dir, out_dir, camera_spec = "side", size_text = "720x720",
+                water = "spheres";
     int steps = 200, every = 5, threads = 0, filmstrip = 0;
     bool gif = false, no_frames = false, by_speed = false, quiet = false;
     ArgParser args("render", "Renders a rollout off-screen (no GPU, no display): simulates SCENE, like 'decant simulate',\n"
@@ -118,6 +119,9 @@ int render_command(int argc, char** argv) {
                 kMaxFilmstripFrames)
         .flag("gif", "also write DIR/rollout.gif, every rendered frame (looping)", &gif)
         .flag("no-frames", "do not write the frame PNGs (only the filmstrip and the GIF)", &no_frames)
+        .option("water", "LOOK", "spheres (default: each particle a shaded sphere, as in the paper's Figure 5) or "
+                                 "surface (a smooth liquid surface: screen-space fluid rendering)",
+                &water)
         .flag("colour-by-speed", "shade water from deep blue (still) to pale (1.5 m/s and faster)", &by_speed)
         .option("threads", "T", "simulation threads (default: the scene's solver.threads)", &threads, 0,
                 limits::kThreads)
@@ -136,6 +140,9 @@ int render_command(int argc, char** argv) {
     if (!frames_dir.empty() && (!actions_path.empty() || args.given("steps")))
       throw UsageError("--actions and --steps simulate a SCENE; they do not apply to --frames");
     if (!frames_dir.empty() && !args.given("every")) every = 1;
+    if (water != "spheres" && water != "surface")
+      throw UsageError("--water '" + water + "': expected spheres or surface");
+    if (water == "surface" && by_speed) throw UsageError("--colour-by-speed shades spheres; it does not apply to --water surface");
     const ImageSize size = parse_size(size_text);
     const double strip_bytes = 3.0 * size.width * size.height * filmstrip;
     if (strip_bytes > kMaxFilmstripBytes)
@@ -155,6 +162,7 @@ int render_command(int argc, char** argv) {
     options.filmstrip_frames = filmstrip;
     options.gif = gif;
     options.style.colour_by_speed = by_speed;
+    if (water == "surface") options.style.water_look = render::WaterLook::Surface;
 
     if (!frames_dir.empty()) {
       const std::vector<std::filesystem::path> files = ply_frames(frames_dir, every);

@@ -8,6 +8,7 @@ add_library(decant_render STATIC
   camera.cpp
   caption_font.cpp
   filmstrip.cpp
+  fluid_surface.cpp
   gif_writer.cpp
   glass.cpp
   image.cpp
@@ -20,7 +21,7 @@ add_library(decant_render STATIC
 )
 # The glass and sprite loops are vectorised: sqrt must not set errno, and a division in a
 # select must not trap.
-set_source_files_properties(glass.cpp water_sprites.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(glass.cpp water_sprites.cpp fluid_surface.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(decant_render
   PUBLIC decant_engine decant_options
   PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF TBB::tbb)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/fork_join.hpp"
+#include "render/fluid_surface.hpp"
 #include "render/glass.hpp"
 #include "render/shaders.hpp"
 #include "render/visible_particles.hpp"
@@ -122,6 +123,7 @@ struct Renderer::Gl {
   std::vector<float> depth;            // window depth, rows bottom to top
   ParticleCuller culler;
   WaterSprites water;
+  FluidSurface surface;
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, unused_buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
@@ -207,8 +209,12 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   glFlush();  // llvmpipe draws the floor on its threads while the particles are culled
 
   const SpriteRaster raster{width_, height_, kMaxSpriteDiameter};
-  const std::vector<std::uint32_t>& drawn = g.culler.front_to_back(view, camera, raster, style.cull_hidden_particles);
-  g.water.set(view, g.culler.sprites(), drawn, style, width_, height_);
+  const bool surface = style.water_look == WaterLook::Surface;
+  // The surface takes every particle (thickness), so nothing is culled for it.
+  const std::vector<std::uint32_t>& drawn =
+      g.culler.front_to_back(view, camera, raster, style.cull_hidden_particles && !surface);
+  if (surface) g.surface.set(view, camera, g.culler.sprites(), style, width_, height_);
+  else g.water.set(view, g.culler.sprites(), drawn, style, width_, height_);
   const GlassLayer glass(view, camera, style, kLight, width_, height_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.readback.data());
@@ -223,9 +229,18 @@ Image Renderer::render(const RenderView& view, const Camera& camera, const Style
   Image image(width_, height_);
   const OpaqueImage opaque{width_, height_, g.readback.data(), g.depth.data()};
   const Vec3 half_vector = (kLight + Vec3{0, 0, 1}) / length(kLight + Vec3{0, 0, 1});
-  fork_join::for_index(0, g.water.bands(), [&](int band) {
-    const int row0 = g.water.first_row(band), row1 = g.water.end_row(band);
-    g.water.draw_band(band, opaque, kLight, half_vector);
+  if (surface) {
+    // The filter's columns and the normals read rows of other bands: a pass each.
+    fork_join::for_index(0, g.surface.bands(), [&](int band) { g.surface.splat_band(band); });
+    fork_join::for_index(0, g.surface.bands(), [&](int band) { g.surface.fill_band(band); });
+    fork_join::for_index(0, g.surface.bands(), [&](int band) { g.surface.smooth_band(band, opaque); });
+  }
+  static_assert(FluidSurface::kBandRows == WaterSprites::kBandRows);
+  const int bands = surface ? g.surface.bands() : g.water.bands();
+  fork_join::for_index(0, bands, [&](int band) {
+    const int row0 = g.water.first_row(band), row1 = std::min(height_, row0 + WaterSprites::kBandRows);
+    if (surface) g.surface.shade_band(band, opaque, kLight);
+    else g.water.draw_band(band, opaque, kLight, half_vector);
     if (!glass.empty()) glass.composite_rows(opaque, row0, row1);
     for (int row = row0; row < row1; ++row) {
       const auto* src = reinterpret_cast<const std::uint8_t*>(&g.readback[static_cast<std::size_t>(row) * width_]);

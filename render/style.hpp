@@ -7,7 +7,15 @@ namespace decant::render {
 
 using Colour = std::array<float, 3>;  // linear 0..1
 
+// How the water is drawn: sphere impostors (the paper's Figure 5, render/water_sprites.hpp)
+// or a smooth liquid surface (render/fluid_surface.hpp).
+enum class WaterLook { Spheres, Surface };
+
 struct Style {
+  WaterLook water_look = WaterLook::Spheres;
+  // The surface's smoothing filter: its Gaussian's sigma, in typical sprite radii (2: one
+  // particle spacing, enough to smooth the terraces of water packed on a lattice).
+  float surface_smoothing = 2;
   Colour background{0.93f, 0.94f, 0.96f};
   Colour floor{0.80f, 0.78f, 0.74f};
   Colour water{0.12f, 0.40f, 0.88f};

@@ -78,6 +78,20 @@ TEST(RenderCommand, ExportedFramesRenderLikeTheSimulation) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RenderCommand, TheWaterAsASurface) {
+  const auto dir = temporary_directory("render-surface");
+  for (const char* look : {"spheres", "surface"}) {
+    const auto r = run_command(decant_binary() + " render scenes/pour_water_tall.json --steps 0 --size 96x64 --quiet " +
+                               "--water " + look + " --out " + quoted(dir / look));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const Image spheres = read_png((dir / "spheres" / "frame_000000.png").string());
+  const Image surface = read_png((dir / "surface" / "frame_000000.png").string());
+  ASSERT_EQ(surface.rgb.size(), spheres.rgb.size());
+  EXPECT_NE(surface.rgb, spheres.rgb);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
   const auto dir = temporary_directory("render-bad");
   std::filesystem::create_directories(dir / "junk");
@@ -88,6 +102,8 @@ TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
       {base + " --size 64x" + out, "--size '64x'"},
       {base + " --size 8x8" + out, "16 to 16384"},
       {base + " --camera top" + out, "camera 'top'"},
+      {base + " --water foam" + out, "--water 'foam'"},
+      {base + " --water surface --colour-by-speed" + out, "does not apply to --water surface"},
       {base + " --camera 1,2,3" + out, "expected 6 or 7 numbers"},
       {base, "--out DIR is required"},
       {base + " --every 0" + out, "--every"},

@@ -33,6 +33,7 @@ pybind11_add_module(decant_python MODULE NO_EXTRAS
   src/model_bindings.cpp
   src/planning_bindings.cpp
   ${PROJECT_SOURCE_DIR}/apps/input_errors.cpp
+  ${PROJECT_SOURCE_DIR}/apps/output_paths.cpp
 )
 target_link_libraries(decant_python PRIVATE decant_engine decant_plugin_host decant_models decant_render
                                             decant_planners decant_options Python3::NumPy)

@@ -15,6 +15,7 @@ import os as _os
 
 from ._decant import (  # noqa: F401  (the public API)
     InputError,
+    MissingFileError,
     Plan,
     PlanStep,
     Scene,
@@ -34,7 +35,11 @@ from ._decant import (  # noqa: F401  (the public API)
     run_skill,
     write_png,
 )
+from . import _decant
+from ._guard import guard_classes as _guard_classes
 from ._plugins import ModelInfo, Param, SkillInfo, register_model, register_skill  # noqa: F401
+
+_guard_classes(_decant)
 
 
 def scene_path(name="pour_water"):

@@ -9,6 +9,8 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,6 +93,40 @@ py::object to_python(const decant_scene_info& scene);
 // A Scene given as a decant.Scene, a path or a dict.
 SceneDef scene_from_python(const py::handle& value);
 
+// --- Arguments ----------------------------------------------------------------------------
+
+// An integer argument (a Python int, or anything with __index__ such as numpy.int64; not a
+// bool or a float) within [lo, hi], the command line's range for the same setting; else
+// decant.InputError naming the argument: "step: n must be in 0..10000000 (got 1000000000)".
+long long int_arg(const py::handle& value, const std::string& name, long long lo, long long hi);
+// A seed: 0..2^63-1, as the command line's --seed.
+std::uint64_t seed_arg(const py::handle& value, const std::string& name);
+// Python's type name of a value, for messages.
+std::string type_name(const py::handle& value);
+
+// A decant.Simulation argument, or TypeError naming the argument. (No instance of a bound
+// class exists without its __init__: decant/_guard.py refuses __new__ alone.)
+class PySimulation;
+PySimulation& simulation_arg(const py::handle& value, const std::string& name);
+
+// A file asked for that does not exist: decant.MissingFileError, which is both a
+// decant.InputError and a FileNotFoundError; the message is the command line's.
+class MissingFileError : public std::runtime_error {
+ public:
+  MissingFileError(const std::string& message, std::string path) : std::runtime_error(message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+// Runs `read` (which reads `path`); if it fails and `path` does not exist, the error becomes
+// a MissingFileError with the same message.
+template <class Read>
+auto reading_file(const std::string& path, Read&& read) -> decltype(read());
+// An output file's folder must exist (MissingFileError) and be writable (decant.InputError),
+// as the command line checks its outputs before any work. `name` is the argument's.
+void check_output_path(const std::string& path, const std::string& name);
+
 // os.fspath(path) (a str or an os.PathLike) as text.
 std::string path_text(const py::handle& path);
 bool is_path(const py::handle& value);
@@ -100,20 +136,30 @@ py::object from_json_text(const std::string& text);
 
 // The Simulation behind decant.Simulation: the engine's, plus the buffers its positions
 // and velocities arrays view (N x 3, float32, rows in particle-id order), refreshed after
-// every change of the state. Their memory never moves while the object lives.
+// every change of the state.
+//
+// A buffer an array views is never written again (copy on write): refresh() writes in
+// place only into a buffer no array holds, else into a spare one, and publishes it. So an
+// array is a snapshot of one step, never a mix of two, even when another thread steps the
+// Simulation while it is read (numpy copies without the GIL). The buffers' mutex orders a
+// refresh against a reader taking the published buffer; it is never held with the GIL
+// wanted, so it cannot deadlock with it.
 class PySimulation {
  public:
+  using Buffer = std::vector<float>;
+
   PySimulation(const SceneDef& scene, int threads);
 
   Simulation& engine() { return sim_; }
   const Simulation& engine() const { return sim_; }
-  // Copies the state into the arrays' buffers; call after the state changed.
+  // Copies the state into unshared buffers and publishes them; call after the state changed.
   void refresh();
   // Replaces the state (same particle count, or std::invalid_argument), then refreshes.
   void set_state(const State& state);
 
-  const std::vector<float>& positions() const { return positions_; }
-  const std::vector<float>& velocities() const { return velocities_; }
+  // The published buffers (shared with the arrays that view them).
+  std::shared_ptr<const Buffer> positions() const;
+  std::shared_ptr<const Buffer> velocities() const;
 
   // One call at a time may use the engine's state: Busy holds it, or raises RuntimeError
   // naming what else is running (e.g. a Python skill calling sim.step from run_skill).
@@ -129,9 +175,29 @@ class PySimulation {
   };
 
  private:
+  struct Buffers {
+    std::shared_ptr<Buffer> published, spare;
+  };
+  static Buffer& writable(Buffers& b, std::size_t size);
+
   Simulation sim_;
-  std::vector<float> positions_, velocities_;
+  mutable std::mutex buffers_mutex_;
+  Buffers positions_, velocities_;
   std::atomic<const char*> busy_{nullptr};
 };
+
+bool file_exists(const std::string& path);
+
+template <class Read>
+auto reading_file(const std::string& path, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const MissingFileError&) {
+    throw;
+  } catch (const std::exception& e) {
+    if (!file_exists(path)) throw MissingFileError(e.what(), path);
+    throw;
+  }
+}
 
 }  // namespace decant::python

@@ -1,6 +1,8 @@
 """decant.Scene and decant.Simulation: array shapes, zero copy and lifetime, stepping,
 measurement, PLY frames and exact snapshots."""
+import copy
 import gc
+import pickle
 import threading
 import weakref
 
@@ -24,34 +26,75 @@ def test_positions_and_velocities_are_read_only_n_by_3_float32(sim):
     assert sim.n_particles == 510, "the reference scene's particle count"
 
 
-def test_arrays_view_one_buffer_without_copying_and_follow_every_step(sim):
+def test_arrays_are_snapshots_read_without_copying(sim):
     first, second = sim.positions, sim.positions
     assert first.__array_interface__["data"][0] == second.__array_interface__["data"][0]
-    assert np.shares_memory(first, second)
+    assert np.shares_memory(first, second), "between steps, every read views the same buffer"
     before = first.copy()
     sim.step(5)
-    assert not np.array_equal(first, before), "the water fell for 5 steps"
-    assert np.array_equal(first, sim.positions) and np.shares_memory(first, sim.positions)
+    assert np.array_equal(first, before), "an array read before the steps keeps its step's values"
+    assert not np.array_equal(sim.positions, before), "the water fell for 5 steps"
+    assert not np.shares_memory(first, sim.positions), "the steps were written elsewhere"
     assert sim.velocities[:, 2].mean() < 0, "the water falls at first"
 
 
-def test_an_array_keeps_its_simulation_alive():
+def test_a_buffer_no_array_holds_is_reused():
+    sim = decant.Simulation(SCENE, threads=1)
+    address = sim.positions.__array_interface__["data"][0]
+    sim.step(1)
+    assert sim.positions.__array_interface__["data"][0] == address, "no array held it: rewritten in place"
+    held = sim.positions
+    before = held.copy()
+    sim.step(1)
+    spare = sim.positions.__array_interface__["data"][0]
+    assert spare != address
+    sim.step(1)
+    assert sim.positions.__array_interface__["data"][0] == spare, "the new one is held by no array: reused"
+    assert np.array_equal(held, before) and not np.array_equal(held, sim.positions)
+    del held
+    for _ in range(3):
+        sim.step(1)
+        assert sim.positions.__array_interface__["data"][0] == spare, "two buffers, no more, while none is held"
+
+
+def test_an_array_outlives_its_simulation():
     sim = decant.Simulation(SCENE, threads=1)
     sim.step(3)
     view, expected = sim.positions, sim.positions.copy()
     alive = weakref.ref(sim)
     del sim
     gc.collect()
-    assert alive() is not None, "the array must hold the Simulation"
+    assert alive() is None, "an array holds its buffer, not the Simulation"
     assert np.array_equal(view, expected)
-    row = view[10]  # a view of the view holds it too
+    row = view[10]  # a view of the view holds the buffer too
     del view
     gc.collect()
-    assert alive() is not None and np.array_equal(row, expected[10])
-    del row
-    gc.collect()
-    assert alive() is None, "the last array gone, the Simulation goes"
+    assert np.array_equal(row, expected[10])
 
+
+def test_a_reader_in_another_thread_never_sees_a_mix_of_two_steps():
+    # Every state the stepping thread publishes, from a second Simulation (the engine is
+    # deterministic for any thread count).
+    steps = 40
+    reference = decant.Simulation(SCENE, threads=1)
+    published = {reference.positions.tobytes(): 0}
+    for k in range(1, steps + 1):
+        reference.step(1)
+        published[reference.positions.tobytes()] = k
+    sim = decant.Simulation(SCENE, threads=2)
+    stepping = threading.Thread(target=lambda: [sim.step(1) for _ in range(steps)])
+    seen, held = [], []
+    stepping.start()
+    while stepping.is_alive():
+        view = sim.positions
+        held.append((view, view.tobytes()))  # a held array keeps its values while steps go on
+        seen.append(np.array(sim.positions).tobytes())  # numpy copies without the GIL
+    stepping.join()
+    assert sim.steps == steps and len(seen) > 2
+    torn = [i for i, copy in enumerate(seen) if copy not in published]
+    assert not torn, f"{len(torn)} of {len(seen)} copies mixed two steps"
+    assert all(view.tobytes() == copy for view, copy in held)
+    assert len({published[copy] for copy in seen}) > 1, "the reader saw the steps go by"
 
 def test_rows_are_particle_ids_and_match_the_engines_ply_frame(sim, tmp_path):
     sim.step(20, (0.005, 0.005, 0.01))
@@ -145,6 +188,28 @@ def test_scene_round_trips_through_a_dict():
     assert again.to_json() == scene.to_json()
     assert scene.containers == ["pourer", "target"]
     assert again.source == "<dict>"
+
+
+def test_the_time_is_steps_times_the_time_step_in_double(sim):
+    sim.step(100)
+    assert sim.time_step == 0.01 and sim.time == 100 * 0.01 == sim.measure()["time"]
+    assert abs(sim.time - 1.0) < 1e-12, "not a sum of 100 float32 steps (0.9999999776)"
+
+
+def test_copy_deepcopy_and_pickle_continue_bitwise(settled_bytes):
+    sim = decant.Simulation(SCENE, threads=2)
+    sim.restore(settled_bytes)
+    sim.step(3, (0.0, 0.005, 0.0))
+    copies = [copy.copy(sim), copy.deepcopy(sim), pickle.loads(pickle.dumps(sim))]
+    for c in copies:
+        assert c is not sim and c.steps == sim.steps and c.threads == sim.threads and c.time == sim.time
+        assert c.state_bytes() == sim.state_bytes() and c.scene.source == sim.scene.source
+    sim.step(20, (0.003, 0.0, 0.01))
+    for c in copies:
+        c.step(20, (0.003, 0.0, 0.01))
+        assert c.state_bytes() == sim.state_bytes(), "the copy continues as the original"
+    scene = pickle.loads(pickle.dumps(sim.scene))
+    assert scene.to_dict() == sim.scene.to_dict() and scene.source == sim.scene.source
 
 
 def test_one_call_at_a_time_per_simulation():

@@ -1,5 +1,6 @@
 """Bad input raises decant.InputError (a ValueError) with the message the command line
 prints for the same input."""
+import errno
 import glob
 import json
 
@@ -47,6 +48,8 @@ def test_a_missing_file_and_an_unknown_skill(sim):
     with pytest.raises(decant.InputError) as raised:
         decant.Scene.load("no/such/scene.json")
     assert str(raised.value) == cli_message("simulate", "no/such/scene.json", "--quiet")
+    assert isinstance(raised.value, FileNotFoundError) and isinstance(raised.value, decant.MissingFileError)
+    assert raised.value.filename == "no/such/scene.json" and raised.value.errno == errno.ENOENT
     with pytest.raises(decant.InputError) as raised:
         decant.run_skill(sim, "no_such_skill")
     # The same words; the list of loaded skills also names skills registered from Python.
@@ -73,3 +76,42 @@ def test_a_damaged_snapshot_file(tmp_path, settled_bytes):
     with pytest.raises(decant.InputError) as raised:
         decant.Simulation(SCENE).load_state(path)
     assert str(raised.value) == cli_message("simulate", SCENE, "--quiet", "--from-state", path)
+
+
+BOUND_CLASSES = [getattr(decant._decant, n) for n in dir(decant._decant)
+                 if isinstance(getattr(decant._decant, n), type) and type(getattr(decant._decant, n)).__name__ == "pybind11_type"]
+
+
+def test_every_bound_class_is_guarded():
+    assert {"Simulation", "Scene", "Task", "Plan", "_ColumnModel"} <= {c.__name__ for c in BOUND_CLASSES}
+
+
+@pytest.mark.parametrize("cls", BOUND_CLASSES, ids=lambda c: c.__name__)
+def test_no_instance_without_its_init(cls):
+    # pybind11 would hand out an object with no C++ behind it, whose methods read garbage.
+    with pytest.raises(TypeError, match="make one by calling the class"):
+        cls.__new__(cls)
+    subclass = type("Mine", (cls,), {})
+    with pytest.raises(TypeError, match="make one by calling the class"):
+        subclass.__new__(subclass)
+    with pytest.raises(TypeError):
+        cls.__new__(cls, 1, x=2)
+
+
+def test_a_subclass_still_constructs_and_a_skipped_init_is_refused():
+    class Mine(decant.Simulation):
+        def __init__(self, scene):
+            super().__init__(scene, threads=1)
+            self.note = "mine"
+
+    sim = Mine(SCENE)
+    sim.step(2)
+    assert sim.steps == 2 and sim.note == "mine" and sim.positions.shape == (len(sim), 3)
+
+    class Skips(decant.Simulation):
+        def __init__(self):
+            pass
+
+    with pytest.raises(TypeError, match="__init__"):
+        Skips()
+    assert decant.Task("water-in-box", 0.3).goal == (0.3,), "the guard lets the normal path through"

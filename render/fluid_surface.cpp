@@ -28,7 +28,11 @@ constexpr float kFresnelNormal = 0.02f;  // water's reflectance at normal incide
 
 FluidSurface::FluidSurface() {
 #if DECANT_HAVE_X86_64_V3_PATH
-  if (best_simd_path() == SimdPath::X86_64_V3) filter_ = &simd_x86_64_v3::bilateral_row;
+  if (best_simd_path() == SimdPath::X86_64_V3) {
+    filter_ = &simd_x86_64_v3::bilateral_row;
+    depth_row_ = &simd_x86_64_v3::splat_depth_row;
+    thickness_row_ = &simd_x86_64_v3::splat_thickness_row;
+  }
 #endif
 }
 
@@ -42,13 +46,17 @@ void FluidSurface::set(const RenderView& view, const Camera& camera, const std::
     depth_.assign(padded, kNone), filled_.assign(padded, kNone), rows_.assign(padded, kNone);
     smooth_.assign(padded, kNone);
   }
-  thickness_.resize(static_cast<std::size_t>(width) * height);
+  half_width_ = (width + 1) / 2, half_height_ = (height + 1) / 2;
+  thickness_.resize(static_cast<std::size_t>(half_width_) * half_height_);
   behind_.resize(static_cast<std::size_t>(width) * height);
   span0_.assign(height, width), span1_.assign(height, -1);
 
   const Mat4 p = camera.projection_matrix(static_cast<float>(width) / height);
   orthographic_ = camera.orthographic;
-  p00_ = p(0, 0), p11_ = p(1, 1), p22_ = p(2, 2), p23_ = p(2, 3);
+  p22_ = p(2, 2), p23_ = p(2, 3);
+  // Normalised device x = 2 (px + 0.5) / width - 1 = view x P00 / w.
+  x_scale_ = 2 / (static_cast<float>(width) * p(0, 0)), x_offset_ = (1 / static_cast<float>(width) - 1) / p(0, 0);
+  y_scale_ = 2 / (static_cast<float>(height) * p(1, 1)), y_offset_ = (1 / static_cast<float>(height) - 1) / p(1, 1);
   right_ = camera.right(), up_ = camera.screen_up(), back_ = -camera.forward();
   radius_ = view.particle_radius;
   // A particle stands for s^3 of water, spread over a disc one spacing s = 2 r in radius as
@@ -102,30 +110,24 @@ void FluidSurface::splat_band(int band) {
   const int row0 = first_row(band), row1 = end_row(band);
   for (int y = row0; y < row1; ++y) {
     std::fill_n(&depth_[at(0, y)], width_, kNone);
-    std::fill_n(&thickness_[static_cast<std::size_t>(y) * width_], width_, 0.0f);
   }
+  const int half0 = row0 / 2, half1 = std::min(half_height_, (row1 + 1) / 2);  // bands have even rows
+  std::fill(thickness_.begin() + static_cast<std::ptrdiff_t>(half0) * half_width_,
+            thickness_.begin() + static_cast<std::ptrdiff_t>(half1) * half_width_, 0.0f);
   for (std::uint32_t k : bands_[band]) {
     const Splat& s = splats_[k];
-    const float radius = radius_, per_splat = thickness_per_splat_;
     disc::for_each_row(s.x, s.y, s.radius, width_, row0, row1 - 1, [&](int y, int x0, int x1) {
-      const float ny = (static_cast<float>(y) + 0.5f - s.y) * s.inverse_radius, rest = 1 - ny * ny;
-      float* depth = &depth_[at(0, y)];
-      for (int x = x0; x <= x1; ++x) {
-        const float nx = (static_cast<float>(x) + 0.5f - s.x) * s.inverse_radius;
-        depth[x] = std::min(depth[x], s.depth - radius * std::sqrt(std::max(rest - nx * nx, 0.0f)));  // the front
-      }
+      const float ny = (static_cast<float>(y) + 0.5f - s.y) * s.inverse_radius;
+      depth_row_({s.x, s.inverse_radius, 1 - ny * ny, s.depth, radius_}, x0, x1, &depth_[at(0, y)]);
       span0_[y] = std::min(span0_[y], x0), span1_[y] = std::max(span1_[y], x1);
       return true;
     });
-    const float inverse_spread = 0.5f * s.inverse_radius;
-    disc::for_each_row(s.x, s.y, 2 * s.radius, width_, row0, row1 - 1, [&](int y, int x0, int x1) {
-      const float ny = (static_cast<float>(y) + 0.5f - s.y) * inverse_spread, rest = 1 - ny * ny;
-      float* thick = &thickness_[static_cast<std::size_t>(y) * width_];
-      for (int x = x0; x <= x1; ++x) {
-        const float nx = (static_cast<float>(x) + 0.5f - s.x) * inverse_spread;
-        const float h = std::max(rest - nx * nx, 0.0f);
-        thick[x] += per_splat * h * h;
-      }
+    // At half resolution: the disc two sprite radii wide is s.radius half pixels wide.
+    const float hx = 0.5f * s.x, hy = 0.5f * s.y;
+    disc::for_each_row(hx, hy, s.radius, half_width_, half0, half1 - 1, [&](int y, int x0, int x1) {
+      const float ny = (static_cast<float>(y) + 0.5f - hy) * s.inverse_radius;
+      thickness_row_({hx, s.inverse_radius, 1 - ny * ny, 0, thickness_per_splat_}, x0, x1,
+                     &thickness_[static_cast<std::size_t>(y) * half_width_]);
       return true;
     });
   }
@@ -170,38 +172,9 @@ void FluidSurface::smooth_band(int band, const OpaqueImage& image) {
   }
 }
 
-Vec3 FluidSurface::view_position(int x, int y, float depth) const {
-  const float nx = 2 * (static_cast<float>(x) + 0.5f) / static_cast<float>(width_) - 1;
-  const float ny = 2 * (static_cast<float>(y) + 0.5f) / static_cast<float>(height_) - 1;
-  const float w = orthographic_ ? 1 : depth;
-  return {nx * w / p00_, ny * w / p11_, -depth};
-}
-
 float FluidSurface::window_depth(float view_depth) const {
   const float clip_z = -p22_ * view_depth + p23_, clip_w = orthographic_ ? 1 : view_depth;
   return 0.5f * clip_z / clip_w + 0.5f;
-}
-
-Vec3 FluidSurface::normal(int x, int y) const {
-  // Central differences, but across a depth edge (a silhouette, water behind water) the
-  // smaller of the one-sided ones, as van der Laan et al. take everywhere; none on a lone
-  // pixel.
-  const float z = smoothed(x, y);
-  const Vec3 p = view_position(x, y, z);
-  const float edge = 4 * radius_;
-  auto difference = [&](int dx, int dy) {
-    const float after = smoothed(x + dx, y + dy), before = smoothed(x - dx, y - dy);
-    const bool has_after = after < 0.5f * kNone, has_before = before < 0.5f * kNone;
-    if (!has_after && !has_before) return Vec3{};
-    if (has_after && has_before && std::abs(after - z) < edge && std::abs(z - before) < edge)
-      return (view_position(x + dx, y + dy, after) - view_position(x - dx, y - dy, before)) * 0.5f;
-    if (has_after && (!has_before || std::abs(after - z) <= std::abs(z - before)))
-      return view_position(x + dx, y + dy, after) - p;
-    return p - view_position(x - dx, y - dy, before);
-  };
-  const Vec3 n = cross(difference(1, 0), difference(0, 1));
-  const float l = length(n);
-  return l > 0 && n.z > 0 ? n / l : Vec3{0, 0, 1};
 }
 
 void FluidSurface::shade_band(int band, const OpaqueImage& image, const Vec3& light) const {
@@ -215,7 +188,8 @@ void FluidSurface::shade_band(int band, const OpaqueImage& image, const Vec3& li
       // The floor hides what is behind it, as the sprites' depth test does.
       if (!(window_depth(std::min(z, raw_depth(x, y))) < image.depth[pixel])) continue;
       const Vec3 n = normal(x, y);
-      const Vec3 to_eye = orthographic_ ? Vec3{0, 0, 1} : -view_position(x, y, z) / length(view_position(x, y, z));
+      const Vec3 position = view_position(x, y, z);
+      const Vec3 to_eye = orthographic_ ? Vec3{0, 0, 1} : position * (-1 / length(position));
       const float cosine = std::max(0.0f, dot(n, to_eye));
       const float grazing = 1 - cosine, g2 = grazing * grazing;
       const float fresnel = kFresnelNormal + (1 - kFresnelNormal) * g2 * g2 * grazing;  // Schlick

@@ -12,6 +12,7 @@
 // image between them (render/renderer.cpp).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -34,12 +35,22 @@ struct BilateralTaps {
   int half = 0;
   float inverse_range_squared = 0;
 };
+// The splats' loops over a row: pixels x0 .. x1 of the nearest sphere front (depth - radius
+// sqrt(1 - d^2)), and the sum of thickness c (1 - d^2)^2; d from the centre cx in units
+// of 1 / inverse_radius, `rest` = 1 - dy^2.
+struct SplatRow {
+  float cx, inverse_radius, rest, depth, radius;
+};
 namespace simd_baseline {
 void bilateral_row(const BilateralTaps& taps, const float* in, std::ptrdiff_t stride, int n, float* out);
-}
+void splat_depth_row(const SplatRow& row, int x0, int x1, float* depth);
+void splat_thickness_row(const SplatRow& row, int x0, int x1, float* thickness);
+}  // namespace simd_baseline
 namespace simd_x86_64_v3 {
 void bilateral_row(const BilateralTaps& taps, const float* in, std::ptrdiff_t stride, int n, float* out);
-}
+void splat_depth_row(const SplatRow& row, int x0, int x1, float* depth);
+void splat_thickness_row(const SplatRow& row, int x0, int x1, float* thickness);
+}  // namespace simd_x86_64_v3
 
 class FluidSurface {
  public:
@@ -76,7 +87,8 @@ class FluidSurface {
   bool covered(int x, int y) const { return smoothed(x, y) < 0.5f * kNone; }
   float raw_depth(int x, int y) const { return filled_[at(x, y)]; }  // view depth, m, gaps filled
   float smoothed(int x, int y) const { return smooth_[at(x, y)]; }
-  float thickness(int x, int y) const { return thickness_[static_cast<std::size_t>(y) * width_ + x]; }  // m of water
+  // m of water along the ray; kept at half resolution (it varies over particles, not pixels)
+  float thickness(int x, int y) const { return thickness_[static_cast<std::size_t>(y / 2) * half_width_ + x / 2]; }
   Vec3 normal(int x, int y) const;  // view space (x right, y up, z to the eye), unit
 
  private:
@@ -99,15 +111,46 @@ class FluidSurface {
   std::vector<int> span0_, span1_;     // each row's first and last pixel with water
   BilateralTaps taps_;
   decltype(&simd_baseline::bilateral_row) filter_ = &simd_baseline::bilateral_row;
-  int width_ = 0, height_ = 0;
+  decltype(&simd_baseline::splat_depth_row) depth_row_ = &simd_baseline::splat_depth_row;
+  decltype(&simd_baseline::splat_thickness_row) thickness_row_ = &simd_baseline::splat_thickness_row;
+  int width_ = 0, height_ = 0, half_width_ = 0, half_height_ = 0;
   std::size_t stride_ = 0;
   float radius_ = 0, thickness_per_splat_ = 0;
   int gap_pixels_ = 1;
   bool orthographic_ = false;
-  float p00_ = 1, p11_ = 1, p22_ = 1, p23_ = 0;  // the projection's terms for positions and depth
+  float p22_ = 1, p23_ = 0;                      // the projection's terms for depth
+  float x_scale_ = 1, x_offset_ = 0, y_scale_ = 1, y_offset_ = 0;  // view x = (px x_scale + x_offset) w
   Vec3 right_, up_, back_;                        // view axes in the world
   Colour water_{}, absorption_{}, background_{}, floor_{};
   float refraction_pixels_ = 0;
 };
+
+// Inline: the shading pass calls them for every pixel of water.
+inline Vec3 FluidSurface::view_position(int x, int y, float depth) const {
+  const float w = orthographic_ ? 1 : depth;
+  return {(static_cast<float>(x) * x_scale_ + x_offset_) * w, (static_cast<float>(y) * y_scale_ + y_offset_) * w, -depth};
+}
+
+inline Vec3 FluidSurface::normal(int x, int y) const {
+  // Central differences, but across a depth edge (a silhouette, water behind water) the
+  // smaller of the one-sided ones, as van der Laan et al. take everywhere; none on a lone
+  // pixel.
+  const float z = smoothed(x, y);
+  const Vec3 p = view_position(x, y, z);
+  const float edge = 4 * radius_;
+  auto difference = [&](int dx, int dy) {
+    const float after = smoothed(x + dx, y + dy), before = smoothed(x - dx, y - dy);
+    const bool has_after = after < 0.5f * kNone, has_before = before < 0.5f * kNone;
+    if (!has_after && !has_before) return Vec3{};
+    if (has_after && has_before && std::abs(after - z) < edge && std::abs(z - before) < edge)
+      return (view_position(x + dx, y + dy, after) - view_position(x - dx, y - dy, before)) * 0.5f;
+    if (has_after && (!has_before || std::abs(after - z) <= std::abs(z - before)))
+      return view_position(x + dx, y + dy, after) - p;
+    return p - view_position(x - dx, y - dy, before);
+  };
+  const Vec3 n = cross(difference(1, 0), difference(0, 1));
+  const float l = length(n);
+  return l > 0 && n.z > 0 ? n / l : Vec3{0, 0, 1};
+}
 
 }  // namespace decant::render

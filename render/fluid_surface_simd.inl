@@ -31,4 +31,23 @@ void bilateral_row(const BilateralTaps& taps, const float* in, std::ptrdiff_t st
   }
 }
 
+void splat_depth_row(const SplatRow& row, int x0, int x1, float* depth) {
+  const float cx = row.cx, inverse_radius = row.inverse_radius, rest = row.rest, centre = row.depth,
+              radius = row.radius;
+  for (int x = x0; x <= x1; ++x) {
+    const float nx = (static_cast<float>(x) + 0.5f - cx) * inverse_radius, h = rest - nx * nx;
+    const float front = centre - radius * std::sqrt(h > 0 ? h : 0.0f);
+    depth[x] = front < depth[x] ? front : depth[x];
+  }
+}
+
+void splat_thickness_row(const SplatRow& row, int x0, int x1, float* thickness) {
+  const float cx = row.cx, inverse_radius = row.inverse_radius, rest = row.rest, c = row.radius;
+  for (int x = x0; x <= x1; ++x) {
+    const float nx = (static_cast<float>(x) + 0.5f - cx) * inverse_radius, h = rest - nx * nx;
+    const float positive = h > 0 ? h : 0.0f;
+    thickness[x] += c * positive * positive;
+  }
+}
+
 }  // namespace decant::render::DECANT_SIMD_NAMESPACE

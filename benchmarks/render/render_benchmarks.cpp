@@ -1,8 +1,10 @@
 // Renderer frame time at 720x720 for dam breaks of 10k and 100k particles (the column at
-// rest and mid-collapse), beside the simulation step of the same scene, and PourWater.
+// rest and mid-collapse), beside the simulation step of the same scene, and PourWater; and
+// the two water looks (spheres, surface) of the 10k frames, alternating in one run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <map>
 #include <memory>
@@ -87,6 +89,39 @@ void BM_RenderPourWater(benchmark::State& bm) {
   render_frame(bm, sim.model(), sim.state(), bm.range(0) != 0);
 }
 
+// The surface look against the spheres on the same frame: each iteration renders the
+// frame in both looks, so that the load of a shared machine falls on both alike; the
+// counters are each look's mean wall-clock time and CPU time of all threads per frame, and
+// their ratios. Arguments {collapsing?, 3/4 view?}.
+void BM_WaterLooks(benchmark::State& bm) {
+  DamBreak& d = dam_break(10000);
+  const State& state = bm.range(0) != 0 ? d.collapsing : d.at_rest;
+  const render::RenderView view = render::make_render_view(d.sim->model(), state);
+  const Box extent = render::view_extent(view);
+  const render::Camera camera = bm.range(1) != 0 ? render::three_quarter_camera(extent, 1) : render::side_camera(extent, 1);
+  render::Style spheres, surface;
+  surface.water_look = render::WaterLook::Surface;
+  renderer().render(view, camera, spheres);
+  renderer().render(view, camera, surface);
+  double wall[2] = {0, 0}, cpu[2] = {0, 0};
+  for (auto _ : bm) {
+    int look = 0;
+    for (const render::Style* style : {&spheres, &surface}) {
+      const auto start = std::chrono::steady_clock::now();
+      const double cpu_start = process_cpu_seconds();
+      benchmark::DoNotOptimize(renderer().render(view, camera, *style).rgb.data());
+      cpu[look] += process_cpu_seconds() - cpu_start;
+      wall[look++] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  }
+  const double n = static_cast<double>(std::max<benchmark::IterationCount>(bm.iterations(), 1));
+  bm.counters["spheres_ms"] = 1e3 * wall[0] / n;
+  bm.counters["surface_ms"] = 1e3 * wall[1] / n;
+  bm.counters["surface_over_spheres"] = wall[1] / wall[0];
+  bm.counters["cpu_surface_over_spheres"] = cpu[1] / cpu[0];
+  bm.counters["particles"] = static_cast<double>(view.size());
+}
+
 // On a shared machine the fastest of several repetitions (--benchmark_repetitions=N) is the
 // closest to the uncontended time; it is reported beside mean and median.
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -98,6 +133,7 @@ BENCHMARK(BM_RenderDamBreakCollapsing)->ArgsProduct({{10000, 100000}, {0, 1}})->
     ->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_SimulationStepDamBreak)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
     ->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_WaterLooks)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderPourWater)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->ComputeStatistics("min", fastest);
 

@@ -59,8 +59,12 @@ void JsonFields::parse(const json& v, const std::string& at, double& out, const 
 
 void JsonFields::parse(const json& v, const std::string& at, float& out, const Range& range) const {
   if (!v.is_number()) fail(at, "expected a number, got " + std::string(v.type_name()));
-  out = v.get<float>();
+  const double wide = v.get<double>();
+  out = static_cast<float>(wide);
   if (!std::isfinite(out)) fail(at, "must be finite");
+  // Said with the number as written: 1e-300 is not the 0 it rounds to as a float.
+  if (out == 0 && wide != 0) fail(at, "got " + v.dump() + ", too small for a 32-bit float (it would be 0)");
+  if (!range.any && !range.contains(out)) check_range(file_, at, wide, range);
   check_range(file_, at, out, range);
 }
 

@@ -45,8 +45,9 @@ namespace decant {
     "scale of each Jacobi position correction (SOR factor)")                                                           \
   X(float, tensile_k, 0.1f, Field::optional, Range::closed(0, 10), "",                                                 \
     "s_corr strength, relative to a full particle's λ scale")                                                          \
-  X(float, tensile_dq, 0.2f, Field::optional, Range::open(0, 1), "",                                                   \
-    "s_corr reference distance Δq, as a fraction of h")                                                                \
+  X(float, tensile_dq, 0.2f, Field::optional, Range::above(0, 0.5), "",                                                \
+    "s_corr reference distance Δq, as a fraction of h (above 0.5 the artificial pressure blows the water out of its "  \
+    "glass; towards 1 W(Δq) vanishes and positions become NaN)")                                                       \
   X(int, tensile_n, 4, Field::optional, Range::closed(1, 8), "",                                                       \
     "s_corr exponent")                                                                                                 \
   X(float, collision_distance, 0.0033f, Field::optional, Range::open(0, 0.5).in_spacings(), "m",                       \

@@ -1,8 +1,10 @@
 #include "engine/setting.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 namespace decant {
@@ -22,7 +24,11 @@ bool Range::contains(double v, double scale) const {
 bool Range::contains(float v, float scale) const {
   if (any) return std::isfinite(v);
   const float a = static_cast<float>(lo) * scale, b = static_cast<float>(hi) * scale;
-  return (lo_open ? a < v : a <= v) && (hi_open ? v < b : v <= b);
+  // A bound in spacings is a product rounded to float, and so is the value a user computed
+  // as that multiple (2.1 × 0.01 = 0.021 was refused, 0.021f > 2.1f × 0.01f): a closed end
+  // of a scaled range takes a few ulps more.
+  const float ulps = scale != 1 ? 4 * std::numeric_limits<float>::epsilon() : 0;
+  return (lo_open ? a < v : a - ulps * std::abs(a) <= v) && (hi_open ? v < b : v <= b + ulps * std::abs(b));
 }
 
 std::string format_number(double v) {
@@ -47,8 +53,16 @@ std::string Range::text(const std::string& unit, double scale) const {
 
 namespace {
 
-[[noreturn]] void out_of_range(const std::string& file, const std::string& field, double value, const Range& range,
-                               const std::string& unit, double spacing) {
+// A refused value in full: the shortest text that reads back to it (1e-300, 0.50000001),
+// so that a message never says "0.5 is outside [0, 0.5]".
+std::string exact_text(double v) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
+[[noreturn]] void out_of_range(const std::string& file, const std::string& field, const std::string& value,
+                               const Range& range, const std::string& unit, double spacing) {
   if (range.any) throw FieldError(file, field, "must be finite");
   std::string why = "must be in ";
   if (range.spacings) {
@@ -58,20 +72,21 @@ namespace {
   } else {
     why.append(range.text(unit));
   }
-  throw FieldError(file, field, why.append(" (got ").append(format_number(value)).append(")"));
+  throw FieldError(file, field, why.append(" (got ").append(value).append(")"));
 }
 
 }  // namespace
 
 void check_range(const std::string& file, const std::string& field, double value, const Range& range,
                  const std::string& unit, double spacing) {
-  if (!range.contains(value, range.spacings ? spacing : 1)) out_of_range(file, field, value, range, unit, spacing);
+  if (!range.contains(value, range.spacings ? spacing : 1))
+    out_of_range(file, field, exact_text(value), range, unit, spacing);
 }
 
 void check_range(const std::string& file, const std::string& field, float value, const Range& range,
                  const std::string& unit, double spacing) {
   if (!range.contains(value, static_cast<float>(range.spacings ? spacing : 1)))
-    out_of_range(file, field, value, range, unit, spacing);
+    out_of_range(file, field, format_number(value), range, unit, spacing);
 }
 
 void check_range(const std::string& file, const std::string& field, int value, const Range& range,

@@ -56,8 +56,9 @@ std::vector<json> just_outside(const Range& r, double spacing) {
   if constexpr (std::is_floating_point_v<T> || std::is_same_v<T, Vec3>) {
     const float scale = static_cast<float>(r.spacings ? spacing : 1);
     const float lo = static_cast<float>(r.lo) * scale, hi = static_cast<float>(r.hi) * scale;
-    const float below = r.lo_open ? lo : std::nextafter(lo, -INFINITY);
-    const float above = r.hi_open ? hi : std::nextafter(hi, INFINITY);
+    // A closed end in spacings takes a few ulps of float rounding (setting.cpp): step past them.
+    const float below = r.lo_open ? lo : r.spacings && lo != 0 ? lo * (1 - 1e-5f) : std::nextafter(lo, -INFINITY);
+    const float above = r.hi_open ? hi : r.spacings && hi != 0 ? hi * (1 + 1e-5f) : std::nextafter(hi, INFINITY);
     if constexpr (std::is_same_v<T, Vec3>)
       return {json::array({below, 0, 0}), json::array({above, 0, 0})};
     else
@@ -67,6 +68,54 @@ std::vector<json> just_outside(const Range& r, double spacing) {
     return {r.lo_open ? lo : lo - 1, r.hi_open ? hi : hi + 1};
   }
   return {};
+}
+
+// Reproducer: "tensile_dq": 0.9999999, inside the documented (0, 1), aborted Embree at step
+// 1 (W(Δq) vanishes, s_corr is infinite, positions NaN); 0.95-0.999 blew the water out of
+// the pourer. The range is now (0, 0.5], where the shipped scene keeps its water.
+TEST(SceneLimits, TensileDqOutsideWhatTheSolverSurvivesIsRefusedAndItsEndHoldsTheWater) {
+  for (const double dq : {0.9999999, 0.95, 0.54})
+    EXPECT_NE(refusal(with_solver("tensile_dq", dq)).find("hostile.json: solver.tensile_dq: must be in (0, 0.5]"),
+              std::string::npos)
+        << dq;
+  const TempDir dir("tensile-dq");
+  const std::string scene = testing::write_text(dir / "dq.json", with_solver("tensile_dq", 0.5).dump());
+  const auto run = testing::run_command(testing::decant_binary() + " simulate " + scene + " --steps 200");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::size_t at = run.output.find("in pourer");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  // Measured: 100 % at 0.5 and 0.52, 97.6 % at 0.54, about 5 % from 0.56 on (2 s of still water).
+  EXPECT_GT(std::stod(run.output.substr(at + 9)), 99.0) << run.output;
+  testing::expect_bad_input(testing::run_command(testing::decant_binary() + " simulate " +
+                                                 testing::write_text(dir / "near1.json",
+                                                                     with_solver("tensile_dq", 0.9999999).dump()) +
+                                                 " --steps 2"),
+                            {"near1.json", "solver.tensile_dq"});
+}
+
+// Reproducer: smoothing_radius = the documented inclusive bound × spacing, as a user
+// computes it (2.1 × 0.01 = 0.021), was refused by float rounding (0.021f > 2.1f × 0.01f).
+TEST(SceneLimits, TheInclusiveEndsOfARangeInSpacingsHoldForTheProductAUserWrites) {
+  for (const double spacing : {0.01, 0.02, 0.0123, 0.01815})
+    for (const double multiple : {1.75, 2.1}) {
+      json scene = with_solver("particle_spacing", spacing);
+      scene["solver"]["smoothing_radius"] = multiple * spacing;
+      EXPECT_EQ(refusal(scene).find("smoothing_radius"), std::string::npos) << spacing << " x " << multiple << ": "
+                                                                             << refusal(scene);
+      scene["solver"]["smoothing_radius"] = multiple * spacing * (multiple > 2 ? 1.001 : 0.999);
+      EXPECT_NE(refusal(scene).find("solver.smoothing_radius: must be in [1.75, 2.1] particle spacings"),
+                std::string::npos)
+          << spacing << " x " << multiple;
+    }
+}
+
+// Reproducer: refused values were printed too coarsely: "(got 0)" for 1e-300 (rounded to a
+// float first), "0.5 is outside [0, 0.5]" for 0.50000001 (6 digits).
+TEST(SceneLimits, ARefusedValueIsPrintedAsWritten) {
+  const std::string tiny = refusal(with_solver("time_step", 1e-300));
+  EXPECT_NE(tiny.find("solver.time_step: got 1e-300, too small for a 32-bit float"), std::string::npos) << tiny;
+  EXPECT_NE(refusal(with_solver("viscosity", 1.0000001)).find("(got 1.0000001)"), std::string::npos)
+      << refusal(with_solver("viscosity", 1.0000001));
 }
 
 // Every declared range is enforced at both ends, naming the field: the declarations of

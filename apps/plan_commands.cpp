@@ -401,9 +401,11 @@ int study_command(int argc, char** argv) {
     args.option("seeds", "LIST", "seeds to run: ranges and lists, e.g. 0-9 or 0,3,5-7 (default 0-9)", &seeds_text)
         .option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
         .option("out", "DIR", "output folder (default: study); re-running with it resumes", &out_dir)
-        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds)
-        .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads)
-        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds, 1,
+                planning::kMaxRounds)
+        .option("threads", "T", "engine threads (per MPI rank; default 2)", &threads, 1, limits::kThreads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples, 1,
+                limits::kBootstrapResamples)
         .flag("allow-unfitted", kAllowUnfittedHelp, &allow_unfitted)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Outputs in DIR: seed_S/ (one experiment per seed, with its diagnostics), study.json\n"
@@ -456,8 +458,10 @@ int trade_off_command(int argc, char** argv) {
         .option("betas", "LIST", "values of beta (default 0,0.5,1,2,3)", &betas_text)
         .option("d-max-scales", "LIST", "factors on each skill's d_max (default 0.5,1,2)", &scales_text)
         .option("seeds", "LIST", "only these seeds of a study (default: every finished one)", &seeds_text)
-        .option("threads", "T", "engine threads (per MPI rank; default: the experiments')", &threads)
-        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples)
+        .option("threads", "T", "engine threads (per MPI rank; default: the experiments')", &threads, 1,
+                limits::kThreads)
+        .option("bootstrap", "B", "bootstrap resamples of the seeds (default 10000)", &resamples, 1,
+                limits::kBootstrapResamples)
         .repeated("plugin", "PATH", kPluginOptionHelp, &plugins)
         .epilog("Writes DIR/trade_off.json, trade_off.csv and trade_off.png; each point's goals are\n"
                 "kept in <experiment>/trade_off/, so an interrupted run continues. Under 'mpirun -n N'\n"

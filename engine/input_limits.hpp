@@ -20,6 +20,9 @@ inline constexpr std::size_t kJsonFileBytes = 16 * kMiB;
 inline constexpr std::size_t kCsvFileBytes = 64 * kMiB;
 // A PLY frame (binary; its vertex count is checked against its length): ~150 M particles.
 inline constexpr std::size_t kFrameFileBytes = 4096 * kMiB;
+// Nesting of arrays and objects in a JSON input: nlohmann's dump and copy recurse per
+// level, and 70,000 levels overflowed the stack. Real files nest fewer than 10.
+inline constexpr int kJsonDepth = 256;
 // The step count a snapshot may carry (runs continued from snapshots add up).
 inline constexpr std::int64_t kSnapshotSteps = 1'000'000'000'000;
 // A container's angle in a snapshot, rad (rotations are not wrapped while running).
@@ -27,6 +30,9 @@ inline constexpr double kSnapshotAngle = 100;
 // Time steps one command may run, and the last step an actions row may name.
 inline constexpr std::int64_t kSteps = 10'000'000;
 inline constexpr int kThreads = 256;
+// Bootstrap resamples of `study` and `trade-off` (10,000 by default; 10⁸ hung, 2³¹−1 asked
+// for 17 GB).
+inline constexpr int kBootstrapResamples = 1'000'000;
 // Particles a scene may ask for (fluid particles plus the containers' boundary samples);
 // a scene raises it with solver.max_particles, up to kParticlesCeiling (ids are 32-bit).
 inline constexpr std::int64_t kDefaultParticles = 2'000'000;

@@ -3,11 +3,40 @@
 #include <climits>
 #include <cmath>
 
+#include "engine/input_limits.hpp"
+
 namespace decant {
 
 using nlohmann::json;
 
+namespace {
+
+// Counts the nesting of [ and { outside strings before nlohmann builds the document, so a
+// deep one is refused rather than overflowing the stack when it is later dumped or copied.
+void check_json_depth(const std::string& text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limits::kJsonDepth)
+        throw FieldError(file, "", "arrays and objects nested deeper than " + std::to_string(limits::kJsonDepth) +
+                                       " levels (the limit for JSON input)");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
+
 json parse_json_text(const std::string& text, const std::string& file) {
+  check_json_depth(text, file);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400

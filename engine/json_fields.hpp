@@ -14,8 +14,8 @@
 
 namespace decant {
 
-// The JSON document in `text`; invalid JSON (or a number beyond double) is a FieldError
-// for the whole file.
+// The JSON document in `text`; invalid JSON (or a number beyond double), or arrays and
+// objects nested deeper than limits::kJsonDepth, is a FieldError for the whole file.
 nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 // Reads one JSON object of `file` at `path` ("" for the top level), remembering which keys

@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/input_limits.hpp"
 #include "engine/plugin/registry.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
@@ -240,6 +241,39 @@ json written_manifest() {
   return json::parse(R"({"round": 1, "skills": {"pour": {"beta": 1.0, "d_max": 0.3,
       "deviation_estimator": "gaussian_process_mde", "deviation_file": "round_1/pour.gp.model",
       "model": "random_forest", "model_file": "round_1/pour.random_forest.model", "model_options": {}}}})");
+}
+
+// Reproducer: `study --bootstrap` had no upper bound (10⁸ hung, 2³¹−1 asked for 17 GB), and
+// `study --rounds 1000` and `--threads 100000` were accepted where `experiment` refuses them.
+TEST(ConfigLimits, StudyAndTradeOffCountsAreBoundedLikeTheExperiments) {
+  const std::string decant = testing::decant_binary();
+  const TempDir dir("study-counts");
+  const std::string out = " --out " + (dir / "s").string();
+  testing::expect_bad_input(testing::run_command(decant + " study --bootstrap 100000000" + out),
+                            {"--bootstrap: must be in 1..1000000 (got 100000000)"});
+  testing::expect_bad_input(testing::run_command(decant + " study --rounds 1000" + out), {"--rounds: must be in 1.."});
+  testing::expect_bad_input(testing::run_command(decant + " study --threads 100000" + out),
+                            {"--threads: must be in 1..256"});
+  testing::expect_bad_input(testing::run_command(decant + " trade-off " + (dir / "s").string() + " --bootstrap 2147483647"),
+                            {"--bootstrap: must be in 1..1000000"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "s")) << "refused before any work";
+}
+
+// Reproducer: an options object nested 70,000 deep segfaulted in nlohmann's recursive dump
+// (mde_options, model_options, tasks.options, a manifest's model_options). Any JSON input
+// nested deeper than limits::kJsonDepth is now refused before it is built.
+TEST(ConfigLimits, DeeplyNestedJsonIsRefusedBeforeItIsDumped) {
+  const auto nested = [](int depth) { return std::string(depth, '[') + std::string(depth, ']'); };
+  for (const char* key : {"mde_options", "tasks"}) {
+    const std::string config = std::string(R"({")") + key + R"(": {"a": )" + nested(70'000) + "}}";
+    EXPECT_NE(refusal(config).find("hostile.json: arrays and objects nested deeper than 256 levels"), std::string::npos)
+        << key << ": " << refusal(config).substr(0, 200);
+  }
+  // At the limit the document is read (and then refused for what it says, not its depth).
+  const std::string at_limit = refusal(R"({"mde_options": {"a": )" + nested(limits::kJsonDepth - 2) + "}}");
+  EXPECT_EQ(at_limit.find("nested deeper"), std::string::npos) << at_limit.substr(0, 200);
+  // Brackets inside strings are text, not nesting.
+  EXPECT_EQ(refusal(R"({"scene": ")" + std::string(1000, '[') + R"(\"{"})").find("nested deeper"), std::string::npos);
 }
 
 TEST(ManifestLimits, EveryFieldIsCheckedByTypeAndRange) {

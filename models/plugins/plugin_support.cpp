@@ -34,6 +34,12 @@ int Options::integer(const std::string& key, int fallback, int min) const {
   return static_cast<int>(value);
 }
 
+int Options::integer(const std::string& key, int fallback, int min, int max) const {
+  const int value = integer(key, fallback, min);
+  if (value > max) bad(key, "must be in " + std::to_string(min) + ".." + std::to_string(max) + " (got " + std::to_string(value) + ")");
+  return value;
+}
+
 double Options::number(const std::string& key, double fallback, double min) const {
   if (!json_.contains(key)) return fallback;
   const auto& v = json_[key];

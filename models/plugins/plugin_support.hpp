@@ -21,6 +21,8 @@ class Options {
  public:
   Options(const std::string& model, const std::string& json, const std::set<std::string>& known);
   int integer(const std::string& key, int fallback, int min) const;
+  // As above, and at most `max` (a count that sizes work, e.g. trees).
+  int integer(const std::string& key, int fallback, int min, int max) const;
   double number(const std::string& key, double fallback, double min) const;
   bool boolean(const std::string& key, bool fallback) const;
   // [lower, upper] in natural units, or "fixed".

@@ -9,6 +9,9 @@ namespace {
 using decant::RowMatrix;
 namespace lp = decant::learned_plugin;
 
+// As `decant ml fit --trees`: a count beyond it only shows as hours of fitting after D_f.
+constexpr int kMaxTrees = 10000;
+
 class RandomForestEffectModel {
  public:
   static constexpr decant::sdk::ModelInfo info{
@@ -23,7 +26,7 @@ class RandomForestEffectModel {
                         {"trees", "max_depth", "min_samples_split", "min_samples_leaf", "bootstrap",
                          "shuffle_features"});
     decant::RandomForestOptions forest;
-    forest.trees = o.integer("trees", forest.trees, 1);
+    forest.trees = o.integer("trees", forest.trees, 1, kMaxTrees);
     forest.max_depth = o.integer("max_depth", forest.max_depth, 0);
     forest.min_samples_split = o.integer("min_samples_split", forest.min_samples_split, 2);
     forest.min_samples_leaf = o.integer("min_samples_leaf", forest.min_samples_leaf, 1);

@@ -168,6 +168,15 @@ TEST(ConfigLimits, BadModelOptionsFailBeforeAnyCollection) {
         throw;
       },
       std::invalid_argument);
+  // Reproducer: "trees": 1000000000 was accepted and failed only after D_f was collected.
+  ExperimentConfig huge = default_experiment_config();
+  huge.skills.back().model_options = R"({"trees": 1000000000})";
+  try {
+    ModelSet(huge.skill_models(), testing::built_plugins());
+    ADD_FAILURE() << "a billion trees were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("option 'trees' must be in 1..10000 (got 1000000000)"), std::string::npos) << e.what();
+  }
   ExperimentConfig forest = default_experiment_config();
   forest.skills.back().model_options = R"({"treez": 3})";
   EXPECT_THROW(

@@ -10,7 +10,7 @@ plugin::PluginRegistry load_registry(const std::vector<std::string>& requested, 
   std::string failure;  // the first requested path that did not load, with why
   for (const std::string& path : requested) {
     const std::size_t errors_before = registry.errors().size();
-    if (registry.load(path) || !failure.empty()) continue;
+    if (registry.load(path, plugin::Probe::child) || !failure.empty()) continue;
     failure = registry.errors().size() > errors_before ? registry.errors()[errors_before].message()
                                                        : path + ": failed to load earlier (see above)";
   }

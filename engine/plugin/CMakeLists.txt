@@ -15,6 +15,7 @@ set_target_properties(decant_plugin_sdk PROPERTIES EXPORT_NAME plugin)
 # the command line; never links a plugin).
 add_library(decant_plugin_host
   effect_model.cpp
+  load_probe.cpp
   plugin_error.cpp
   registry.cpp
   scene_info.cpp

@@ -236,8 +236,8 @@ std::vector<std::string> plugin_path_from_environment() {
 PluginRegistry PluginRegistry::with_default_plugins(const std::vector<std::string>& extra_paths) {
   PluginRegistry registry;
   for (const std::string& folder : builtin_plugin_folders()) registry.load(folder);
-  for (const std::string& folder : plugin_path_from_environment()) registry.load(folder);
-  for (const std::string& path : extra_paths) registry.load(path);
+  for (const std::string& folder : plugin_path_from_environment()) registry.load(folder, Probe::child);
+  for (const std::string& path : extra_paths) registry.load(path, Probe::child);
   return registry;
 }
 
@@ -245,11 +245,11 @@ void PluginRegistry::fail(const std::string& library, const std::string& reason)
   errors_.push_back({library, reason});
 }
 
-bool PluginRegistry::load(const std::string& path) {
+bool PluginRegistry::load(const std::string& path, Probe probe) {
   // Every file-system call reports errors through error codes: a symlink loop or an
   // unreadable entry is one failed library, never an exception that stops the command.
   std::error_code ec;
-  if (!fs::is_directory(path, ec)) return load_library(path);
+  if (!fs::is_directory(path, ec)) return load_library(path, probe);
   std::vector<fs::path> files;
   bool all_loaded = true;
   fs::directory_iterator it(path, ec);
@@ -269,11 +269,11 @@ bool PluginRegistry::load(const std::string& path) {
     return false;
   }
   std::sort(files.begin(), files.end());
-  for (const fs::path& file : files) all_loaded = load_library(file.string()) && all_loaded;
+  for (const fs::path& file : files) all_loaded = load_library(file.string(), probe) && all_loaded;
   return all_loaded;
 }
 
-bool PluginRegistry::load_library(const std::string& file) {
+bool PluginRegistry::load_library(const std::string& file, Probe probe) {
   std::error_code ec;
   const bool exists = fs::exists(file, ec);
   if (ec && ec != std::errc::no_such_file_or_directory) {
@@ -292,6 +292,18 @@ bool PluginRegistry::load_library(const std::string& file) {
   if (std::find(attempted_.begin(), attempted_.end(), path) != attempted_.end())
     return std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end();
   attempted_.push_back(path);
+  if (probe == Probe::child) {
+    const std::string why = probe_in_child(
+        [&] {
+          PluginRegistry scratch;
+          scratch.load_library(path);
+        },
+        probe_seconds_);
+    if (!why.empty()) {
+      fail(path, why);
+      return false;
+    }
+  }
 
   // Never dlclose'd: handles, strings and callbacks of the library stay valid.
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/plugin/effect_model.hpp"
+#include "engine/plugin/load_probe.hpp"
 #include "engine/plugin/skill.hpp"
 #include "engine/plugin/task_type.hpp"
 
@@ -25,6 +26,11 @@ std::vector<std::string> builtin_plugin_folders();
 // The folders of DECANT_PLUGIN_PATH (colon-separated; empty entries skipped).
 std::vector<std::string> plugin_path_from_environment();
 
+// Whether a library's load is first tried in a child process (engine/plugin/load_probe.hpp):
+// libraries of DECANT_PLUGIN_PATH and those named by the user are; the built-in ones,
+// shipped with the binary, are not.
+enum class Probe { none, child };
+
 // Libraries are opened with dlopen(RTLD_NOW | RTLD_LOCAL) and never closed, so every
 // handle the registry gives out stays valid for the life of the process. A library is
 // loaded whole or not at all; a failure is recorded in errors() and loading goes on.
@@ -32,13 +38,18 @@ std::vector<std::string> plugin_path_from_environment();
 // themselves are cheap to copy and stay valid for good.
 class PluginRegistry {
  public:
-  // The built-in folders, then DECANT_PLUGIN_PATH, then `extra_paths` (files or folders).
+  // The built-in folders, then DECANT_PLUGIN_PATH, then `extra_paths` (files or folders);
+  // the last two probed.
   static PluginRegistry with_default_plugins(const std::vector<std::string>& extra_paths = {});
 
   // A file is loaded as a library; a folder's *.so files are loaded in name order.
   // Returns false when something failed (see errors()). Loading one file twice is a no-op.
-  bool load(const std::string& path);
-  bool load_library(const std::string& file);
+  // With Probe::child a library that crashes, exits or hangs while loading in the probe is
+  // a failed library (its reason says which) and is never loaded into this process.
+  bool load(const std::string& path, Probe probe = Probe::none);
+  bool load_library(const std::string& file, Probe probe = Probe::none);
+  // The probe's time limit (load_probe.hpp, kProbeSeconds by default).
+  void set_probe_seconds(double seconds) { probe_seconds_ = seconds; }
   // Registers the skills and models of code already in this process (e.g. classes of the
   // Python module) through the checks a library's entry point passes; `origin` is their
   // library() in listings and messages, and may be used once. Returns false when
@@ -68,6 +79,7 @@ class PluginRegistry {
   void fail(const std::string& library, const std::string& reason);
   bool register_entry_point(const std::string& library, const EntryPoint& entry_point);
 
+  double probe_seconds_ = kProbeSeconds;
   std::vector<std::string> libraries_, attempted_;
   std::vector<LoadError> errors_;
   std::vector<Skill> skills_;

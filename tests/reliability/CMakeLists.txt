@@ -15,3 +15,13 @@ decant_add_test(reliability_tests
 target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
 add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_tasks decant_kinematic decant_random_forest
                  decant_gaussian_process)
+
+# Libraries that crash, exit or hang while loading, each in its own folder (never on the
+# default search path): the plugin probe's reproducers.
+foreach(hostile crash_in_constructor exit_in_register spin_in_register)
+  add_library(${hostile} MODULE hostile_plugins/${hostile}.cpp)
+  target_link_libraries(${hostile} PRIVATE decant_plugin_sdk)
+  set_target_properties(${hostile} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+                        "${CMAKE_CURRENT_BINARY_DIR}/hostile_plugins/${hostile}" CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(reliability_tests ${hostile})
+endforeach()

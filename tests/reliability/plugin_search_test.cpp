@@ -59,5 +59,51 @@ TEST(PluginSearch, AnExplicitPluginThatFailsIsAnError) {
   EXPECT_NE(listing.output.find("fake.so"), std::string::npos) << listing.output;
 }
 
+// Reproducer: a library found on DECANT_PLUGIN_PATH that crashed in its constructor took
+// every command down with it; one that called exit(0) in its registration made the command
+// exit 0 with no output. Each is now tried in a child process first and listed as failed.
+std::string hostile_plugin(const std::string& name) {
+  return testing::build_dir() + "/tests/reliability/hostile_plugins/" + name;
+}
+
+TEST(PluginSearch, ALibraryThatCrashesOrExitsWhileLoadingIsAListedFailure) {
+  const std::string decant = testing::decant_binary();
+  for (const char* name : {"crash_in_constructor", "exit_in_register"}) {
+    SCOPED_TRACE(name);
+    const std::string env = "DECANT_PLUGIN_PATH=" + hostile_plugin(name) + " ";
+    const auto listing = testing::run_command(env + decant + " plugins");
+    EXPECT_EQ(listing.exit_code, 0) << listing.output;
+    EXPECT_NE(listing.output.find(std::string(name) + ".so: "), std::string::npos) << listing.output;
+    EXPECT_NE(listing.output.find("in a probe, in a constructor or its registration; not loaded"), std::string::npos)
+        << listing.output;
+    EXPECT_NE(listing.output.find("skill move_pourer"), std::string::npos) << listing.output;
+    const auto run = testing::run_command(env + decant +
+                                          " run-skill scenes/pour_water.json --skill move_pourer --param x_d=0 "
+                                          "--param z_d=0.1 --quiet");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("plugin load error"), std::string::npos) << run.output;
+    // Named explicitly it is an error, exit 2, not a crash.
+    testing::expect_bad_input(testing::run_command(decant + " run-skill scenes/pour_water.json --skill move_pourer "
+                                                            "--param x_d=0 --param z_d=0.1 --plugin " +
+                                                   hostile_plugin(name) + "/" + name + ".so"),
+                              {"a requested plugin failed to load", name});
+  }
+}
+
+TEST(PluginSearch, ALibraryThatHangsWhileLoadingIsRefusedAfterTheProbesTimeLimit) {
+  plugin::PluginRegistry registry;
+  registry.set_probe_seconds(0.3);
+  EXPECT_FALSE(registry.load(hostile_plugin("spin_in_register"), plugin::Probe::child));
+  ASSERT_EQ(registry.errors().size(), 1u);
+  EXPECT_NE(registry.errors()[0].reason.find("did not finish loading within 0.3 s in a probe"), std::string::npos)
+      << registry.errors()[0].message();
+  EXPECT_TRUE(registry.libraries().empty());
+  // A good library passes the probe and is loaded as before.
+  plugin::PluginRegistry good;
+  EXPECT_TRUE(good.load(testing::build_dir() + "/bin/plugins", plugin::Probe::child));
+  EXPECT_NE(good.find_skill("move_pourer"), nullptr);
+  EXPECT_TRUE(good.errors().empty());
+}
+
 }  // namespace
 }  // namespace decant

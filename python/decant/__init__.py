@@ -41,6 +41,16 @@ from ._plugins import ModelInfo, Param, SkillInfo, register_model, register_skil
 
 _guard_classes(_decant)
 
+from . import models  # noqa: E402,F401  (decant.models after `import decant`)
+
+
+def __getattr__(name):  # decant.envs on first use (it imports gymnasium when installed)
+    if name == "envs":
+        import importlib
+
+        return importlib.import_module(".envs", __name__)
+    raise AttributeError(f"module 'decant' has no attribute {name!r}")
+
 
 def scene_path(name="pour_water"):
     """The path of a scene shipped with the package (``pour_water``: the paper's PourWater setup)."""

@@ -66,7 +66,7 @@ def register_skill(cls):
     may be used as a decorator. decant.InputError says what the registry refused."""
     info = _info(cls, "skill")
     params = [tuple(Param(*p)) for p in info.params]
-    _decant._register_skill(cls, info.name, info.version, info.description, params, int(info.max_steps))
+    _decant._register_skill(cls, info.name, info.version, info.description, params, info.max_steps)
     return cls
 
 

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "engine/input_limits.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "planners/execution.hpp"
 #include "planners/experiment.hpp"
@@ -20,7 +21,10 @@ py::object* plan_step_type = nullptr;  // never destroyed, like the other named 
 ExperimentConfig config_from_python(const py::handle& config) {
   if (config.is_none()) return planning::default_experiment_config();
   if (py::isinstance<py::dict>(config)) return planning::parse_experiment_config(json_text(config), "<dict>");
-  if (is_path(config)) return planning::load_experiment_config(path_text(config));
+  if (is_path(config)) {
+    const std::string path = path_text(config);
+    return reading_file(path, [&] { return planning::load_experiment_config(path); });
+  }
   throw std::invalid_argument("config: expected None, a dict or the path of an experiment configuration");
 }
 
@@ -152,9 +156,10 @@ void bind_planning(py::module_& m) {
            "tasks.options set the tolerances, spill limit and pour point.")
       .def_static(
           "sample",
-          [](const std::string& task, std::uint64_t seed, const py::object& config_value) {
+          [](const std::string& task, const py::object& seed, const py::object& config_value) {
+            const std::uint64_t s = seed_arg(seed, "Task.sample: seed");
             const ExperimentConfig config = config_from_python(config_value);
-            return std::make_shared<planning::Task>(task_set(config).sampled(task, seed));
+            return std::make_shared<planning::Task>(task_set(config).sampled(task, s));
           },
           py::arg("task"), py::arg("seed"), py::arg("config") = py::none(),
           "A goal drawn as the experiment draws them: by the task, from its goal region, with this seed.")
@@ -184,13 +189,21 @@ void bind_planning(py::module_& m) {
       .def_property_readonly("reason", [](const PyPlan& p) { return p.result.reason; },
                              "Why no plan was found ('expansion limit', 'time-out', 'search exhausted').")
       .def_property_readonly("task", [](const PyPlan& p) { return p.task; })
+      .def("__repr__", [](const PyPlan& p) {
+        std::string skills;
+        for (const planning::PlanStep& s : p.result.steps) skills += (skills.empty() ? "" : ", ") + s.skill;
+        return "<decant.Plan for " + p.task->describe() + ": " +
+               (p.result.found ? std::to_string(p.result.steps.size()) + " steps (" + skills + ")"
+                               : "not found (" + p.result.reason + ")") +
+               ", " + std::to_string(p.result.expansions) + " expansions>";
+      })
       .def_property_readonly("start", [](const PyPlan& p) { return p.start; },
                              "The decant.Simulation the plan starts from.")
       .def(
           "execute",
           [](PyPlan& p, const py::object& sim_object) {
             if (!p.result.found) throw std::invalid_argument("no plan was found: nothing to execute");
-            PySimulation& sim = py::cast<PySimulation&>(sim_object.is_none() ? p.start : sim_object);
+            PySimulation& sim = simulation_arg(sim_object.is_none() ? p.start : sim_object, "execute: sim");
             PySimulation::Busy busy(sim, "execute a plan");
             RegistryUse in_use;
             planning::Execution run;
@@ -210,9 +223,12 @@ void bind_planning(py::module_& m) {
   m.def(
       "plan",
       [](const std::string& task_name, const py::object& goal, const py::object& models, bool preconditions,
-         const py::object& config_value, std::uint64_t seed, const py::object& start, std::optional<int> threads) {
+         const py::object& config_value, const py::object& seed_value, const py::object& start,
+         const py::object& threads) {
+        const std::uint64_t seed = seed_arg(seed_value, "plan: seed");
+        if (!start.is_none()) simulation_arg(start, "plan: start");
         ExperimentConfig config = config_from_python(config_value);
-        if (threads) config.threads = *threads;
+        if (!threads.is_none()) config.threads = static_cast<int>(int_arg(threads, "plan: threads", 1, limits::kThreads));
         load_configured_plugins(config);
         const std::vector<double> goal_values = goal_from_python(goal);
         const std::string models_dir =
@@ -220,7 +236,7 @@ void bind_planning(py::module_& m) {
         py::object start_object = start;
         if (start_object.is_none())
           start_object = py::cast(std::make_unique<PySimulation>(load_scene_file(config.scene), config.threads));
-        PySimulation& sim = py::cast<PySimulation&>(start_object);
+        PySimulation& sim = simulation_arg(start_object, "plan: start");
         PySimulation::Busy busy(sim, "plan");
         RegistryUse in_use;
         auto result = std::make_unique<PyPlan>();
@@ -230,7 +246,10 @@ void bind_planning(py::module_& m) {
           result->execution = config.execution;
           planning::ModelSet model_set(config.skill_models(), registry());
           model_set.use_initial_models();
-          if (!models_dir.empty()) model_set.load_manifest(std::filesystem::path(models_dir) / "models" / "manifest.json");
+          if (!models_dir.empty()) {
+            const auto manifest = std::filesystem::path(models_dir) / "models" / "manifest.json";
+            reading_file(manifest.string(), [&] { model_set.load_manifest(manifest); });
+          }
           const auto entries = model_set.entries(preconditions);
           if (preconditions)
             for (const planning::SkillEntry& e : entries)
@@ -263,16 +282,13 @@ void bind_planning(py::module_& m) {
 
   m.def(
       "experiment",
-      [](const py::object& out, const py::object& config_value, std::optional<int> rounds,
-         std::optional<std::uint64_t> seed, std::optional<int> threads, const py::object& progress,
-         const py::object& log) {
+      [](const py::object& out, const py::object& config_value, const py::object& rounds, const py::object& seed,
+         const py::object& threads, const py::object& progress, const py::object& log) {
         ExperimentConfig config = config_from_python(config_value);
-        if (rounds) {
-          if (*rounds < 1) throw std::invalid_argument("rounds must be at least 1");
-          config.rounds = *rounds;
-        }
-        if (seed) config.seed = *seed;
-        if (threads) config.threads = *threads;
+        if (!rounds.is_none()) config.rounds = static_cast<int>(int_arg(rounds, "experiment: rounds", 1, planning::kMaxRounds));
+        if (!seed.is_none()) config.seed = seed_arg(seed, "experiment: seed");
+        if (!threads.is_none())
+          config.threads = static_cast<int>(int_arg(threads, "experiment: threads", 1, limits::kThreads));
         load_configured_plugins(config);
         const std::string out_dir = path_text(out);
         std::string phase;

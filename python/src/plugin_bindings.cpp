@@ -70,11 +70,26 @@ std::vector<std::optional<double>> given_params(const plugin::Skill& skill, cons
   std::vector<std::optional<double>> given(skill.num_params());
   if (params.is_none()) return given;
   if (py::isinstance<py::dict>(params)) {
-    for (const auto& [key, value] : py::cast<py::dict>(params))
-      given[skill.param_index(py::cast<std::string>(key))] = py::cast<double>(value);
+    for (const auto& [key, value] : py::cast<py::dict>(params)) {
+      if (!py::isinstance<py::str>(key))
+        throw std::invalid_argument("params: names must be strings, got " + type_name(key));
+      const std::string name = py::cast<std::string>(key);
+      const std::size_t index = skill.param_index(name);
+      try {
+        given[index] = py::cast<double>(value);
+      } catch (const py::cast_error&) {
+        throw std::invalid_argument("params: '" + name + "' must be a number, got " + type_name(value));
+      }
+    }
     return given;
   }
-  const auto values = py::cast<std::vector<double>>(params);
+  std::vector<double> values;
+  try {
+    values = py::cast<std::vector<double>>(params);
+  } catch (const py::cast_error&) {
+    throw std::invalid_argument("params: expected a dict of numbers by name or a sequence of numbers, got " +
+                                type_name(params));
+  }
   if (values.size() != given.size())
     throw std::invalid_argument("skill '" + skill.name() + "' takes " + std::to_string(given.size()) +
                                 " parameters, got " + std::to_string(values.size()));
@@ -138,6 +153,7 @@ void bind_plugins(py::module_& m) {
         check_registry_writable("load plugins");
         plugin::PluginRegistry& r = registry();
         const std::size_t errors_before = r.errors().size();
+        if (!file_exists(text)) throw MissingFileError(text + ": no such file or folder", text);
         if (r.load(text)) return;
         std::string message;
         for (std::size_t k = errors_before; k < r.errors().size(); ++k) {
@@ -150,8 +166,9 @@ void bind_plugins(py::module_& m) {
                        "library that failed (the others stay loaded).");
   m.def(
       "run_skill",
-      [](PySimulation& sim, const std::string& name, const py::object& params, std::uint64_t seed,
+      [](PySimulation& sim, const std::string& name, const py::object& params, const py::object& seed_value,
          bool ignore_precondition) {
+        const std::uint64_t seed = seed_arg(seed_value, "run_skill: seed");
         const plugin::Skill skill = registry().skill(name);
         const std::vector<std::optional<double>> given = given_params(skill, params);
         PySimulation::Busy busy(sim, "run_skill");

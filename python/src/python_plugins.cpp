@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "bindings.hpp"
+#include "engine/input_limits.hpp"
 #include "engine/plugin/scene_info.hpp"
 
 namespace decant::python {
@@ -274,7 +275,10 @@ void bind_python_plugins(py::module_& m) {
   m.def(
       "_register_skill",
       [](const py::object& cls, const std::string& name, const std::string& version, const std::string& description,
-         const std::vector<std::tuple<std::string, double, double, std::string>>& params, std::uint32_t max_steps) {
+         const std::vector<std::tuple<std::string, double, double, std::string>>& params,
+         const py::object& max_steps_value) {
+        const auto max_steps =
+            static_cast<std::uint32_t>(int_arg(max_steps_value, "register_skill: max_steps", 1, limits::kSteps));
         auto skill = std::make_unique<PythonSkill>();
         skill->cls = cls;
         skill->name = name;

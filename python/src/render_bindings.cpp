@@ -46,6 +46,15 @@ Box box_from_python(const py::handle& value) {
   throw std::invalid_argument("framing: expected ((xmin, ymin, zmin), (xmax, ymax, zmax))");
 }
 
+// (width, height), each side 16..16384 pixels as `decant render --size`.
+std::pair<int, int> image_size(const py::handle& size) {
+  if (!py::isinstance<py::sequence>(size) || py::isinstance<py::str>(size) || py::len(size) != 2)
+    throw std::invalid_argument("render: size: expected (width, height), got " + type_name(size));
+  const auto pair = py::reinterpret_borrow<py::sequence>(size);
+  return {static_cast<int>(int_arg(pair[0], "render: size[0] (width)", 16, 16384)),
+          static_cast<int>(int_arg(pair[1], "render: size[1] (height)", 16, 16384))};
+}
+
 py::array_t<std::uint8_t> image_to_python(Image&& image) {
   auto* owned = new std::vector<std::uint8_t>(std::move(image.rgb));
   py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
@@ -70,11 +79,9 @@ Image image_from_python(const py::array& array) {
 void bind_render(py::module_& m) {
   m.def(
       "render",
-      [](PySimulation& sim, const std::optional<std::string>& camera, const std::pair<int, int>& size,
+      [](PySimulation& sim, const std::optional<std::string>& camera, const py::object& size,
          const py::object& framing, bool colour_by_speed) {
-        const auto [width, height] = size;
-        if (width < 16 || height < 16 || width > 16384 || height > 16384)
-          throw std::invalid_argument("size: each side must be 16 to 16384 pixels");
+        const auto [width, height] = image_size(size);
         const SceneDef& scene = sim.engine().model().scene();
         const std::string spec = camera ? *camera : scene.camera.empty() ? "side" : scene.camera;
         PySimulation::Busy busy(sim, "render");
@@ -92,7 +99,7 @@ void bind_render(py::module_& m) {
         }
         return image_to_python(std::move(image));
       },
-      py::arg("sim"), py::arg("camera") = py::none(), py::arg("size") = std::pair<int, int>{720, 720},
+      py::arg("sim"), py::arg("camera") = py::none(), py::arg("size") = py::make_tuple(720, 720),
       py::arg("framing") = py::none(), py::arg("colour_by_speed") = false,
       "The state as `decant render` draws it: an H x W x 3 uint8 RGB array (size = (W, H)).\n"
       "camera: 'side', 'three-quarter' or 'ex,ey,ez,tx,ty,tz[,fov]' (default: the scene's camera, else "
@@ -107,16 +114,21 @@ void bind_render(py::module_& m) {
       py::arg("sim"), "The box of the containers and the water: what the preset cameras frame.");
   m.def(
       "write_png", [](const py::object& path, const py::array& image) {
-        render::write_png(path_text(path), image_from_python(image));
+        const std::string text = path_text(path);
+        check_output_path(text, "write_png: path");
+        render::write_png(text, image_from_python(image));
       },
       py::arg("path"), py::arg("image"), "Writes an H x W x 3 uint8 array as an 8-bit RGB PNG, atomically.");
   m.def(
       "read_png",
       [](const py::object& path) {
+        const std::string text = path_text(path);
         try {
-          return image_to_python(render::read_png(path_text(path)));
+          return image_to_python(reading_file(text, [&] { return render::read_png(text); }));
+        } catch (const MissingFileError&) {
+          throw;
         } catch (const std::runtime_error& e) {
-          throw std::invalid_argument(e.what());  // a missing or malformed input file
+          throw std::invalid_argument(e.what());  // a malformed input file
         }
       },
       py::arg("path"), "Reads an 8-bit RGB or RGBA PNG (alpha dropped) as an H x W x 3 uint8 array.");

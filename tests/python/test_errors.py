@@ -3,6 +3,11 @@ prints for the same input."""
 import errno
 import glob
 import json
+import re
+import subprocess
+import sys
+
+import numpy as np
 
 import pytest
 
@@ -115,3 +120,76 @@ def test_a_subclass_still_constructs_and_a_skipped_init_is_refused():
     with pytest.raises(TypeError, match="__init__"):
         Skips()
     assert decant.Task("water-in-box", 0.3).goal == (0.3,), "the guard lets the normal path through"
+
+
+def _sim():
+    return decant.Simulation(SCENE, threads=1)
+
+
+# Every integer argument, beyond the command line's range for it and of the wrong type: an
+# InputError naming the argument (never pybind's "incompatible function arguments").
+INTEGER_ARGUMENTS = [
+    ("step: n", 0, 10**7, lambda n: _sim().step(n)),
+    ("Simulation: threads", 1, 256, lambda n: decant.Simulation(SCENE, threads=n)),
+    ("run_skill: seed", 0, 2**63 - 1, lambda n: decant.run_skill(_sim(), "pour", seed=n)),
+    ("Task.sample: seed", 0, 2**63 - 1, lambda n: decant.Task.sample("water-in-box", n)),
+    ("plan: seed", 0, 2**63 - 1, lambda n: decant.plan("water-in-box", 0.3, seed=n)),
+    ("plan: threads", 1, 256, lambda n: decant.plan("water-in-box", 0.3, threads=n)),
+    ("experiment: rounds", 1, 100, lambda n: decant.experiment("unused", rounds=n)),
+    ("experiment: threads", 1, 256, lambda n: decant.experiment("unused", threads=n)),
+    ("experiment: seed", 0, 2**63 - 1, lambda n: decant.experiment("unused", seed=n)),
+    ("render: size[0] (width)", 16, 16384, lambda n: decant.render(_sim(), size=(n, 16))),
+    ("render: size[1] (height)", 16, 16384, lambda n: decant.render(_sim(), size=(16, n))),
+    ("register_skill: max_steps", 1, 10**7,
+     lambda n: decant.register_skill(type("Limits", (), {"info": decant.SkillInfo("limits", "1", "", [], n)}))),
+]
+
+
+@pytest.mark.parametrize("name, low, high, call", INTEGER_ARGUMENTS, ids=[a[0] for a in INTEGER_ARGUMENTS])
+def test_integer_arguments_have_the_command_lines_limits(name, low, high, call):
+    for value in (low - 1, high + 1, 2**64):
+        with pytest.raises(decant.InputError) as raised:
+            call(value)
+        assert str(raised.value) == f"{name}: must be in {low}..{high} (got {value})"
+    for value in (1.5, "3", True):
+        with pytest.raises(decant.InputError, match=f"^{re.escape(name)}: expected an integer, got "):
+            call(value)
+
+
+def test_numpy_integers_are_integers():
+    sim = _sim()
+    sim.step(np.int64(3))
+    assert sim.steps == 3 and decant.Simulation(SCENE, threads=np.int32(2)).threads == 2
+
+
+def test_wrong_types_name_the_argument(sim):
+    with pytest.raises(decant.InputError, match="^params: 'x_d' must be a number, got str$"):
+        decant.run_skill(sim, "move_pourer", {"x_d": "far", "z_d": 0.3})
+    with pytest.raises(TypeError, match="^plan: start: expected a decant.Simulation, got str$"):
+        decant.plan("water-in-box", 0.3, start="sim")
+
+
+def test_missing_files_and_folders_are_file_not_found(sim, tmp_path):
+    image = decant.render(sim, size=(16, 16))
+    for call, path in [(lambda: decant.write_png(tmp_path / "no" / "a.png", image), tmp_path / "no" / "a.png"),
+                       (lambda: sim.save_state(tmp_path / "no" / "a.state"), tmp_path / "no" / "a.state"),
+                       (lambda: sim.save_ply(tmp_path / "no" / "a.ply"), tmp_path / "no" / "a.ply"),
+                       (lambda: sim.load_state(tmp_path / "a.state"), tmp_path / "a.state"),
+                       (lambda: decant.read_png(tmp_path / "a.png"), tmp_path / "a.png"),
+                       (lambda: decant.Simulation(tmp_path / "a.json"), tmp_path / "a.json"),
+                       (lambda: decant.load_plugins(tmp_path / "a.so"), tmp_path / "a.so")]:
+        with pytest.raises(FileNotFoundError) as raised:
+            call()
+        assert isinstance(raised.value, decant.InputError) and raised.value.filename == str(path)
+        assert str(path) in str(raised.value)
+    with pytest.raises(decant.InputError, match="the folder .* does not exist"):
+        decant.write_png(tmp_path / "no" / "a.png", image)
+    decant.write_png(tmp_path / "a.png", image)
+    assert np.array_equal(decant.read_png(tmp_path / "a.png"), image)
+
+
+def test_import_decant_exposes_models_and_envs():
+    script = "import decant, sys; print(decant.models.RandomForest.__name__, 'decant.envs' in sys.modules, " \
+             "decant.envs.PourWater.__name__)"
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["RandomForest", "False", "PourWater"], "envs is imported on first use"

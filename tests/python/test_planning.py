@@ -21,6 +21,8 @@ def test_python_plans_what_decant_plan_plans_and_both_succeed():
     assert [(s.skill, ", ".join(f"{v:.4f}" for v in s.params.values()), s.model) for s in plan.steps] == cli_steps
     assert isinstance(plan.steps[0], decant.PlanStep) and isinstance(plan.steps[0].predicted, decant.State)
     assert math.isnan(plan.steps[0].deviation_mean), "no MDE was consulted"
+    assert repr(plan) == (f"<decant.Plan for {repr(plan.task)[len('<decant.Task '):-1]}: {len(plan.steps)} steps "
+                          f"({', '.join(s.skill for s in plan.steps)}), {plan.expansions} expansions>")
     outcome = plan.execute()
     assert outcome["success"] and "outcome: SUCCESS" in out
     final = outcome["final_state"]

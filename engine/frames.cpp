@@ -1,5 +1,10 @@
 #include "engine/frames.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -246,12 +251,18 @@ FrameExporter::FrameExporter(std::string directory, const Model& model, int ever
   std::error_code ec;
   std::filesystem::create_directories(directory_, ec);
   if (ec) throw std::runtime_error(directory_ + ": cannot create the directory: " + ec.message());
-  const std::string csv_path = (std::filesystem::path(directory_) / "measure.csv").string();
-  csv_.open(csv_path, std::ios::trunc);
-  if (!csv_) throw std::runtime_error(csv_path + ": cannot write");
-  csv_ << "step,time,x,z,theta";
-  for (const ContainerGeometry& c : model.containers()) csv_ << ",in_" << c.name();
-  csv_ << ",spilled\n" << std::flush;
+  csv_path_ = (std::filesystem::path(directory_) / "measure.csv").string();
+  std::string header = "step,time,x,z,theta";
+  for (const ContainerGeometry& c : model.containers()) header.append(",in_").append(c.name());
+  header.append(",spilled\n");
+  write_file_atomically(csv_path_, header);
+  csv_fd_ = ::open(csv_path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (csv_fd_ < 0) throw std::runtime_error(csv_path_ + ": cannot write: " + std::strerror(errno));
+  csv_bytes_ = static_cast<std::int64_t>(header.size());
+}
+
+FrameExporter::~FrameExporter() {
+  if (csv_fd_ >= 0) ::close(csv_fd_);
 }
 
 void FrameExporter::maybe_export(const State& state) {
@@ -266,8 +277,17 @@ void FrameExporter::export_frame(const State& state) {
       << m.controllable_pose.z << "," << m.controllable_pose.theta;
   for (double f : m.fraction_in) row << "," << f;
   row << "," << m.spilled << "\n";
-  csv_ << row.str() << std::flush;  // whole rows only: an interrupted run leaves a valid CSV
-  if (!csv_) throw std::runtime_error(directory_ + "/measure.csv: write failed");
+  const std::string text = row.str();
+  ssize_t n = -1;
+  do n = ::write(csv_fd_, text.data(), text.size());
+  while (n < 0 && errno == EINTR);
+  if (n != static_cast<ssize_t>(text.size())) {  // a full disk: drop the part of the row that got out
+    const int error = n < 0 ? errno : ENOSPC;
+    const bool cut = ::ftruncate(csv_fd_, csv_bytes_) == 0;
+    throw std::runtime_error(csv_path_ + ": write failed: " + std::strerror(error) +
+                             (cut ? " (the rows before it are kept)" : " (and its last row could not be cut off)"));
+  }
+  csv_bytes_ += n;
   ++frames_;
 }
 

@@ -47,10 +47,16 @@ Frame read_ply_frame(const std::string& path);
 Frame parse_ply_frame(std::string_view bytes, const std::string& source);
 
 // Writes DIR/frame_<step>.ply every `every` steps (and the initial state), and one row per
-// frame to DIR/measure.csv: step,time,x,z,theta,in_<name>...,spilled.
+// frame to DIR/measure.csv: step,time,x,z,theta,in_<name>...,spilled. The header is
+// written atomically and each row appended with one write(2), cut back to the last whole
+// row when that write fails (a full disk): an interrupted run leaves a valid CSV, never a
+// half row. (Rewriting the table per row would cost a quadratic amount of writing.)
 class FrameExporter {
  public:
   FrameExporter(std::string directory, const Model& model, int every);
+  ~FrameExporter();
+  FrameExporter(const FrameExporter&) = delete;
+  FrameExporter& operator=(const FrameExporter&) = delete;
   // Exports if state.step is 0 or a multiple of `every`.
   void maybe_export(const State& state);
   void export_frame(const State& state);
@@ -61,7 +67,9 @@ class FrameExporter {
   const Model& model_;
   int every_ = 1;
   int frames_ = 0;
-  std::ofstream csv_;
+  std::string csv_path_;
+  int csv_fd_ = -1;
+  std::int64_t csv_bytes_ = 0;  // the whole rows written so far
 };
 
 std::string frame_file_name(std::int64_t step);

@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
+#include "engine/csv.hpp"
 #include "engine/frames.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
@@ -80,6 +83,29 @@ TEST(FrameLimits, ASymlinkLoopAmongTheFramesIsBadInput) {
   const auto r = testing::run_command(testing::decant_binary() + " render --frames " + (dir / "frames").string() +
                                       " --out " + (dir / "out").string() + " --quiet");
   testing::expect_bad_input(r, {"loop.ply", "cannot read"});
+}
+
+// Reproducer: on a full disk `simulate --export` left measure.csv ending in a half row
+// ("177,1.76999996", no newline). The disk is "full" here by the file-size limit
+// (ulimit -f, SIGXFSZ ignored): the write that crosses it fails like ENOSPC.
+TEST(FrameLimits, AFullDiskLeavesMeasureCsvWithWholeRowsOnly) {
+  const TempDir dir("full-disk");
+  nlohmann::json scene = testing::shipped_scene();
+  scene["fluid_blocks"] = nlohmann::json::parse(R"([{"min": [-0.02, -0.02, 0.03], "max": [0.02, 0.02, 0.05]}])");
+  const std::string path = testing::write_text(dir / "small.json", scene.dump());
+  const std::string out = (dir / "out").string();
+  const auto r = testing::run_command("bash -c \"trap '' XFSZ; ulimit -f 4; exec " + testing::decant_binary() +
+                                      " simulate " + path + " --steps 300 --export-every 1 --quiet --export " + out +
+                                      "\"");
+  EXPECT_NE(r.exit_code, 0) << "4 KiB cannot hold 300 rows: " << r.output;
+  EXPECT_NE(r.output.find("measure.csv: write failed"), std::string::npos) << r.output;
+  std::ifstream in(dir / "out" / "measure.csv", std::ios::binary);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(csv.size(), 1000u) << "the rows before the full disk are kept";
+  EXPECT_EQ(csv.back(), '\n') << "the last row is whole";
+  const CsvTable table = parse_csv(csv, "measure.csv");  // every row has every column
+  EXPECT_GT(table.rows.size(), 10u);
+  EXPECT_EQ(table.rows.back()[0], static_cast<double>(table.rows.size() - 1)) << "rows are steps 0, 1, 2, ...";
 }
 
 }  // namespace

@@ -38,7 +38,12 @@ ArgParser& ArgParser::positional(const std::string& name, const std::string& hel
 
 ArgParser& ArgParser::option(const std::string& name, const std::string& metavar, const std::string& help,
                              std::string* out) {
-  options_.push_back({name, metavar, help, [out](const std::string& v) { *out = v; }});
+  // An empty value is never meant (`--export ""` from an unset shell variable was ignored
+  // as if the option were not given): refused, like a malformed number.
+  options_.push_back({name, metavar, help, [out, name, metavar](const std::string& v) {
+                        if (v.empty()) throw UsageError("--" + name + ": expected " + metavar + ", got an empty string");
+                        *out = v;
+                      }});
   return *this;
 }
 

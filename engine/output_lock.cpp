@@ -1,6 +1,7 @@
 #include "engine/output_lock.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -37,6 +38,39 @@ pid_t recorded_holder(int fd) {
   pid_t pid = 0;
   if (n > 0) std::from_chars(text, text + n, pid);
   return pid;
+}
+
+// The PID in the name of a temporary of write_file_atomically, "<target>.tmp.<pid>.<n>",
+// or 0 when `name` is not one.
+pid_t temporary_writer(const std::string& name) {
+  const std::size_t n_at = name.rfind('.');
+  if (n_at == std::string::npos || n_at == 0) return 0;
+  const std::size_t pid_at = name.rfind('.', n_at - 1);
+  if (pid_at == std::string::npos || pid_at < 4 || name.compare(pid_at - 4, 4, ".tmp") != 0) return 0;
+  const auto digits = [&](std::size_t from, std::size_t to) {
+    return to > from && name.find_first_not_of("0123456789", from) >= to;
+  };
+  if (!digits(pid_at + 1, n_at) || !digits(n_at + 1, name.size())) return 0;
+  pid_t pid = 0;
+  std::from_chars(name.data() + pid_at + 1, name.data() + n_at, pid);
+  return pid;
+}
+
+// Removes the temporaries that writers killed mid-write (SIGKILL, a full disk) left in the
+// folder and its subfolders (models/, frames/): their writer is gone, so nobody will rename
+// or remove them. A live writer's (another process of an MPI run) is left alone.
+void remove_stale_temporaries(const fs::path& folder, int depth) {
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& path = it->path();
+    std::error_code type_ec;
+    if (it->is_directory(type_ec) && !it->is_symlink(type_ec)) {
+      if (depth > 0) remove_stale_temporaries(path, depth - 1);
+      continue;
+    }
+    const pid_t pid = temporary_writer(path.filename().string());
+    if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove(path, type_ec);
+  }
 }
 
 }  // namespace
@@ -82,6 +116,7 @@ OutputLock::OutputLock(const std::string& directory) : directory_(directory) {
   }
   held_locks()[key] = {fd, 1};
   key_ = key;
+  remove_stale_temporaries(key, 2);
 }
 
 OutputLock::OutputLock(OutputLock&& other) noexcept

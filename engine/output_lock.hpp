@@ -30,6 +30,8 @@ class OutputLock {
  public:
   // Creates the folder if needed and takes its lock without waiting. Within one process
   // the lock is shared: a library call may lock the folder its caller already holds.
+  // Taking it removes the temporaries (NAME.tmp.PID.N) of writers that died mid-write,
+  // in the folder and two levels of subfolders.
   explicit OutputLock(const std::string& directory);
   ~OutputLock();
   OutputLock(OutputLock&& other) noexcept;

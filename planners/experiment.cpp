@@ -20,6 +20,7 @@
 #include "engine/input_limits.hpp"
 #include "engine/json_fields.hpp"
 #include "engine/output_lock.hpp"
+#include "engine/scene.hpp"
 #include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
 #include "planners/goal_pool.hpp"
@@ -388,6 +389,65 @@ class SeedExperiment {
     } else {
       write_file_atomically(config_path.string(), config_json);
     }
+    check_scene_unchanged();
+  }
+
+  // The configuration names the scene by path only: a resumed run whose scene file changed
+  // since (other physics, other glasses) would mix the old and the new. DIR/scene.json keeps
+  // the scene as read when the experiment started; a resume compares its content.
+  void check_scene_unchanged() {
+    const std::string current = scene_to_json(load_scene_file(config_.scene));
+    const fs::path stored_path = dir_ / "scene.json";
+    if (fs::exists(stored_path)) {
+      const json stored = json::parse(file_text(stored_path), nullptr, false);
+      std::vector<std::string> changes;
+      scene_changes(stored, json::parse(current), "", changes);
+      if (!changes.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < changes.size() && i < 5; ++i) list.append(i ? "; " : "").append(changes[i]);
+        if (changes.size() > 5) list.append("; and " + std::to_string(changes.size() - 5) + " more");
+        throw std::invalid_argument(config_.scene + ": the scene changed since the experiment in " + dir_.string() +
+                                    " started (" + list + "; the scene then is in " + stored_path.string() +
+                                    "); restore it or use another --out");
+      }
+    }
+    if (!fs::exists(stored_path) || file_text(stored_path) != current)
+      write_file_atomically(stored_path.string(), current);
+  }
+
+  static std::string file_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  // The JSON paths where `now` differs from `then`, each "path: then -> now".
+  static void scene_changes(const json& then, const json& now, const std::string& path,
+                            std::vector<std::string>& out) {
+    if (then.is_object() && now.is_object()) {
+      for (auto it = then.begin(); it != then.end(); ++it)
+        scene_changes(it.value(), now.contains(it.key()) ? now[it.key()] : json(),
+                      path.empty() ? it.key() : path + "." + it.key(), out);
+      for (auto it = now.begin(); it != now.end(); ++it)
+        if (!then.contains(it.key())) scene_changes(json(), it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
+    } else if (then.is_array() && now.is_array() && then.size() == now.size() &&
+               !(then.size() == 3 && then[0].is_number())) {
+      for (std::size_t i = 0; i < then.size(); ++i)
+        scene_changes(then[i], now[i], path + "[" + std::to_string(i) + "]", out);
+    } else if (then != now) {
+      out.push_back(path + ": " + leaf_text(then) + " then, " + leaf_text(now) + " now");
+    }
+  }
+
+  // A scene value as its file would say it: its floats in their shortest form (0.1).
+  static std::string leaf_text(const json& v) {
+    if (v.is_null()) return "absent";
+    if (v.is_number_float()) return format_number(static_cast<float>(v.get<double>()));
+    if (!v.is_array()) return v.dump();
+    std::string text = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) text.append(i ? ", " : "").append(leaf_text(v[i]));
+    return text + "]";
   }
 
   // A line in log.txt and, through the observer, on the console (prefixed by the seed's

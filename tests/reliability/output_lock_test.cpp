@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "engine/output_lock.hpp"
@@ -103,6 +105,74 @@ TEST(OutputLock, AResumedExperimentMayChangeOnlyTheThreadCount) {
   EXPECT_NE(text.str().find("threads: 2 in config.json, 1 now"), std::string::npos) << text.str();
   config.seed = 7;  // any other change is still refused
   EXPECT_THROW(planning::run_experiment(config, dir.path.string(), testing::built_plugins()), std::invalid_argument);
+}
+
+// Reproducer: an interrupted experiment resumed after its scene file's physics changed
+// (viscosity 0.1 -> 0.9, gravity -9.8 -> -30) mixed the old and the new physics, exit 0.
+// The scene's content is kept in DIR/scene.json and a resume names what changed.
+TEST(OutputLock, AResumeAfterTheSceneFileChangedIsRefusedNamingTheChange) {
+  const TempDir dir("scene-changed");
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream("tests/planners/small_pour.json"));
+  const std::string scene_path = testing::write_text(dir / "scene-in.json", scene.dump());
+  planning::ExperimentConfig config = planning::default_experiment_config();
+  config.scene = scene_path;
+  config.collect_f = 4;
+  config.planner.samples_per_skill = 10;
+  config.planner.max_expansions = 10;
+  config.execution.settle_steps = 5;
+  planning::ExperimentObserver interrupt;
+  interrupt.advance = [](int, const std::string&) { throw std::runtime_error("interrupted"); };
+  const std::string out = (dir / "out").string();
+  EXPECT_THROW(planning::run_experiment(config, out, testing::built_plugins(), interrupt), std::runtime_error);
+  ASSERT_TRUE(std::filesystem::exists(dir / "out" / "scene.json"));
+  // The same scene written differently (whitespace, key order) is the same scene.
+  testing::write_text(scene_path, scene.dump(4));
+  EXPECT_THROW(planning::run_experiment(config, out, testing::built_plugins(), interrupt), std::runtime_error);
+  scene["solver"]["viscosity"] = 0.9;
+  scene["solver"]["gravity"] = {0, 0, -30};
+  testing::write_text(scene_path, scene.dump());
+  try {
+    planning::run_experiment(config, out, testing::built_plugins(), interrupt);
+    ADD_FAILURE() << "a resume on a changed scene was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(scene_path + ": the scene changed since the experiment in"), std::string::npos) << what;
+    EXPECT_NE(what.find("solver.viscosity: 0.1 then, 0.9 now"), std::string::npos) << what;
+    EXPECT_NE(what.find("solver.gravity: [0, 0, -9.8] then, [0, 0, -30] now"), std::string::npos) << what;
+  }
+}
+
+// Reproducer: a writer killed mid-write left 0-byte NAME.tmp.PID.N files that were never
+// removed. Taking a folder's lock removes those of writers that are gone.
+TEST(OutputLock, TakingTheLockRemovesTheTemporariesOfKilledWriters) {
+  const TempDir dir("stale-temporaries");
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ASSERT_GT(gone, 0);
+  ::waitpid(gone, nullptr, 0);  // reaped: its PID names no process now
+  std::filesystem::create_directories(dir / "models");
+  const std::string dead = ".tmp." + std::to_string(gone) + ".3";
+  const std::string live = ".tmp." + std::to_string(::getppid()) + ".0";
+  for (const std::string& name : {"results.json" + dead, "models/manifest.json" + dead, "models/a.model" + live,
+                                  std::string("notes.tmp.txt"), std::string("x.tmp.12a.1")})
+    testing::write_text(dir / name, "");
+  { const OutputLock lock(dir.path.string()); }
+  EXPECT_FALSE(std::filesystem::exists(dir / ("results.json" + dead)));
+  EXPECT_FALSE(std::filesystem::exists(dir / ("models/manifest.json" + dead)));
+  EXPECT_TRUE(std::filesystem::exists(dir / ("models/a.model" + live)));  // its writer may still be running
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.tmp.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "x.tmp.12a.1"));
+}
+
+// Reproducer: `--save-state ""` and `--export ""` (an unset shell variable) were ignored as
+// if not given, exit 0 with nothing written.
+TEST(OutputLock, AnEmptyOutputPathIsRefusedNamingTheOption) {
+  const std::string decant = testing::decant_binary();
+  for (const char* option : {"--export", "--save-state"})
+    testing::expect_bad_input(
+        testing::run_command(decant + " simulate scenes/pour_water.json --steps 1 --quiet " + option + " ''"),
+        {std::string(option) + ": expected", "got an empty string"});
+  testing::expect_bad_input(testing::run_command(decant + " experiment --out ''"), {"--out: expected"});
 }
 
 TEST(OutputLock, AnUnwritableOutputIsExitTwoInEveryCommand) {

@@ -56,7 +56,7 @@ class FluidSurface {
  public:
   static constexpr int kBandRows = 16;
   // Depth of a pixel without water (view depth, m): finite, so that a weight of 0 times it
-  // is 0 in the filter, and large enough that its square over the range is infinite.
+  // is 0 in the filter, and far beyond the range kernel, so that it weighs 0 beside water.
   static constexpr float kNone = 1e18f;
 
   FluidSurface();

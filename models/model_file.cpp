@@ -1,5 +1,10 @@
 #include "models/model_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -182,17 +187,65 @@ ModelFileContents parse_model_file(std::string_view file, const std::string& sou
   return {kind, std::string(file.substr(kModelFileHeaderSize, static_cast<std::size_t>(payload_length)))};
 }
 
+namespace {
+
+// Appends up to `size` bytes read from `fd` to `out` (fewer at its end), growing `out` by
+// at most 1 MiB at a time: a pipe that ends early never costs the length it announced.
+void read_up_to(int fd, std::string& out, std::size_t size, const std::string& path) {
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  for (std::size_t left = size; left > 0;) {
+    const std::size_t start = out.size(), want = std::min(left, kChunk);
+    out.resize(start + want);
+    ssize_t n = -1;
+    do n = ::read(fd, out.data() + start, want);
+    while (n < 0 && errno == EINTR);
+    if (n < 0) {
+      const std::string why = system_error(path + ": cannot read the model file");
+      ::close(fd);
+      throw ModelFileError(why);
+    }
+    out.resize(start + static_cast<std::size_t>(n));
+    if (n == 0) break;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
 ModelFileContents read_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelFileError(system_error(path + ": cannot open the model file"));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size < 0) throw ModelFileError(path + ": cannot read the model file");
-  // The file's own length bounds what is read (a device reports 0 and is refused as empty).
-  std::string file(static_cast<std::size_t>(size), '\0');
-  in.read(file.data(), static_cast<std::streamsize>(file.size()));
-  if (!in) throw ModelFileError(path + ": cannot read the model file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ModelFileError(system_error(path + ": cannot open the model file"));
+  struct stat info {};
+  if (::fstat(fd, &info) == 0 && S_ISDIR(info.st_mode)) {
+    ::close(fd);
+    throw ModelFileError(path + ": is a folder, not a model file");
+  }
+  // The header first: a file that is not a model, or announces more than the limit or
+  // than it holds, is refused before its body is read (a 10 GiB file cost 10 GiB).
+  std::string file;
+  read_up_to(fd, file, kModelFileHeaderSize, path);
+  if (file.size() >= sizeof kModelFileMagic && std::memcmp(file.data(), kModelFileMagic, sizeof kModelFileMagic) != 0) {
+    ::close(fd);
+    throw ModelFileError(path + ": not a decant model file (bad magic)");
+  }
+  if (file.size() == kModelFileHeaderSize && std::memcmp(file.data(), kModelFileMagic, sizeof kModelFileMagic) == 0) {
+    const auto payload_length = load_little_endian<std::uint64_t>(file.data() + 16);
+    const bool regular = S_ISREG(info.st_mode);
+    const std::uint64_t held = regular && static_cast<std::uint64_t>(info.st_size) >= kModelFileHeaderSize
+                                   ? static_cast<std::uint64_t>(info.st_size) - kModelFileHeaderSize
+                                   : 0;
+    if (payload_length > kModelFileMaxBytes) {
+      ::close(fd);
+      throw ModelFileError(path + ": the header announces " + std::to_string(payload_length) +
+                           " payload bytes, more than the " + std::to_string(kModelFileMaxBytes >> 20) +
+                           " MiB limit of a model file (corrupted or forged)");
+    }
+    // Up to the announced length and one byte more (so trailing bytes are still seen),
+    // and never past a regular file's own end.
+    const std::uint64_t wanted = payload_length + kModelFileChecksumSize + 1;
+    read_up_to(fd, file, static_cast<std::size_t>(regular ? std::min(held, wanted) : wanted), path);
+  }
+  ::close(fd);
   return parse_model_file(file, path);
 }
 

@@ -36,6 +36,8 @@ std::string_view model_file_kind_name(ModelFileKind kind);
 inline constexpr char kModelFileMagic[8] = {'D', 'E', 'C', 'A', 'N', 'T', 'M', 'L'};
 inline constexpr std::uint32_t kModelFileVersion = 1;
 inline constexpr std::size_t kModelFileHeaderSize = 24, kModelFileChecksumSize = 8;
+// The largest payload read: a forged length cannot make a reader hold more.
+inline constexpr std::uint64_t kModelFileMaxBytes = std::uint64_t{4096} << 20;
 
 std::uint64_t fnv1a64(std::string_view bytes);
 
@@ -94,7 +96,8 @@ struct ModelFileContents {
   ModelFileKind kind;
   std::string payload;
 };
-// Reads and validates a whole model file (magic, version, kind, length, checksum).
+// Reads and validates a whole model file (magic, version, kind, length, checksum). The
+// header is read and checked first; a folder is refused before anything is read.
 ModelFileContents read_model_file(const std::string& path);
 // The same checks on a model file's bytes; `source` names it in messages.
 ModelFileContents parse_model_file(std::string_view file, const std::string& source);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "engine/plugin/registry.hpp"
 #include "models/model_file.hpp"
@@ -76,6 +77,30 @@ TEST(ForgedModels, ANonFinitePredictionOfALoadedModelIsBlamedOnTheFile) {
   EXPECT_GT(refused_at_prediction + finite, 0);
   std::printf("forged windows: %d refused at load, %d refused at prediction, %d finite\n", refused_at_load,
               refused_at_prediction, finite);
+}
+
+// Reproducers: `ml predict/info` read a whole model file before checking its magic (a 10 GiB
+// sparse file cost 10.5 GB), and a folder as a model file was std::bad_alloc, exit 1.
+TEST(ForgedModels, TheHeaderIsCheckedBeforeTheBodyIsRead) {
+  const TempDir dir("model-header");
+  const std::string decant = testing::decant_binary();
+  std::filesystem::create_directories(dir / "folder.model");
+  testing::expect_bad_input(testing::run_command(decant + " ml info " + (dir / "folder.model").string()),
+                            {"folder.model: is a folder, not a model file"});
+  // 1 TiB of holes: more than any memory, so only reading the header first can answer.
+  const std::string huge = testing::write_text(dir / "huge.model", "NOTAMODEL");
+  std::filesystem::resize_file(huge, std::uintmax_t{1} << 40);
+  testing::expect_bad_input(testing::run_command(decant + " ml info " + huge), {"huge.model: not a decant model file (bad magic)"});
+  // A valid header announcing more than the limit is refused by its length, also unread.
+  std::string header(kModelFileMagic, sizeof kModelFileMagic);
+  const std::uint32_t version = kModelFileVersion, kind = static_cast<std::uint32_t>(ModelFileKind::ColumnModel);
+  const std::uint64_t length = (std::uint64_t{1} << 40) - kModelFileHeaderSize - kModelFileChecksumSize;
+  header.append(reinterpret_cast<const char*>(&version), 4).append(reinterpret_cast<const char*>(&kind), 4);
+  header.append(reinterpret_cast<const char*>(&length), 8);
+  const std::string announced = testing::write_text(dir / "announced.model", header);
+  std::filesystem::resize_file(announced, std::uintmax_t{1} << 40);
+  testing::expect_bad_input(testing::run_command(decant + " ml info " + announced),
+                            {"announced.model: the header announces 1099511627744 payload bytes, more than the 4096 MiB"});
 }
 
 }  // namespace

@@ -19,7 +19,9 @@ std::size_t input_file_limit(std::size_t default_bytes) {
   std::size_t mib = 0;
   const char* end = text + std::strlen(text);
   const auto [ptr, ec] = std::from_chars(text, end, mib);
-  if (ec != std::errc() || ptr != end || mib > (std::size_t{1} << 20)) return default_bytes;  // at most 1 TiB
+  if (ec != std::errc() || ptr != end || mib > (std::size_t{1} << 20))  // at most 1 TiB
+    throw InputFileError("environment", std::string("DECANT_MAX_INPUT_MB: expected a whole number of MiB from 0 to "
+                                                    "1048576, got '") + text + "'");
   return std::max(default_bytes, mib * limits::kMiB);
 }
 

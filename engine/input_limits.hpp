@@ -56,7 +56,7 @@ class InputFileError : public std::runtime_error {
 };
 
 // The limit for one kind of text input in bytes, raised by DECANT_MAX_INPUT_MB when set to
-// a larger whole number of MiB.
+// a larger whole number of MiB; any other text in it is an InputFileError naming it.
 std::size_t input_file_limit(std::size_t default_bytes);
 
 // The whole file, read in chunks; a file (or pipe, or device) holding more than

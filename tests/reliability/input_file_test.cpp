@@ -33,6 +33,21 @@ TEST(InputFile, AFileOverItsLimitIsRefusedBeforeItIsRead) {
   ::unsetenv("DECANT_MAX_INPUT_MB");
 }
 
+// Reproducer: a malformed DECANT_MAX_INPUT_MB ("64M", "-1", "") was silently ignored, so a
+// user who meant to raise a limit got the default and a refusal that blamed the file.
+TEST(InputFile, AMalformedLimitVariableIsBadInputNamingIt) {
+  for (const char* text : {"64M", "-1", "1.5", "99999999999"}) {
+    ::setenv("DECANT_MAX_INPUT_MB", text, 1);
+    EXPECT_THROW(input_file_limit(limits::kJsonFileBytes), InputFileError) << text;
+  }
+  ::setenv("DECANT_MAX_INPUT_MB", "64M", 1);
+  testing::expect_bad_input(testing::run_command(testing::decant_binary() + " simulate scenes/pour_water.json --steps 1"),
+                            {"DECANT_MAX_INPUT_MB: expected a whole number of MiB from 0 to 1048576, got '64M'"});
+  ::setenv("DECANT_MAX_INPUT_MB", "", 1);  // empty: unset
+  EXPECT_EQ(input_file_limit(limits::kJsonFileBytes), limits::kJsonFileBytes);
+  ::unsetenv("DECANT_MAX_INPUT_MB");
+}
+
 TEST(InputFile, ADeviceWithoutEndIsReadOnlyUpToTheLimit) {
   EXPECT_THROW(read_input_file("/dev/zero", limits::kMiB, "a scene"), InputFileError);
   const TempDir dir("input-file-folder");

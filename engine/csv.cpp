@@ -91,8 +91,13 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
       have_header = true;
       continue;
     }
+    // Rows are named as every reader of a table names them (actions, `ml fit`): the data
+    // row counted from 1, with its line in the file for an editor.
+    const auto where = [&] {
+      return "data row " + std::to_string(table.rows.size() + 1) + " (line " + std::to_string(line_number) + ")";
+    };
     if (cells.size() != table.columns.size())
-      throw CsvError(source + ": row " + std::to_string(line_number) + ": expected " +
+      throw CsvError(source + ": " + where() + ": expected " +
                      std::to_string(table.columns.size()) + " values, found " + std::to_string(cells.size()));
     std::vector<double> row(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -103,10 +108,10 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
       if (!cell.empty() && *begin == '+') ++begin;
       auto [ptr, ec] = std::from_chars(begin, end, value);
       if (cell.empty() || ec != std::errc() || ptr != end)
-        throw CsvError(source + ": row " + std::to_string(line_number) + ", column '" + table.columns[c] +
+        throw CsvError(source + ": " + where() + ", column '" + table.columns[c] +
                        "': not a number: '" + cell + "'");
       if (!std::isfinite(value))
-        throw CsvError(source + ": row " + std::to_string(line_number) + ", column '" + table.columns[c] +
+        throw CsvError(source + ": " + where() + ", column '" + table.columns[c] +
                        "': value is " + cell + " (NaN and infinity are not allowed)");
       row[c] = value;
     }

@@ -123,7 +123,8 @@ TEST_F(MlCommand, BadInputExitsTwoNamingTheProblem) {
             0);
   std::ofstream(dir.file("nan.csv")) << "a,b,c\n0.1,0.2,0.3\n0.1,nan,0.3\n";
   EXPECT_EQ(decant_ml("predict --model " + q("m.model") + " --data " + q("nan.csv") + " --out " + q("p.csv"), &out), 2);
-  EXPECT_NE(out.find("row 3, column 'b'"), std::string::npos) << out;
+  // Named as `ml fit` and the actions reader name a row: its data row, with its line.
+  EXPECT_NE(out.find("nan.csv: data row 2 (line 3), column 'b'"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
 
   std::filesystem::resize_file(dir.file("m.model"), 100);

@@ -67,6 +67,23 @@ TEST(TableLimits, BinaryContentIsRefusedNamingTheLine) {
   }
 }
 
+// Reproducer: one CSV row was "row 2" to the CSV reader and "data row 1" to the actions
+// reader and `ml fit`. Every reader now names the data row (with its line).
+TEST(TableLimits, ARowHasOneNumberInEveryMessage) {
+  const auto message = [](const std::string& text) {
+    try {
+      parse_csv(text, "t.csv");
+    } catch (const CsvError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("a,b\n1,2\n\n3,x\n").find("t.csv: data row 2 (line 4), column 'b': not a number"), std::string::npos)
+      << message("a,b\n1,2\n\n3,x\n");
+  EXPECT_NE(message("a,b\n1,2,3\n").find("t.csv: data row 1 (line 2): expected 2 values, found 3"), std::string::npos);
+  EXPECT_NE(refusal("step,dx,dz,dtheta\n0,0,0,0\n").find("hostile.csv: data row 1, column 'step'"), std::string::npos);
+}
+
 TEST(TableLimits, SimulateRefusesRowsItCouldNeverRunAndSaysWhichRowsItSkips) {
   const TempDir dir("table-limits");
   const std::string far = testing::write_text(dir / "far.csv", "step,dx,dz,dtheta\n4294967297,0,0.001,0\n");

@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "engine/frames.hpp"
 #include "engine/input_limits.hpp"
+#include "engine/plugin/scene_info.hpp"
 #include "engine/scene.hpp"
 #include "engine/snapshot.hpp"
 
@@ -281,6 +282,9 @@ void bind_engine(py::module_& m) {
       .def_property_readonly("steps", [](const PySimulation& self) { return self.engine().state().step; },
                              "Time steps taken since the scene's initial state.")
       .def_property_readonly("threads", [](const PySimulation& self) { return self.engine().threads(); })
+      .def_property_readonly("scene_info",
+                             [](const PySimulation& self) { return to_python(plugin::make_scene_info(self.engine().model())); },
+                             "decant.SceneInfo: the scene's facts as a skill sees them (containers, bounds, limits).")
       .def_property_readonly("scene", [](const PySimulation& self) { return self.engine().model().scene(); })
       .def_property_readonly("time_step",
                              [](const PySimulation& self) { return as_written(self.engine().model().solver().time_step); },

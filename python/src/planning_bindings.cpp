@@ -147,21 +147,26 @@ void bind_planning(py::module_& m) {
   py::class_<planning::Task, std::shared_ptr<planning::Task>>(
       m, "Task", "A goal of a registered task (a plugin; built in: box-at-location, goal (x_d, z_d), and "
                  "water-in-box, goal V), with the task's options from the experiment's configuration.")
-      .def(py::init([](const std::string& task, const py::object& goal, const py::object& config) {
-             return make_task(task, goal_from_python(goal), config_from_python(config));
+      .def(py::init([](const std::string& task, const py::object& goal, const py::object& config,
+                       const py::object& scene) {
+             const Model* model = scene.is_none() ? nullptr : &simulation_arg(scene, "Task: scene").engine().model();
+             return make_task(task, goal_from_python(goal), config_from_python(config), model);
            }),
-           py::arg("task"), py::arg("goal"), py::arg("config") = py::none(),
+           py::arg("task"), py::arg("goal"), py::arg("config") = py::none(), py::arg("scene") = py::none(),
            "task: a registered task's name, e.g. 'box-at-location' or 'water-in-box'; goal: its goal values, "
            "e.g. (x_d, z_d) in m or the share V; config: an experiment configuration (dict or path) whose "
-           "tasks.options set the tolerances, spill limit and pour point.")
+           "tasks.options set the tolerances, spill limit and pour point; scene: the decant.Simulation whose "
+           "scene the task sees (default: the configuration's scene).")
       .def_static(
           "sample",
-          [](const std::string& task, const py::object& seed, const py::object& config_value) {
+          [](const std::string& task, const py::object& seed, const py::object& config_value,
+             const py::object& scene) {
             const std::uint64_t s = seed_arg(seed, "Task.sample: seed");
+            const Model* model = scene.is_none() ? nullptr : &simulation_arg(scene, "Task.sample: scene").engine().model();
             const ExperimentConfig config = config_from_python(config_value);
-            return std::make_shared<planning::Task>(task_set(config).sampled(task, s));
+            return std::make_shared<planning::Task>(task_set(config, model).sampled(task, s));
           },
-          py::arg("task"), py::arg("seed"), py::arg("config") = py::none(),
+          py::arg("task"), py::arg("seed"), py::arg("config") = py::none(), py::arg("scene") = py::none(),
           "A goal drawn as the experiment draws them: by the task, from its goal region, with this seed.")
       .def_property_readonly("name", &planning::Task::name)
       .def_property_readonly("goal", [](const planning::Task& t) { return py::tuple(py::cast(t.goal())); })

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -56,7 +57,25 @@ bool block_hits_walls(const FluidBlockDef& block, const ContainerDef& c) {
   return false;
 }
 
+// Whether an upright container's cavity holds the block to within a spacing of its floor
+// and of all four walls: a start with nowhere to flow but up.
+bool block_fills_cavity(const FluidBlockDef& block, const ContainerDef& c, float spacing) {
+  if (c.angle != 0) return false;
+  const Box in = c.shape().cavity();
+  const Vec3 o = c.position;
+  return block.min.x <= o.x + in.min.x + spacing && block.max.x >= o.x + in.max.x - spacing &&
+         block.min.y <= o.y + in.min.y + spacing && block.max.y >= o.y + in.max.y - spacing &&
+         block.min.z <= o.z + in.min.z + spacing;
+}
+
 }  // namespace
+
+std::int64_t deepest_filled_start(const SolverSettings& s) {
+  const double g = std::sqrt(s.gravity.x * s.gravity.x + s.gravity.y * s.gravity.y + s.gravity.z * s.gravity.z);
+  const double dt = s.time_step / std::max(1, s.substeps);
+  if (s.density_tolerance > 0 || g == 0) return std::numeric_limits<std::int64_t>::max();
+  return static_cast<std::int64_t>(s.iterations * std::sqrt(kFilledStartLimit * s.particle_spacing / (g * dt * dt)));
+}
 
 SceneDef parse_scene_json(const std::string& text, const std::string& source) {
   const json root = parse_json_text(text, source);
@@ -175,6 +194,9 @@ void validate_scene(const SceneDef& scene) {
   // Ranges in which the solver is meant to work; each stops a value that breaks it (a
   // time step of 1e30 or 1e-39, a cohesion of 1e30 drive positions to infinity).
   check_settings(f, "solver.", s);
+  if (s.density_tolerance > 0 && s.max_iterations < s.iterations)
+    throw SceneError(f, "solver.max_iterations",
+                     "must be at least `iterations` (" + std::to_string(s.iterations) + ") with `density_tolerance` set");
   const BoundsDef& b = scene.bounds;
   check_settings(f, "bounds.", b, s.particle_spacing);
   if (!(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z))
@@ -238,6 +260,18 @@ void validate_scene(const SceneDef& scene) {
     for (const ContainerDef& c : scene.containers)
       if (block_hits_walls(blk, c))
         throw SceneError(f, at, "block intersects a wall of container '" + c.name + "'");
+    // Fixed Jacobi iterations carry a column's weight only as fast as they propagate it: a
+    // block filling a glass deeper than that starts with a burst (scenes/README.md).
+    for (const ContainerDef& c : scene.containers) {
+      const std::int64_t layers = fluid_block_lattice(blk, s.particle_spacing)[2], most = deepest_filled_start(s);
+      if (block_fills_cavity(blk, c, s.particle_spacing) && layers > most)
+        throw SceneError(f, at,
+                         "fills container '" + c.name + "' to its walls " + std::to_string(layers) +
+                             " layers deep; with " + std::to_string(s.iterations) +
+                             " fixed iterations per substep water so started holds at most " + std::to_string(most) +
+                             " layers at rest (deeper, it bursts): set solver.density_tolerance (e.g. 0.001) or "
+                             "raise solver.iterations or solver.substeps");
+    }
     // Overlapping blocks would seed particles on top of each other, which explode apart.
     for (std::size_t j = 0; j < i; ++j)
       if (boxes_overlap(blk, scene.fluid_blocks[j]))

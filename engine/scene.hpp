@@ -27,7 +27,12 @@ namespace decant {
   X(int, substeps, 2, Field::optional, Range::closed(1, 100), "",                                                      \
     "PBF solves per time step; the container pose is interpolated over them")                                          \
   X(int, iterations, 4, Field::optional, Range::closed(1, 100), "",                                                    \
-    "density-constraint iterations per substep")                                                                       \
+    "density-constraint iterations per substep (the least when `density_tolerance` is set)")                          \
+  X(float, density_tolerance, 0.0f, Field::optional, Range::closed(0, 0.1), "",                                        \
+    "0: `iterations` per substep. Above 0: iterate on until the mean compression is below it, as SPlisHSPlasH's "     \
+    "pressure solvers do (0.0001 is their 0.01%), up to `max_iterations`")                                             \
+  X(int, max_iterations, 100, Field::optional, Range::closed(1, 1000), "",                                             \
+    "the most iterations per substep with `density_tolerance` (their 100)")                                            \
   X(float, particle_spacing, 0.01815f, Field::optional, Range::closed(1e-3, 1), "m",                                   \
     "the seeding lattice and rest distance (0.55 × the kernel radius)")                                                \
   X(float, smoothing_radius, 0.033f, Field::optional, Range::closed(1.75, 2.1).in_spacings(), "m",                     \
@@ -130,6 +135,12 @@ struct FluidBlockDef {
 // Lattice points per axis that make_initial_state seeds a block with (64-bit, so that a
 // huge block cannot wrap around; call on a validated scene).
 std::array<std::int64_t, 3> fluid_block_lattice(const FluidBlockDef& block, float spacing);
+// The most layers a block filling an upright container to its walls may have at these
+// settings: with fixed iterations, those for which (|g| dt^2 / s) (N / iterations)^2 stays
+// within kFilledStartLimit (dt the substep; measured, scenes/README.md); no limit with
+// `density_tolerance` or without gravity.
+inline constexpr double kFilledStartLimit = 0.4;
+std::int64_t deepest_filled_start(const SolverSettings& settings);
 
 struct SceneDef {
   SolverSettings solver;

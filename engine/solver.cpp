@@ -136,6 +136,23 @@ void run_kernel(void (*kernel)(const StepContext&, std::size_t, std::size_t), co
   parallel_blocks(c.w.n, [&](std::size_t begin, std::size_t end) { kernel(c, begin, end); });
 }
 
+// The mean over particles of max(rho / rho0 - 1, 0) after a density pass: the error
+// SPlisHSPlasH's PBF and DFSPH iterate down. Summed in fixed chunks, then in order, so that
+// it is the same number for any thread count.
+double mean_compression(Workspace& w, float rest_density) {
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunks = (w.n + kChunk - 1) / kChunk;
+  w.chunk_sums.resize(chunks);
+  parallel_over(chunks, [&](std::size_t c) {
+    double sum = 0;
+    const float inv = 1.0f / rest_density;
+    for (std::size_t i = c * kChunk, end = std::min(w.n, i + kChunk); i < end; ++i)
+      sum += std::max(w.density[i] * inv - 1.0f, 0.0f);
+    w.chunk_sums[c] = sum;
+  });
+  return w.n ? std::accumulate(w.chunk_sums.begin(), w.chunk_sums.end(), 0.0) / static_cast<double>(w.n) : 0.0;
+}
+
 // One PBF substep, with the containers moving from w.from to w.to.
 void substep(const StepContext& c) {
   Workspace& w = c.w;
@@ -174,15 +191,25 @@ void substep(const StepContext& c) {
     w.profile.neighbour_overflows += find_neighbours(model, w.to, w);
     std::fill(w.lambda_sum.begin(), w.lambda_sum.end(), 0.0f);
   }
-  for (int it = 0; it < model.solver().iterations; ++it) {
+  const SolverSettings& settings = model.solver();
+  const bool to_tolerance = settings.density_tolerance > 0;
+  const int most = to_tolerance ? std::max(settings.iterations, settings.max_iterations) : settings.iterations;
+  for (int it = 0; it < most; ++it) {
     {
       StageTimer t(w.profile, Stage::Density);
       pack_positions(w);
       run_kernel(kernels.density, c);
+      if (to_tolerance && it >= settings.iterations &&
+          mean_compression(w, model.rest_density()) <= settings.density_tolerance) {
+        // Converged: the lambdas just computed are not applied, so they are no pressure.
+        parallel_over(w.n, [&](std::size_t i) { w.lambda_sum[i] -= w.q4[i].w; });
+        break;
+      }
     }
     {
       StageTimer t(w.profile, Stage::Position);
       run_kernel(kernels.position, c);
+      ++w.profile.iterations;
     }
     {
       StageTimer t(w.profile, Stage::Collision);

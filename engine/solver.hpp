@@ -35,6 +35,7 @@ struct StageProfile {
   std::int64_t steps = 0;
   std::int64_t neighbour_overflows = 0;  // particle-substeps with neighbours left out (kNeighbourCap)
   std::int64_t collision_queries = 0;    // segments that reached Embree
+  std::int64_t iterations = 0;           // position corrections applied, summed over substeps
   void reset() { *this = StageProfile{}; }
   double total() const;
 };

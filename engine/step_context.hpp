@@ -67,6 +67,7 @@ struct Workspace {
   std::vector<Packed4> p4, q4, v4, vw4;
   std::vector<float> density;
   std::vector<float> lambda_sum;  // the substep's lambdas summed over its iterations: the pressure it applied
+  std::vector<double> chunk_sums;  // mean_compression's partial sums, one per fixed chunk of particles
   std::vector<float> wx, wy, wz;  // vorticity
   std::vector<float> scratch;
   std::vector<std::uint32_t> scratch_ids;

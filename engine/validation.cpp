@@ -315,12 +315,16 @@ SloshResult run_slosh(const SolverSettings& fluid, float length, float width, fl
   SceneDef scene = one_container(fluid, {length, width, 3 * layers * s + 0.05f}, 0, false);
   const float floor = scene.containers[0].position.z;
   scene.fluid_blocks.push_back({{-length / 2, -width / 2, floor}, {length / 2, width / 2, floor + layers * s}});
-  // Settled under gravity tilted by `tilt` (its free surface tilted), then released.
+  // Settled under gravity tilted by `tilt` (its free surface tilted), with as many
+  // iterations as a start this deep needs (scenes/README.md), then released with the
+  // settings under test.
   SceneDef tilted = scene;
   const float g = -fluid.gravity.z;
   tilted.solver.gravity = {g * std::sin(tilt), 0, -g * std::cos(tilt)};
+  while (deepest_filled_start(tilted.solver) < layers) ++tilted.solver.iterations;
   Simulation settle(tilted, 2);
   for (int k = 0; k < 150; ++k) settle.step();
+  scene.fluid_blocks.clear();  // the settled water replaces the seeding
   Simulation sim(scene, 2);
   sim.set_state(settle.state());
 

@@ -27,7 +27,7 @@ void rest_volume() {
   };
   for (const Case& c : {Case{0.01f, kPaperRatio, 0, 7}, Case{0.01815f, kPaperRatio, 0, 6}, Case{0.01f, 2.0f, 0, 7},
                         Case{0.01815f, 2.0f, 0, 6}, Case{0.01f, kPaperRatio, 0.3f, 7}, Case{0.01f, kPaperRatio, 0, 15},
-                        Case{0.005f, kPaperRatio, 0, 14}}) {
+                        Case{0.005f, kPaperRatio, 0, 11}}) {
     const float side = c.tilt == 0 ? std::round(0.2f / c.s) * c.s : 0.2f;
     Simulation sim(glass_at_rest(paper_fluid(c.s, c.ratio), {side, side, 0.3f}, c.layers, c.tilt), 2);
     for (int k = 0; k < 200; ++k) sim.step();
@@ -38,39 +38,51 @@ void rest_volume() {
   }
 }
 
+// Blocks deeper than fixed iterations may start filled (engine/scene.hpp's
+// deepest_filled_start) run iterated to a 0.1% mean compression instead.
 void filled_to_walls() {
   std::printf("\n## A 0.2 m glass filled to its walls, 0.3 m high, 1 s\n\n");
-  std::printf("| spacing | h / spacing | water depth | layers | jitter | escaped | max speed after 0.1 s | "
-              "list overflows |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| spacing | h / spacing | water depth | layers | fixed-iteration limit | solver | jitter | escaped | "
+              "max speed after 0.1 s | list overflows |\n|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|\n");
   struct Case {
     float s, ratio, depth, jitter;
   };
-  for (const Case& c : {Case{0.01f, 1.75f, 0.2f, 0}, Case{0.01f, kPaperRatio, 0.2f, 0}, Case{0.01f, 2.0f, 0.2f, 0},
-                        Case{0.01f, 2.1f, 0.2f, 0}, Case{0.01f, kPaperRatio, 0.2f, 0.49f},
-                        Case{0.01815f, kPaperRatio, 0.2f, 0}, Case{0.01f, kPaperRatio, 0.25f, 0},
-                        Case{0.01f, kPaperRatio, 0.3f, 0}, Case{0.005f, kPaperRatio, 0.075f, 0},
-                        Case{0.005f, kPaperRatio, 0.1f, 0}, Case{0.01815f, kPaperRatio, 0.6f, 0},
-                        Case{0.01815f, kPaperRatio, 0.8f, 0}}) {
+  for (const Case& c : {Case{0.01f, 1.75f, 0.16f, 0}, Case{0.01f, kPaperRatio, 0.16f, 0}, Case{0.01f, 2.0f, 0.16f, 0},
+                        Case{0.01f, 2.1f, 0.16f, 0}, Case{0.01f, kPaperRatio, 0.16f, 0.49f},
+                        Case{0.01815f, kPaperRatio, 0.38f, 0}, Case{0.005f, kPaperRatio, 0.055f, 0},
+                        Case{0.01f, kPaperRatio, 0.3f, 0}, Case{0.01815f, kPaperRatio, 0.6f, 0},
+                        Case{0.005f, kPaperRatio, 0.075f, 0}}) {
     const int layers = static_cast<int>(std::lround(c.depth / c.s));
     const float side = std::round(0.2f / c.s) * c.s;
-    SceneDef scene = glass_at_rest(paper_fluid(c.s, c.ratio), {side, side, std::max(0.3f, c.depth + 0.1f)}, layers);
+    SolverSettings fluid = paper_fluid(c.s, c.ratio);
+    const std::int64_t limit = deepest_filled_start(fluid);
+    if (layers > limit) fluid.density_tolerance = 0.001f;
+    SceneDef scene = glass_at_rest(fluid, {side, side, std::max(0.3f, c.depth + 0.1f)}, layers);
     scene.solver.jitter = c.jitter * c.s;
     const StartResult r = run_start(scene, 100);
-    std::printf("| %.5g | %.2f | %.3f m | %d | %.2f s | %d | %.2f m/s | %lld |\n", c.s, c.ratio, c.depth, layers, c.jitter,
-                r.escaped, r.max_speed, static_cast<long long>(r.overflows));
+    std::printf("| %.5g | %.2f | %.3f m | %d | %lld | %s | %.2f s | %d | %.2f m/s | %lld |\n", c.s, c.ratio, c.depth, layers,
+                static_cast<long long>(limit), layers > limit ? "to 0.1%" : "4 iterations", c.jitter, r.escaped,
+                r.max_speed, static_cast<long long>(r.overflows));
   }
 }
 
 void hydrostatics() {
-  std::printf("\n## Hydrostatics: pressure against depth, density per layer (spacing 0.01)\n\n");
-  std::printf("| layers | pressure slope / rho0 g | intercept | densest layer |\n|---:|---:|---:|---:|\n");
-  for (const int layers : {7, 10, 15}) {
-    Simulation sim(glass_at_rest(paper_fluid(0.01f), {0.2f, 0.2f, 0.3f}, layers), 2);
-    for (int k = 0; k < 200; ++k) sim.step();
-    const HydrostaticProfile h = measure_hydrostatics(sim);
-    std::printf("| %d | %.3f | %.1f Pa | %+.1f%% |\n", layers, h.slope / 9800.0, h.intercept,
-                100 * h.max_layer_density_error);
-  }
+  std::printf("\n## Hydrostatics: pressure against depth, density per layer (spacing 0.01, 0.2 m glass, 2 s)\n\n");
+  std::printf("| layers | solver | iterations per substep | pressure slope / rho0 g | intercept | densest layer |\n"
+              "|---:|---|---:|---:|---:|---:|\n");
+  for (const float tolerance : {0.0f, 0.001f})
+    for (const int layers : {7, 10, 15}) {
+      SolverSettings fluid = paper_fluid(0.01f);
+      fluid.density_tolerance = tolerance;
+      Simulation sim(glass_at_rest(fluid, {0.2f, 0.2f, 0.3f}, layers), 2);
+      for (int k = 0; k < 180; ++k) sim.step();
+      sim.reset_profile();
+      for (int k = 0; k < 20; ++k) sim.step();
+      const HydrostaticProfile h = measure_hydrostatics(sim);
+      std::printf("| %d | %s | %.1f | %.3f | %.1f Pa | %+.1f%% |\n", layers, tolerance > 0 ? "to 0.1%" : "4 iterations",
+                  static_cast<double>(sim.profile().iterations) / (20.0 * fluid.substeps), h.slope / 9800.0,
+                  h.intercept, 100 * h.max_layer_density_error);
+    }
 }
 
 void sloshing() {

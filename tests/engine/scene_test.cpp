@@ -91,6 +91,7 @@ TEST(SceneValidation, EverySettingSurvivesTheWriterAndTheReader) {
   s.tensile_k = 0.2f, s.tensile_dq = 0.25f, s.tensile_n = 3, s.collision_distance = 0.003f, s.wall_friction = 0.02f;
   s.gravity = {0.1f, 0.0f, -9.7f}, s.rest_density = 990, s.max_speed = 10.5f, s.max_angular_speed = 9;
   s.jitter = 0.001f, s.threads = 3, s.seed = 7, s.max_particles = 1'000'000;
+  s.density_tolerance = 0.002f, s.max_iterations = 50;
   scene.bounds.min.x = -0.9f, scene.bounds.max.z = 1.4f;
   scene.containers[0].wall_thickness = 0.021f;
   scene.containers[0].angle = 0.05f;

@@ -13,6 +13,8 @@
 #include <memory>
 #include <string>
 
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
 #include "engine/validation.hpp"
 
 namespace decant::validation {
@@ -75,16 +77,58 @@ TEST(GlassAtRest, TiltedItHoldsItsVolumeToo) {
 
 class FilledToTheWalls : public ::testing::TestWithParam<float> {};
 
-// A block that fills a 0.2 m glass with 0.3 m walls to 0.2 m, faces on its inner faces:
-// the start the scene format documents. No particle leaves and none moves faster than
-// 1 m/s after the first 0.1 s, at each end and the middle of the kernel ratios allowed.
+// A block that fills a 0.2 m glass with 0.3 m walls as deep as the scene format allows
+// with fixed iterations (16 layers at s = 1 cm), faces on its inner faces: the start the
+// scene format documents. No particle leaves and none moves faster than 1 m/s after the
+// first 0.1 s, at each end and the middle of the kernel ratios allowed.
 TEST_P(FilledToTheWalls, StartsAtRestLosingNoParticle) {
   const float s = 0.01f;
   SCOPED_TRACE("h = " + std::to_string(GetParam()) + " spacings");
-  const StartResult r = run_start(glass_at_rest(paper_fluid(s, GetParam()), {0.2f, 0.2f, 0.3f}, 20), 100);
+  const SolverSettings fluid = paper_fluid(s, GetParam());
+  const auto layers = static_cast<int>(deepest_filled_start(fluid));
+  ASSERT_EQ(layers, 16);
+  const StartResult r = run_start(glass_at_rest(fluid, {0.2f, 0.2f, 0.3f}, layers), 100);
   EXPECT_EQ(r.escaped, 0);
   EXPECT_LT(r.max_speed, 1.0) << "m/s";
   EXPECT_EQ(r.overflows, 0);
+}
+
+// A layer deeper is refused, naming the block and the setting that lifts the limit.
+TEST(FilledToTheWalls, DeeperThanFixedIterationsCarryIsRefused) {
+  SceneDef scene = glass_at_rest(paper_fluid(0.01f), {0.2f, 0.2f, 0.3f}, 17);
+  try {
+    validate_scene(scene);
+    FAIL() << "a block 17 layers deep filling the glass was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid_blocks[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("density_tolerance"), std::string::npos) << e.what();
+  }
+  scene.solver.density_tolerance = 0.001f;
+  EXPECT_NO_THROW(validate_scene(scene));
+}
+
+// Iterated to a 0.1% mean compression (SPlisHSPlasH's rule), a glass filled 30 layers
+// deep (a start that bursts at 3.8 m/s with fixed iterations) starts at rest too, and its
+// density is uniform: every layer within 1% of rho0, where fixed iterations compress 15
+// layers by 6%.
+TEST(FilledToTheWalls, ADensityToleranceHoldsDeepWaterAtRestDensity) {
+  SolverSettings fluid = paper_fluid(0.01f);
+  fluid.density_tolerance = 0.001f;
+  Simulation sim(glass_at_rest(fluid, {0.1f, 0.1f, 0.4f}, 30), 2);
+  const std::size_t n = sim.state().size();
+  double fastest = 0;
+  for (int k = 0; k < 100; ++k) {
+    sim.step();
+    if (k < 10) continue;
+    const State& st = sim.state();
+    for (std::size_t i = 0; i < st.size(); ++i)
+      fastest = std::max<double>(fastest, std::sqrt(st.vx[i] * st.vx[i] + st.vy[i] * st.vy[i] + st.vz[i] * st.vz[i]));
+  }
+  EXPECT_EQ(sim.state().size(), n);
+  EXPECT_LT(fastest, 1.0) << "m/s";
+  const HydrostaticProfile h = measure_hydrostatics(sim);
+  ASSERT_GT(h.samples, 500);
+  EXPECT_LT(h.max_layer_density_error, 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(KernelRatios, FilledToTheWalls, ::testing::Values(1.75f, 0.033f / 0.01815f, 2.0f, 2.1f));
@@ -93,7 +137,7 @@ INSTANTIATE_TEST_SUITE_P(KernelRatios, FilledToTheWalls, ::testing::Values(1.75f
 // relaxed before the first step: the same start at rest.
 TEST(FilledToTheWalls, AJitteredBlockStartsAtRestToo) {
   const float s = 0.01f;
-  SceneDef scene = glass_at_rest(paper_fluid(s), {0.2f, 0.2f, 0.3f}, 20);
+  SceneDef scene = glass_at_rest(paper_fluid(s), {0.2f, 0.2f, 0.3f}, 16);
   scene.solver.jitter = 0.49f * s;
   const StartResult r = run_start(scene, 100);
   EXPECT_EQ(r.escaped, 0);

@@ -2,6 +2,9 @@
 
 #include <climits>
 #include <cmath>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include "engine/input_limits.hpp"
 
@@ -37,8 +40,27 @@ void check_json_depth(const std::string& text, const std::string& file) {
 
 json parse_json_text(const std::string& text, const std::string& file) {
   check_json_depth(text, file);
+  // A key named twice in one object: nlohmann keeps the last, so a second "containers": []
+  // silently dropped both glasses. Refused, with the keys of the objects around it.
+  std::vector<std::pair<std::set<std::string>, std::string>> objects;  // keys seen, the last one
+  const json::parser_callback_t refuse_duplicates = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      objects.pop_back();
+    } else if (event == json::parse_event_t::key && !objects.empty()) {
+      const std::string key = parsed.get<std::string>();
+      if (!objects.back().first.insert(key).second) {
+        std::string at;
+        for (std::size_t i = 0; i + 1 < objects.size(); ++i) at.append(at.empty() ? "" : ".").append(objects[i].second);
+        throw FieldError(file, at.empty() ? key : at + "." + key, "the key is given twice in one object");
+      }
+      objects.back().second = key;
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, refuse_duplicates);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw FieldError(file, "", std::string("not valid JSON: ") + e.what());
   }

@@ -11,6 +11,7 @@
 
 #include "engine/input_limits.hpp"
 #include "engine/plugin/registry.hpp"
+#include "engine/scene.hpp"
 #include "planners/experiment.hpp"
 #include "planners/model_set.hpp"
 #include "tests/engine/built_plugins.hpp"
@@ -266,6 +267,27 @@ TEST(ConfigLimits, StudyAndTradeOffCountsAreBoundedLikeTheExperiments) {
   testing::expect_bad_input(testing::run_command(decant + " trade-off " + (dir / "s").string() + " --bootstrap 2147483647"),
                             {"--bootstrap: must be in 1..1000000"});
   EXPECT_FALSE(std::filesystem::exists(dir / "s")) << "refused before any work";
+}
+
+// Reproducer: duplicate JSON keys were read as the last one: {"collect_f": 2, "collect_f":
+// 50000} ran 50,000 goals, a second "containers": [] dropped a scene's two glasses.
+TEST(ConfigLimits, AKeyGivenTwiceInOneObjectIsRefused) {
+  EXPECT_NE(refusal(R"({"collect_f": 2, "collect_f": 50000})").find("hostile.json: collect_f: the key is given twice"),
+            std::string::npos)
+      << refusal(R"({"collect_f": 2, "collect_f": 50000})");
+  EXPECT_NE(refusal(R"({"skills": {"pour": {"beta": 1, "d_max": 0.2, "beta": 3}}})").find("skills.pour.beta: the key"),
+            std::string::npos);
+  EXPECT_EQ(refusal(R"({"skills": {"pour": {"beta": 1}, "move_pourer": {"beta": 1}}, "threads": 1})"), "")
+      << "the same key in two objects is two keys";
+  std::string scene = testing::shipped_scene().dump();
+  scene.insert(scene.rfind('}'), R"(, "containers": [])");
+  try {
+    parse_scene_json(scene, "hostile.json");
+    ADD_FAILURE() << "a second containers key was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("hostile.json: containers: the key is given twice"), std::string::npos)
+        << e.what();
+  }
 }
 
 // Reproducer: an options object nested 70,000 deep segfaulted in nlohmann's recursive dump

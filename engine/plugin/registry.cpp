@@ -14,6 +14,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include "engine/input_limits.hpp"
+
 namespace fs = std::filesystem;
 
 namespace decant::plugin {
@@ -88,6 +90,9 @@ std::string skill_problem(const decant_skill& s) {
       return skill + "parameter '" + p.name + "' has bounds that are not finite or not lower <= upper";
   }
   if (s.max_steps == 0) return skill + "max_steps is 0";
+  if (s.max_steps > limits::kSteps)
+    return skill + "max_steps is " + std::to_string(s.max_steps) + ", more than the " + std::to_string(limits::kSteps) +
+           " steps a command may run";
   if (!s.sample_params || !s.precondition || !s.controller_create || !s.controller_step || !s.controller_destroy)
     return skill + "a callback is NULL (all five are required)";
   return {};

@@ -1,8 +1,11 @@
 #include "engine/plugin/skill_runner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
+#include "engine/plugin/plugin_error.hpp"
 #include "engine/plugin/scene_info.hpp"
 
 namespace decant::plugin {
@@ -34,7 +37,8 @@ std::vector<double> complete_params(const Skill& skill, const std::vector<std::o
 }
 
 SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const double> params,
-                       const SkillStepObserver& observer) {
+                       const SkillStepObserver& observer, double budget_seconds) {
+  const auto start = std::chrono::steady_clock::now();
   const decant_scene_info scene = make_scene_info(sim.model());
   SkillOutcome outcome;
   outcome.s = sim.high_level_state();
@@ -42,6 +46,14 @@ SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const doub
   SkillController controller = skill.start(scene, outcome.s, params);
   ObservationBuffer observation(sim.model());
   for (std::uint32_t k = 0; k < skill.max_steps() && !outcome.terminated; ++k) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > budget_seconds) {
+      char budget[32];
+      std::snprintf(budget, sizeof budget, "%g", budget_seconds);
+      throw PluginError(skill.library(), DECANT_ERROR,
+                        "plugin " + skill.library() + ": skill '" + skill.name() + "': the execution ran past its " +
+                            budget + " s wall-clock budget at step " + std::to_string(k) + " (max_steps " +
+                            std::to_string(skill.max_steps()) + ")");
+    }
     HighLevelState s = outcome.s;
     if (k > 0 || controller.observes()) {
       const Measurement m = sim.measure();

@@ -40,10 +40,15 @@ PoseIncrement clamp_to_speed_limits(const ControlCommand& command, const Model& 
 std::vector<double> complete_params(const Skill& skill, const std::vector<std::optional<double>>& given,
                                     const decant_scene_info& scene, const HighLevelState& s, std::uint64_t seed);
 
+// The wall-clock time one execution may take (checked between steps; a controller_step
+// that never returns is not interrupted). The planner's executions take well under a minute.
+inline constexpr double kSkillSeconds = 3600;
+
 // Each control step measures s, asks the controller for (dx, dz, dtheta), clamps it to
 // the speed limits and steps the engine once. Throws std::invalid_argument for bad
-// parameters and PluginError when a callback fails; the controller is always destroyed.
+// parameters and PluginError when a callback fails or the execution outlasts
+// `budget_seconds`; the controller is always destroyed.
 SkillOutcome run_skill(Simulation& sim, const Skill& skill, std::span<const double> params,
-                       const SkillStepObserver& observer = {});
+                       const SkillStepObserver& observer = {}, double budget_seconds = kSkillSeconds);
 
 }  // namespace decant::plugin

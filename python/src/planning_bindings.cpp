@@ -18,9 +18,22 @@ using planning::ExperimentConfig;
 
 py::object* plan_step_type = nullptr;  // never destroyed, like the other named tuples
 
+// The scene shipped with the package (decant.scene_path()), absolute: the configuration's
+// default "scenes/pour_water.json" is relative to the repository root, which Python code
+// rarely runs from. A file's configuration keeps its own scene.
+std::string packaged_scene() { return py::str(py::module_::import("decant").attr("scene_path")()); }
+
 ExperimentConfig config_from_python(const py::handle& config) {
-  if (config.is_none()) return planning::default_experiment_config();
-  if (py::isinstance<py::dict>(config)) return planning::parse_experiment_config(json_text(config), "<dict>");
+  if (config.is_none()) {
+    ExperimentConfig c = planning::default_experiment_config();
+    c.scene = packaged_scene();
+    return c;
+  }
+  if (py::isinstance<py::dict>(config)) {
+    ExperimentConfig c = planning::parse_experiment_config(json_text(config), "<dict>");
+    if (!config.contains("scene")) c.scene = packaged_scene();
+    return c;
+  }
   if (is_path(config)) {
     const std::string path = path_text(config);
     return reading_file(path, [&] { return planning::load_experiment_config(path); });
@@ -140,9 +153,10 @@ void bind_planning(py::module_& m) {
                           "the predicted decant.State, and the MDE's mu and sigma (NaN when none was consulted).";
   m.attr("PlanStep") = *plan_step_type;
 
-  m.def("default_config", [] { return config_to_dict(planning::default_experiment_config()); },
+  m.def("default_config", [] { return config_to_dict(config_from_python(py::none())); },
         "The experiment's defaults (the paper's settings) as the dict an experiment configuration overrides "
-        "(planners/README.md).");
+        "(planners/README.md); its scene is the packaged one's absolute path (decant.scene_path()), which a "
+        "dict or None given as config also means when it names no scene.");
 
   py::class_<planning::Task, std::shared_ptr<planning::Task>>(
       m, "Task", "A goal of a registered task (a plugin; built in: box-at-location, goal (x_d, z_d), and "

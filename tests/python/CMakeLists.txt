@@ -14,7 +14,7 @@ if(DECANT_SANITIZE)
        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
-set(decant_python_tests engine errors render env plugins models planning install)
+set(decant_python_tests engine errors render env plugins models planning install readme)
 foreach(name ${decant_python_tests})
   add_test(NAME python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)

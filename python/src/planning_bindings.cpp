@@ -71,7 +71,11 @@ std::shared_ptr<planning::Task> make_task(const std::string& name, const std::ve
 
 std::vector<double> goal_from_python(const py::handle& goal) {
   if (py::isinstance<py::float_>(goal) || py::isinstance<py::int_>(goal)) return {py::cast<double>(goal)};
-  return py::cast<std::vector<double>>(goal);
+  try {
+    if (!py::isinstance<py::str>(goal)) return py::cast<std::vector<double>>(goal);
+  } catch (const py::cast_error&) {
+  }
+  throw std::invalid_argument("goal: expected a number or a sequence of numbers, got " + type_name(goal));
 }
 
 py::dict params_dict(const std::string& skill, const std::vector<double>& values) {

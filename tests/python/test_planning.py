@@ -2,6 +2,7 @@
 decant.experiment (the protocol with a progress callback, here with an MDE written in Python)."""
 import json
 import math
+import os
 import re
 
 import numpy as np
@@ -111,3 +112,12 @@ def test_an_experiment_with_a_python_mde_reports_progress_and_its_files_plan_aga
     # Its file, read back when a plan is made from the experiment's models.
     plan = decant.plan("box-at-location", (0.0, 0.3), models=tmp_path / "run", config=SMALL, preconditions=False)
     assert plan.found and MeanDeviation.loaded == [mu]
+
+
+def test_the_default_configuration_names_the_packaged_scene_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    scene = decant.default_config()["scene"]
+    assert os.path.isabs(scene) and os.path.samefile(scene, decant.scene_path())
+    assert decant.Task("water-in-box", 0.3).goal == (0.3,) and decant.Task.sample("water-in-box", 1).name
+    with pytest.raises(decant.InputError, match="^goal: expected a number or a sequence of numbers, got str$"):
+        decant.Task("water-in-box", "most")

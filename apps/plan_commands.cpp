@@ -242,6 +242,18 @@ int plan_command(int argc, char** argv) {
       throw UsageError("--simulator needs model preconditions: the control plans every edge with its cheap model");
     if (fit_simulator_mde && (!use_simulator || models_dir.empty()))
       throw UsageError("--fit-simulator-mde needs --simulator and --models");
+    // --fit-simulator-mde writes into DIR/models: not while another command (a trade-off on
+    // it, or on the study it belongs to) holds the folder, checked before any work.
+    std::optional<OutputLock> models_lock, study_lock;
+    if (fit_simulator_mde) {
+      if (!std::filesystem::is_directory(models_dir))
+        throw std::invalid_argument(models_dir + ": --models: not an experiment folder");
+      models_lock.emplace(models_dir);
+      std::filesystem::path folder = std::filesystem::absolute(models_dir).lexically_normal();
+      if (folder.filename().empty()) folder = folder.parent_path();  // "results/"
+      if (std::filesystem::exists(folder.parent_path() / OutputLock::kFileName))
+        study_lock.emplace(folder.parent_path().string());
+    }
     if (!use_simulator && (args.given("simulation-budget-steps") || args.given("simulation-budget-seconds")))
       throw UsageError("--simulation-budget-steps and --simulation-budget-seconds need --simulator");
     if (args.given("simulation-budget-steps") && budget_steps < 0)

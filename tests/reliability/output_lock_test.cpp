@@ -4,7 +4,9 @@
 // cannot change results) resumes; and an unwritable output folder is exit 2 in every command.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -173,6 +175,39 @@ TEST(OutputLock, AnEmptyOutputPathIsRefusedNamingTheOption) {
         testing::run_command(decant + " simulate scenes/pour_water.json --steps 1 --quiet " + option + " ''"),
         {std::string(option) + ": expected", "got an empty string"});
   testing::expect_bad_input(testing::run_command(decant + " experiment --out ''"), {"--out: expected"});
+}
+
+// Reproducer: `plan --models DIR --simulator --fit-simulator-mde` wrote a model into a
+// folder a running trade-off held, then failed, leaving a file the manifest did not list.
+// It now takes DIR's lock (and its study's) before any work.
+TEST(OutputLock, FittingTheSimulatorsMdeWaitsForNoOneAndWritesNothingIntoAHeldFolder) {
+  const TempDir dir("held-models");
+  std::filesystem::create_directories(dir / "study" / "seed_0");
+  for (const std::string holder : {"study/seed_0", "study"}) {
+    SCOPED_TRACE(holder);
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t child = ::fork();  // holds the folder as another decant would
+    if (child == 0) {
+      const int fd = ::open((dir.path / holder / OutputLock::kFileName).c_str(), O_RDWR | O_CREAT, 0644);
+      if (fd < 0 || ::flock(fd, LOCK_EX) != 0) ::_exit(1);
+      const char byte = 1;
+      if (::write(ready[1], &byte, 1) != 1) ::_exit(1);
+      ::pause();
+      ::_exit(0);
+    }
+    char byte = 0;
+    ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+    const auto r = testing::run_command(testing::decant_binary() +
+                                        " plan --task water-in-box --goal 0.3 --simulator --fit-simulator-mde --models " +
+                                        (dir / "study" / "seed_0").string());
+    ::kill(child, SIGKILL);
+    ::waitpid(child, nullptr, 0);
+    ::close(ready[0]);
+    ::close(ready[1]);
+    testing::expect_bad_input(r, {"in use by another decant process"});
+    EXPECT_FALSE(std::filesystem::exists(dir / "study" / "seed_0" / "models")) << "nothing written";
+  }
 }
 
 TEST(OutputLock, AnUnwritableOutputIsExitTwoInEveryCommand) {

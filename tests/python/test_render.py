@@ -30,8 +30,10 @@ def test_other_cameras_and_bad_arguments(sim):
     assert not np.array_equal(side, decant.render(sim, camera="three-quarter", size=(64, 64)))
     with pytest.raises(decant.InputError, match="camera 'top'"):
         decant.render(sim, camera="top")
-    with pytest.raises(decant.InputError, match="16 to 16384"):
+    with pytest.raises(decant.InputError, match=r"^render: size\[0\] \(width\): must be in 16\.\.16384 \(got 8\)$"):
         decant.render(sim, size=(8, 8))
+    with pytest.raises(decant.InputError, match=r"^render: size: expected \(width, height\), got int$"):
+        decant.render(sim, size=64)
 
 
 def test_png_round_trip(tmp_path):

@@ -83,17 +83,19 @@ def test_a_reader_in_another_thread_never_sees_a_mix_of_two_steps():
         published[reference.positions.tobytes()] = k
     sim = decant.Simulation(SCENE, threads=2)
     stepping = threading.Thread(target=lambda: [sim.step(1) for _ in range(steps)])
-    seen, held = [], []
+    seen, held, reads = set(), {}, 0
     stepping.start()
     while stepping.is_alive():
         view = sim.positions
-        held.append((view, view.tobytes()))  # a held array keeps its values while steps go on
-        seen.append(np.array(sim.positions).tobytes())  # numpy copies without the GIL
+        # A held array keeps its values while the steps go on: one kept per buffer read.
+        held.setdefault(view.__array_interface__["data"][0], (view, view.tobytes()))
+        seen.add(np.array(sim.positions).tobytes())  # numpy copies without the GIL
+        reads += 1
     stepping.join()
-    assert sim.steps == steps and len(seen) > 2
-    torn = [i for i, copy in enumerate(seen) if copy not in published]
-    assert not torn, f"{len(torn)} of {len(seen)} copies mixed two steps"
-    assert all(view.tobytes() == copy for view, copy in held)
+    assert sim.steps == steps and reads > 2
+    torn = [copy for copy in seen if copy not in published]
+    assert not torn, f"{len(torn)} copies mixed two steps ({reads} reads)"
+    assert all(view.tobytes() == copy for view, copy in held.values())
     assert len({published[copy] for copy in seen}) > 1, "the reader saw the steps go by"
 
 def test_rows_are_particle_ids_and_match_the_engines_ply_frame(sim, tmp_path):

@@ -11,7 +11,9 @@ add_library(decant_models STATIC
   gaussian_process.cpp
   column_model.cpp
 )
-target_link_libraries(decant_models PUBLIC decant_options Eigen3::Eigen TBB::tbb)
+# L-BFGS-B 3.0 (Debian's liblbfgsb-dev), the Fortran code scipy's optimiser runs.
+find_library(DECANT_LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
+target_link_libraries(decant_models PUBLIC decant_options Eigen3::Eigen TBB::tbb ${DECANT_LBFGSB_LIBRARY})
 # Linked into the plugins below: position-independent, and nothing of it exported from them.
 set_target_properties(decant_models PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

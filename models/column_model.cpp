@@ -101,8 +101,14 @@ std::string ColumnModel::describe() const {
     if (gp.jitter() > 0) out << ", jitter " << gp.jitter();
     if (!gp.restart_values().empty()) {
       out << "\n  log marginal likelihood reached by each optimiser run:";
-      for (const double v : gp.restart_values()) out << " " << -v;
+      for (std::size_t r = 0; r < gp.restart_values().size(); ++r)
+        out << " " << -gp.restart_values()[r]
+            << (r < gp.restart_converged().size() && !gp.restart_converged()[r] ? " (not converged)" : "");
     }
+    const OptimizerReport& report = gp.optimizer_report();
+    if (report.recorded)
+      out << "\n  optimiser " << (report.converged ? "converged" : "did NOT converge") << ": " << report.status
+          << ", projected gradient " << report.projected_gradient << ", " << report.evaluations << " evaluations";
     out << "\n";
   }
   return out.str();

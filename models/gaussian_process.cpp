@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -21,6 +22,9 @@ namespace {
 // fitted can be loaded again; 2^20 samples would already need 8 TB for K).
 constexpr int kMostRestarts = 1 << 20;
 constexpr std::size_t kMostSamples = std::size_t{1} << 20;
+
+// In a model file's gp.optimize byte: the optimiser's report follows the restart values.
+constexpr std::uint8_t kOptimizerReportFlag = 2;
 
 constexpr double kNotPositiveDefinite = std::numeric_limits<double>::quiet_NaN();
 // Columns of the covariance per task when building it or summing the gradient: a fixed
@@ -204,6 +208,8 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
   training_outputs_ = output_scaler.transform(outputs);
   kernel_ = kernel;
   restart_values_.clear();
+  restart_converged_.clear();
+  optimizer_report_ = {};
 
   if (options_.optimize && kernel.free_parameters() > 0) {
     const Eigen::VectorXd lower = kernel.lower_bounds(), upper = kernel.upper_bounds();
@@ -229,11 +235,14 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
     std::size_t best = 0;
     for (std::size_t s = 0; s < runs.size(); ++s) {
       restart_values_.push_back(runs[s].value);
+      restart_converged_.push_back(runs[s].converged);
       if (runs[s].value < runs[best].value) best = s;
     }
     if (!std::isfinite(runs[best].value))
       throw std::runtime_error("gaussian process: the covariance is not positive definite for any hyperparameters tried");
     kernel_.set_theta(runs[best].x);
+    optimizer_report_ = {true, runs[best].converged, runs[best].status, runs[best].projected_gradient,
+                         runs[best].evaluations};
   }
 
   scaled_inputs_ = scale_by_length(training_inputs_, kernel_);
@@ -245,6 +254,16 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
   weights_ = solve_with_cholesky(l, training_outputs_);
   log_marginal_likelihood_ = log_likelihood_from(l, training_outputs_, weights_);
   cholesky_ = l.triangularView<Eigen::Lower>();
+}
+
+std::string GaussianProcessRegressor::optimizer_warning() const {
+  const OptimizerReport& r = optimizer_report_;
+  if (!r.recorded || r.converged) return {};
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers, "projected gradient %.3g in log parameters, log marginal likelihood %.6g",
+                r.projected_gradient, log_marginal_likelihood_);
+  return "gaussian process: the hyperparameter optimiser did not converge (" + r.status + "; " + numbers +
+         "): the kernel may not be the likelihood's optimum; more restarts or other bounds may help";
 }
 
 void GaussianProcessRegressor::kernel_row(const double* scaled_input, double* out) const {
@@ -308,7 +327,9 @@ void GaussianProcessRegressor::write(ByteWriter& out) const {
   out.f64(options_.alpha);
   out.u8(options_.normalize_inputs ? 1 : 0);
   out.u8(options_.normalize_outputs ? 1 : 0);
-  out.u8(options_.optimize ? 1 : 0);
+  // Bit 1 marks the files that carry the optimiser's report after the restart values
+  // (files written before it hold 0 or 1 here and stay readable).
+  out.u8(static_cast<std::uint8_t>((options_.optimize ? 1 : 0) | kOptimizerReportFlag));
   out.u32(static_cast<std::uint32_t>(options_.restarts));
   out.u64(options_.seed);
   // The options' starting point; their nu, terms and bounds are the kernel's.
@@ -332,6 +353,12 @@ void GaussianProcessRegressor::write(ByteWriter& out) const {
   out.f64(log_marginal_likelihood_);
   out.u64(restart_values_.size());
   for (const double v : restart_values_) out.f64(v);
+  for (const bool c : restart_converged_) out.u8(c ? 1 : 0);
+  out.u8(optimizer_report_.recorded ? 1 : 0);
+  out.u8(optimizer_report_.converged ? 1 : 0);
+  out.string(optimizer_report_.status);
+  out.f64(optimizer_report_.projected_gradient);
+  out.u32(static_cast<std::uint32_t>(optimizer_report_.evaluations));
 }
 
 GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
@@ -344,7 +371,9 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
   options.alpha = in.finite_f64("gp.alpha");
   options.normalize_inputs = flag("gp.normalize_inputs");
   options.normalize_outputs = flag("gp.normalize_outputs");
-  options.optimize = flag("gp.optimize");
+  const std::uint8_t optimize = in.u8("gp.optimize");
+  if (optimize > (1 | kOptimizerReportFlag)) in.fail("gp.optimize", "must be 0 or 1, plus 2 when the optimiser's report follows");
+  options.optimize = (optimize & 1) != 0;
   const std::uint32_t restarts = in.u32("gp.restarts");
   if (restarts > static_cast<std::uint32_t>(kMostRestarts)) in.fail("gp.restarts", "out of range");
   options.restarts = static_cast<int>(restarts);
@@ -404,6 +433,17 @@ GaussianProcessRegressor GaussianProcessRegressor::read(ByteReader& in) {
   gp.log_marginal_likelihood_ = in.f64("gp.log_marginal_likelihood");
   const std::size_t runs = in.count("gp.restart_values", 8);
   for (std::size_t r = 0; r < runs; ++r) gp.restart_values_.push_back(in.f64("gp.restart_values"));
+  if ((optimize & kOptimizerReportFlag) != 0) {
+    for (std::size_t r = 0; r < runs; ++r) gp.restart_converged_.push_back(flag("gp.restart_converged"));
+    OptimizerReport& report = gp.optimizer_report_;
+    report.recorded = flag("gp.optimizer_recorded");
+    report.converged = flag("gp.optimizer_converged");
+    report.status = in.string("gp.optimizer_status", 4096);
+    report.projected_gradient = in.finite_f64("gp.optimizer_projected_gradient");
+    const std::uint32_t evaluations = in.u32("gp.optimizer_evaluations");
+    if (evaluations > (1u << 30)) in.fail("gp.optimizer_evaluations", "out of range");
+    report.evaluations = static_cast<int>(evaluations);
+  }
   gp.scaled_inputs_ = scale_by_length(gp.training_inputs_, gp.kernel_);
   return gp;
 }

@@ -37,6 +37,15 @@ struct LogMarginalLikelihood {
   Eigen::VectorXd gradient;  // with respect to the kernel's theta (log-space), when asked for
 };
 
+// How the optimiser ended on the run whose hyperparameters the model keeps (the best).
+struct OptimizerReport {
+  bool recorded = false;   // false: not optimised, or a model file written before the report existed
+  bool converged = false;  // L-BFGS-B's own convergence test passed (scipy's warnflag 0)
+  std::string status;      // the solver's final message
+  double projected_gradient = 0;  // max |P(theta - g) - theta| there, g the gradient of -LML in log parameters
+  int evaluations = 0;     // of the likelihood, on that run
+};
+
 // Which predictive standard deviation to return: of the latent function f (noise-free,
 // what the model is unsure about) or of an observation y = f + noise (scikit-learn's
 // predict(return_std=True), which adds the WhiteKernel's noise level to the variance).
@@ -67,6 +76,11 @@ class GaussianProcessRegressor {
   const MaternKernel& kernel() const { return kernel_; }
   double jitter() const { return jitter_; }  // added to the diagonal beyond alpha to factor K (normally 0)
   const std::vector<double>& restart_values() const { return restart_values_; }  // -LML reached by each run
+  const std::vector<bool>& restart_converged() const { return restart_converged_; }  // and whether it converged
+  const OptimizerReport& optimizer_report() const { return optimizer_report_; }
+  // Empty when the optimiser converged (or did not run); else why the kernel may not be
+  // the optimum, for the command line's and Python's warnings.
+  std::string optimizer_warning() const;
 
   int inputs() const { return static_cast<int>(input_scaler_.columns()); }
   int outputs() const { return static_cast<int>(output_mean_.size()); }
@@ -94,6 +108,8 @@ class GaussianProcessRegressor {
   double jitter_ = 0;
   double log_marginal_likelihood_ = 0;
   std::vector<double> restart_values_;
+  std::vector<bool> restart_converged_;
+  OptimizerReport optimizer_report_;
 };
 
 }  // namespace decant

@@ -3,6 +3,7 @@
 // scikit-learn's, determinism, persistence and the jitter fallback.
 #include <tbb/global_control.h>
 
+#include "models/bounded_minimizer.hpp"
 #include "models/gaussian_process.hpp"
 #include "tests/models/model_test_support.hpp"
 
@@ -122,7 +123,8 @@ TEST_P(GaussianProcessCase, FixedHyperparametersMatchScikitLearn) {
   }
 }
 
-// Same data, kernel, bounds and number of restarts: our optimum is at least as likely.
+// Same data, kernel, bounds and number of restarts: our optimum is at least as likely
+// (to 1e-6 relative).
 TEST_P(GaussianProcessCase, FittedLikelihoodReachesScikitLearns) {
   const GpCase c = GetParam();
   const test::TemporaryDirectory dir;
@@ -137,7 +139,7 @@ TEST_P(GaussianProcessCase, FittedLikelihoodReachesScikitLearns) {
   const nlohmann::json oracle = test::run_sklearn_oracle(dir, "gp", train, test_set, oracle_config(c, true, 2));
   ASSERT_FALSE(oracle.is_null());
   const double theirs = oracle["log_marginal_likelihood"].get<double>();
-  EXPECT_GE(gp.log_marginal_likelihood_value(), theirs - 1e-3)
+  EXPECT_GE(gp.log_marginal_likelihood_value(), theirs - 1e-6 * std::abs(theirs))
       << "ours " << gp.kernel().describe() << ", scikit-learn " << oracle["kernel"].get<std::string>();
   // The reported value is the likelihood at the reported kernel.
   EXPECT_NEAR(gp.log_marginal_likelihood(gp.kernel().theta(), false).value, gp.log_marginal_likelihood_value(), 1e-9);
@@ -145,6 +147,155 @@ TEST_P(GaussianProcessCase, FittedLikelihoodReachesScikitLearns) {
 
 INSTANTIATE_TEST_SUITE_P(Kernels, GaussianProcessCase, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<GpCase>& p) { return std::string(p.param.name); });
+
+// scikit-learn's defaults for C * Matern + WhiteKernel: every value 1, bounds [1e-5, 1e5].
+nlohmann::json default_oracle_config(double nu, bool anisotropic) {
+  const GpCase c{"", nu, anisotropic, true, true, true, true, {1.0}, 1.0, 1.0};
+  return oracle_config(c, true, 0);
+}
+
+// Anisotropic fits from scikit-learn's default start (no restarts on either side) on five
+// data sets reach at least its log marginal likelihood, to 1e-6 relative. The first is
+// issue 28's reproducer, on which the LBFGS++ solver used before stopped at 53.98 (its
+// More-Thuente line search collapsed its bracket) against an optimum near 300.7.
+TEST(GaussianProcess, AnisotropicFitsReachScikitLearnsLikelihood) {
+  const test::TemporaryDirectory dir;
+  struct Set {
+    test::DataSet data;
+    double nu;
+  };
+  const std::vector<Set> sets{
+      {test::sine_and_products_data(300, 8), 2.5},
+      {test::sine_and_products_data(120, 3), 2.5},
+      {test::single_output(test::smooth_two_output_data(120, 40, 0.1), 0), 2.5},
+      {test::single_output(test::smooth_two_output_data(120, 41, 0.1), 1), 1.5},
+      {test::single_output(test::friedman_and_small_output_data(120, 42), 0), 2.5},
+  };
+  std::vector<test::DataSet> data;
+  std::vector<nlohmann::json> configs;
+  for (const Set& s : sets) {
+    data.push_back(s.data);
+    configs.push_back(default_oracle_config(s.nu, true));
+  }
+  const nlohmann::json oracle = test::run_sklearn_gp_fits(dir, data, configs);
+  ASSERT_FALSE(oracle.is_null());
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    GaussianProcessOptions o;
+    o.anisotropic = true;
+    o.nu = sets[k].nu;
+    GaussianProcessRegressor gp(o);
+    gp.fit(sets[k].data.inputs, sets[k].data.outputs);
+    const nlohmann::json& theirs = oracle["fits"][k];
+    const double sk = theirs["log_marginal_likelihood"].get<double>();
+    EXPECT_GE(gp.log_marginal_likelihood_value(), sk - 1e-6 * std::abs(sk))
+        << "data set " << k << ": ours " << gp.kernel().describe() << " (" << gp.optimizer_report().status
+        << "), scikit-learn " << theirs["kernel"].get<std::string>();
+    EXPECT_TRUE(gp.optimizer_report().recorded);
+    EXPECT_TRUE(gp.optimizer_report().converged) << "data set " << k << ": " << gp.optimizer_warning();
+    EXPECT_TRUE(gp.optimizer_warning().empty());
+  }
+}
+
+// On the ridge where the anisotropic fits end (signal variance at its upper bound, one
+// length scale at its upper bound, the others in the tens), at the fitted point and at
+// points off it, the analytic gradient agrees with central differences. The likelihood is
+// only good to about 1e-8 there (K is ill-conditioned), so the step is 1e-3, not 1e-5,
+// whose differences would be rounding noise of about 1e-3.
+TEST(GaussianProcess, GradientMatchesCentralDifferencesOnTheRidge) {
+  const DataSet d = test::sine_and_products_data(120, 8);
+  GaussianProcessOptions o;
+  o.anisotropic = true;
+  GaussianProcessRegressor gp(o);
+  gp.fit(d.inputs, d.outputs);
+  const Eigen::VectorXd fitted = gp.kernel().theta();
+  ASSERT_EQ(fitted.size(), 7);
+  Eigen::VectorXd off_ridge = fitted;
+  off_ridge[0] -= 3.0;  // a smaller signal variance
+  off_ridge[1] -= 1.0;  // and a shorter first length scale
+  Eigen::VectorXd toward_noise = fitted;
+  toward_noise[6] += 2.0;
+  for (const Eigen::VectorXd& theta : {fitted, off_ridge, toward_noise}) {
+    const LogMarginalLikelihood at = gp.log_marginal_likelihood(theta, true);
+    for (Eigen::Index p = 0; p < theta.size(); ++p) {
+      const auto lml_at = [&](double step) {
+        Eigen::VectorXd t = theta;
+        t[p] += step;
+        return gp.log_marginal_likelihood(t, false).value;
+      };
+      const double h = 1e-3;  // fourth-order central difference
+      const double numeric = (8 * (lml_at(h) - lml_at(-h)) - (lml_at(2 * h) - lml_at(-2 * h))) / (12 * h);
+      EXPECT_NEAR(at.gradient[p], numeric, 3e-5 * std::max(1.0, std::abs(numeric)))
+          << "parameter " << p << " at theta " << theta.transpose();
+    }
+  }
+}
+
+// The box-constrained solver: on a quadratic whose minimum lies outside the box it stops
+// at the projected minimum and says it converged; given a gradient of the wrong sign it
+// cannot descend and says it did not.
+TEST(BoundedMinimizer, ConvergesOrSaysItDidNot) {
+  const Eigen::Vector3d target(0.5, -2.0, 3.0), lower(-1, -1, -1), upper(1, 1, 1);
+  const Objective quadratic = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = 2.0 * (x - target);
+    return (x - target).squaredNorm();
+  };
+  const MinimizerResult good = minimize_with_bounds(quadratic, Eigen::Vector3d(0, 0, 0), lower, upper);
+  EXPECT_TRUE(good.converged) << good.status;
+  EXPECT_NEAR(good.x[0], 0.5, 1e-6);
+  EXPECT_EQ(good.x[1], -1.0);
+  EXPECT_EQ(good.x[2], 1.0);
+  EXPECT_LE(good.projected_gradient, 1e-5);
+
+  const Objective wrong_sign = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = -2.0 * (x - target);
+    return (x - target).squaredNorm();
+  };
+  const MinimizerResult bad = minimize_with_bounds(wrong_sign, Eigen::Vector3d(0, 0, 0), lower, upper);
+  EXPECT_FALSE(bad.converged) << bad.status;
+  EXPECT_GT(bad.projected_gradient, 0.1);
+  EXPECT_LE(bad.value, 0.25 + 4 + 9);  // never worse than the start
+}
+
+// The optimiser's report is saved with the model; a file written before it existed (bit
+// 1 of gp.optimize clear, no report after the restart values) still loads and predicts.
+TEST(GaussianProcess, OptimizerReportIsSavedAndOlderFilesStillLoad) {
+  const test::TemporaryDirectory dir;
+  const DataSet d = test::single_output(test::smooth_two_output_data(60, 43, 0.1), 0);
+  GaussianProcessOptions o;
+  o.restarts = 2;
+  GaussianProcessRegressor gp(o);
+  gp.fit(d.inputs, d.outputs);
+  ASSERT_TRUE(gp.optimizer_report().recorded);
+  gp.save(dir.file("gp.model"));
+  const GaussianProcessRegressor loaded = GaussianProcessRegressor::load(dir.file("gp.model"));
+  EXPECT_TRUE(loaded.optimizer_report().recorded);
+  EXPECT_EQ(loaded.optimizer_report().converged, gp.optimizer_report().converged);
+  EXPECT_EQ(loaded.optimizer_report().status, gp.optimizer_report().status);
+  EXPECT_EQ(loaded.optimizer_report().projected_gradient, gp.optimizer_report().projected_gradient);
+  EXPECT_EQ(loaded.optimizer_report().evaluations, gp.optimizer_report().evaluations);
+  EXPECT_EQ(loaded.restart_converged(), gp.restart_converged());
+  ASSERT_EQ(gp.restart_converged().size(), 3u);
+
+  // The older layout: the report's bytes are the payload's last ones.
+  std::string payload = read_model_file(dir.file("gp.model"), ModelFileKind::GaussianProcess);
+  const std::size_t report_bytes = gp.restart_converged().size() + 2 + 8 + gp.optimizer_report().status.size() + 8 + 4;
+  ASSERT_EQ(static_cast<unsigned char>(payload[10]) & 2, 2);  // alpha (8 bytes), two flags, then gp.optimize
+  payload[10] = static_cast<char>(payload[10] & 1);
+  payload.resize(payload.size() - report_bytes);
+  write_model_file(dir.file("old.model"), ModelFileKind::GaussianProcess, payload);
+  const GaussianProcessRegressor old = GaussianProcessRegressor::load(dir.file("old.model"));
+  EXPECT_FALSE(old.optimizer_report().recorded);
+  EXPECT_TRUE(old.optimizer_warning().empty());
+  EXPECT_EQ(old.restart_values(), gp.restart_values());
+  RowMatrix mean_a, mean_b;
+  gp.predict(d.inputs, mean_a, nullptr, PredictiveStd::Latent);
+  old.predict(d.inputs, mean_b, nullptr, PredictiveStd::Latent);
+  EXPECT_TRUE(test::same_bits(mean_a, mean_b));
+  // An undefined bit in gp.optimize is refused.
+  payload[10] = static_cast<char>(payload[10] | 4);
+  write_model_file(dir.file("odd.model"), ModelFileKind::GaussianProcess, payload);
+  EXPECT_THROW(GaussianProcessRegressor::load(dir.file("odd.model")), ModelFileError);
+}
 
 GaussianProcessRegressor fitted_paper_gp(const DataSet& d, int restarts = 1) {
   GaussianProcessOptions o;

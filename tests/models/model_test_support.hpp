@@ -85,6 +85,19 @@ inline DataSet friedman_and_small_output_data(int rows, std::uint64_t seed) {
   return d;
 }
 
+// Issue 28's reproducer: y = sin(3 x0) + x1^2 - 0.5 x2 x3 + 0.05 noise, 5 inputs uniform
+// in [-1, 1] (x4 does not matter).
+inline DataSet sine_and_products_data(int rows, std::uint64_t seed) {
+  RandomNumberGenerator rng(seed);
+  DataSet d{{"x0", "x1", "x2", "x3", "x4"}, {"y"}, RowMatrix(rows, 5), RowMatrix(rows, 1)};
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < 5; ++c) d.inputs(r, c) = rng.uniform(-1.0, 1.0);
+    const auto x = [&](int c) { return d.inputs(r, c); };
+    d.outputs(r, 0) = std::sin(3 * x(0)) + x(1) * x(1) - 0.5 * x(2) * x(3) + 0.05 * gaussian(rng);
+  }
+  return d;
+}
+
 inline DataSet first_rows(const DataSet& d, int rows, int offset = 0) {
   return {d.input_names, d.output_names, d.inputs.middleRows(offset, rows), d.outputs.middleRows(offset, rows)};
 }
@@ -190,6 +203,31 @@ inline double r2_score(const RowMatrix& truth, const RowMatrix& prediction) {
 inline bool same_bits(const RowMatrix& a, const RowMatrix& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() &&
          std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+
+// Runs the oracle's gp_fits mode on the data sets (written into `dir`), one config each.
+inline nlohmann::json run_sklearn_gp_fits(const TemporaryDirectory& dir, const std::vector<DataSet>& sets,
+                                          const std::vector<nlohmann::json>& configs) {
+  if (run_command(std::string(kOraclePython) + " -c 'import sklearn' 2>/dev/null") != 0) {
+    ADD_FAILURE() << "scikit-learn is missing for " << kOraclePython << " (apt-get install python3-sklearn)";
+    return nullptr;
+  }
+  nlohmann::json jobs = nlohmann::json::array();
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::string path = dir.file("fit" + std::to_string(k) + ".csv");
+    write_csv(path, sets[k]);
+    jobs.push_back({{"train", path}, {"inputs", sets[k].input_names}, {"outputs", sets[k].output_names},
+                    {"config", configs[k]}});
+  }
+  std::string out;
+  const std::string command =
+      std::string(kOraclePython) + " tests/models/sklearn_oracle.py gp_fits " + shell_quote(jobs.dump());
+  const int status = run_command(command, &out);
+  if (status != 0) {
+    ADD_FAILURE() << "the scikit-learn oracle failed (exit " << status << "): " << command;
+    return nullptr;
+  }
+  return nlohmann::json::parse(out);
 }
 
 }  // namespace decant::test

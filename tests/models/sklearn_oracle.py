@@ -4,10 +4,13 @@ CSV and prints, as JSON, what the C++ models are checked against.
 
   sklearn_oracle.py forest TRAIN TEST INPUTS OUTPUTS CONFIG_JSON
   sklearn_oracle.py gp     TRAIN TEST INPUTS OUTPUTS CONFIG_JSON
+  sklearn_oracle.py gp_fits JOBS_JSON
 
 INPUTS and OUTPUTS are comma-separated column names; CONFIG_JSON holds the settings
 (see forest() and gp() below). A forest config with "seeds": [...] instead of "seed" fits
-one forest per seed (one start-up of scikit-learn) and prints {"runs": [...]}."""
+one forest per seed (one start-up of scikit-learn) and prints {"runs": [...]}. gp_fits
+fits one GP per job ({"train", "inputs", "outputs", "config"} each, in one start-up) and
+prints {"fits": [{"log_marginal_likelihood", "theta", "kernel", "converged"}, ...]}."""
 import csv
 import json
 import sys
@@ -101,7 +104,42 @@ def gp(x_train, y_train, x_test, y_test, config):
     }
 
 
+def gp_fit_only(job):
+    """The fitted likelihood of one job, and whether every optimiser run converged
+    (scikit-learn warns with a ConvergenceWarning otherwise)."""
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.preprocessing import StandardScaler
+
+    config = job["config"]
+    x, y = read_columns(job["train"], job["inputs"]), read_columns(job["train"], job["outputs"])
+    if config["normalize_inputs"]:
+        x = StandardScaler().fit_transform(x)
+    model = GaussianProcessRegressor(
+        kernel=gp_kernel(config, x.shape[1]),
+        alpha=config["alpha"],
+        n_restarts_optimizer=config["restarts"],
+        normalize_y=config["normalize_outputs"],
+        random_state=config["seed"],
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model.fit(x, y)
+    failed = [w for w in caught if issubclass(w.category, ConvergenceWarning) and "lbfgs" in str(w.message)]
+    return {
+        "log_marginal_likelihood": model.log_marginal_likelihood_value_,
+        "theta": model.kernel_.theta.tolist(),
+        "kernel": repr(model.kernel_),
+        "converged": not failed,
+    }
+
+
 def main():
+    if sys.argv[1] == "gp_fits":
+        json.dump({"fits": [gp_fit_only(job) for job in json.loads(sys.argv[2])]}, sys.stdout)
+        return
     mode, train, test, inputs, outputs, config = sys.argv[1:7]
     inputs, outputs = inputs.split(","), outputs.split(",")
     x_train, y_train = read_columns(train, inputs), read_columns(train, outputs)

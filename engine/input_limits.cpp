@@ -35,6 +35,12 @@ std::string format_bytes(double bytes) {
 }
 
 std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what) {
+  return read_input_file(path, 0, [&](std::string_view) { return max_bytes; }, what);
+}
+
+std::string read_input_file(const std::string& path, std::size_t head_bytes,
+                            const std::function<std::size_t(std::string_view head)>& limit, const std::string& what) {
+  std::size_t max_bytes = head_bytes;
   const auto too_large = [&] {
     return InputFileError(path, "larger than the " + format_bytes(static_cast<double>(max_bytes)) + " limit for " +
                                     what + " (set DECANT_MAX_INPUT_MB to raise it)");
@@ -47,16 +53,29 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes, cons
       ::close(fd);
       throw InputFileError(path, "is a folder, not a file");
     }
-    if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) {
-      ::close(fd);
-      throw too_large();
-    }
   }
-  // Pipes and devices have no size: read at most one byte past the limit.
+  const bool regular = S_ISREG(info.st_mode);
+  // Pipes and devices have no size: read at most one byte past the limit. The limit is
+  // known once the head is read (at once when there is none).
   std::string text;
   char chunk[1 << 16];
+  bool limited = false;
   for (;;) {
-    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (!limited && text.size() >= head_bytes) {
+      try {
+        max_bytes = std::max(limit(text), text.size());
+      } catch (...) {
+        ::close(fd);
+        throw;
+      }
+      limited = true;
+      if (regular && static_cast<std::uint64_t>(info.st_size) > max_bytes) {
+        ::close(fd);
+        throw too_large();
+      }
+    }
+    const std::size_t want = limited ? sizeof chunk : std::min(sizeof chunk, head_bytes - text.size());
+    const ssize_t n = ::read(fd, chunk, want);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
       const int error = errno;
@@ -64,13 +83,13 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes, cons
       throw InputFileError(path, std::string("cannot read the file: ") + std::strerror(error));
     }
     if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
+    if (limited && text.size() + static_cast<std::size_t>(n) > max_bytes) {
       ::close(fd);
       throw too_large();
     }
     text.append(chunk, static_cast<std::size_t>(n));
   }
-  ::close(fd);
+  ::close(fd);  // (a file shorter than its head is returned for its reader to refuse)
   return text;
 }
 

@@ -5,7 +5,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
+#include <string_view>
 #include <string>
 #include <utility>
 
@@ -62,6 +64,11 @@ std::size_t input_file_limit(std::size_t default_bytes);
 // The whole file, read in chunks; a file (or pipe, or device) holding more than
 // `max_bytes` is refused before more than that is held. `what` names the kind of file.
 std::string read_input_file(const std::string& path, std::size_t max_bytes, const std::string& what);
+// The same, with the limit decided from the file's first `head_bytes` (a header that
+// announces the length): `limit(head)` returns the most bytes the whole file may hold, or
+// throws to refuse it, before more than the head is read (fewer when the file is shorter).
+std::string read_input_file(const std::string& path, std::size_t head_bytes,
+                            const std::function<std::size_t(std::string_view head)>& limit, const std::string& what);
 
 // "2.5 GiB", "640 MiB", "12 KiB": a byte count for messages.
 std::string format_bytes(double bytes);

@@ -186,11 +186,25 @@ void save_snapshot(const std::string& path, const Model& model, const State& sta
 }
 
 State load_snapshot(const std::string& path, const Model& model) {
-  // No snapshot of this scene is longer than its solver.max_particles allows.
+  // No snapshot of this scene is longer than its solver.max_particles allows, nor than its
+  // header announces: the header is read first, so a file that is not a snapshot (say
+  // /dev/zero with max_particles at 2·10⁹) is refused after 56 bytes, not 52 GiB.
   const double longest = kHeaderSize + kChecksumSize + kPoseBytes * model.containers().size() +
                          kParticleBytes * static_cast<double>(model.scene().solver.max_particles);
-  const std::string bytes =
-      read_input_file(path, input_file_limit(static_cast<std::size_t>(longest)), "a snapshot of this scene");
+  const std::size_t limit = input_file_limit(static_cast<std::size_t>(longest));
+  const auto announced = [&](std::string_view head) -> std::size_t {
+    if (head.size() < kHeaderSize || std::memcmp(head.data(), kSnapshotMagic, 8) != 0)
+      throw SnapshotError(path, "", "not a Decant snapshot (no DECANTSS header)");
+    std::uint64_t n = 0, containers = 0;
+    std::memcpy(&n, head.data() + 24, sizeof n);
+    std::memcpy(&containers, head.data() + 32, sizeof containers);
+    const double length = kHeaderSize + kChecksumSize + kParticleBytes * static_cast<double>(n) +
+                          kPoseBytes * static_cast<double>(containers);
+    // A little more than announced, so that trailing bytes are named by decode_snapshot.
+    const double slack = 65536;
+    return length + slack < static_cast<double>(limit) ? static_cast<std::size_t>(length + slack) : limit;
+  };
+  const std::string bytes = read_input_file(path, kHeaderSize, announced, "a snapshot of this scene");
   return decode_snapshot(model, bytes, path);
 }
 

@@ -45,6 +45,28 @@ HyperparameterBounds parse_bounds(const std::string& option, const std::string& 
   return b;
 }
 
+// "L" or "L1,L2,...": one initial length scale, or one per input (anisotropic).
+std::vector<double> parse_length_scales(const std::string& text) {
+  std::vector<double> scales;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', begin);
+    const std::string cell = text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (cell.empty() || used != cell.size() || !(v > 0) || !std::isfinite(v))
+      throw UsageError("--length-scale: expected positive numbers L or L1,L2,... (one per input), got '" + text + "'");
+    scales.push_back(v);
+    if (comma == std::string::npos) return scales;
+    begin = comma + 1;
+  }
+}
+
 double r2(const RowMatrix& truth, const RowMatrix& prediction, Eigen::Index column) {
   const double spread = (truth.col(column).array() - truth.col(column).mean()).square().sum();
   return spread > 0 ? 1.0 - (truth.col(column) - prediction.col(column)).squaredNorm() / spread : 0.0;
@@ -64,8 +86,7 @@ int fit_command(int argc, char** argv) {
   long long seed = 0;
   bool no_bootstrap = false, features_in_order = false, anisotropic = false, no_signal_variance = false, no_white_noise = false;
   bool no_optimize = false, raw_inputs = false, raw_outputs = false;
-  double length_scale = 1.0;
-  std::string length_scale_bounds, signal_variance_bounds, noise_level_bounds;
+  std::string length_scale = "1", length_scale_bounds, signal_variance_bounds, noise_level_bounds;
   ArgParser args("ml fit", "Fits a random forest or a Gaussian process from the --inputs columns of a CSV file to\n"
                            "its --outputs columns and saves it to --out.");
   args.option("kind", "KIND", "random-forest or gaussian-process (required)", &kind)
@@ -89,7 +110,8 @@ int fit_command(int argc, char** argv) {
       .flag("no-signal-variance", "GP: no constant factor on the Matern kernel", &no_signal_variance)
       .flag("no-white-noise", "GP: no white-noise term", &no_white_noise)
       .option("alpha", "A", "GP: added to the training covariance's diagonal (default 1e-10)", &gp.alpha)
-      .option("length-scale", "L", "GP: initial length scale (default 1)", &length_scale)
+      .option("length-scale", "L[,L...]", "GP: initial length scale, or one per input with --anisotropic (default 1)",
+              &length_scale)
       .option("signal-variance", "C", "GP: initial signal variance (default 1)", &gp.initial_signal_variance)
       .option("noise-level", "N", "GP: initial noise level (default 1)", &gp.initial_noise_level)
       .option("length-scale-bounds", "LO,HI", "GP: bounds, or 'fixed' (default 1e-5,1e5)", &length_scale_bounds)
@@ -131,7 +153,10 @@ int fit_command(int argc, char** argv) {
     gp.anisotropic = anisotropic;
     gp.signal_variance = !no_signal_variance;
     gp.white_noise = !no_white_noise;
-    gp.initial_length_scales = {length_scale};
+    gp.initial_length_scales = parse_length_scales(length_scale);
+    if (gp.initial_length_scales.size() > 1 && (!anisotropic || gp.initial_length_scales.size() != inputs.size()))
+      throw UsageError("--length-scale: " + std::to_string(gp.initial_length_scales.size()) +
+                       " values need --anisotropic and one per input (" + std::to_string(inputs.size()) + ")");
     if (!length_scale_bounds.empty()) gp.length_scale_bounds = parse_bounds("length-scale-bounds", length_scale_bounds);
     if (!signal_variance_bounds.empty())
       gp.signal_variance_bounds = parse_bounds("signal-variance-bounds", signal_variance_bounds);
@@ -148,6 +173,9 @@ int fit_command(int argc, char** argv) {
   model.save(out_path);
 
   std::cout << model.describe();
+  if (const auto* fitted_gp = std::get_if<GaussianProcessRegressor>(&model.regressor()))
+    if (const std::string warning = fitted_gp->optimizer_warning(); !warning.empty())
+      std::cerr << "decant ml fit: warning: " << warning << "\n";
   const RowMatrix fitted = model.predict(x, PredictiveStd::WithNoise);
   std::printf("fitted on %zu rows in %.3f s; training R²:", table.rows.size(), seconds);
   for (Eigen::Index k = 0; k < y.cols(); ++k)

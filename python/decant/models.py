@@ -8,11 +8,18 @@ optionally with ``return_std``), ``score`` the R^2. ``save(path)`` writes the mo
 either. Defaults are the paper's where it sets them (100 trees of depth at most 20; Matern
 nu = 2.5 with white noise), scikit-learn's otherwise.
 """
+import warnings
+
 import numpy as np
 
 from . import _decant
 
-__all__ = ["RandomForest", "GaussianProcess", "load"]
+__all__ = ["RandomForest", "GaussianProcess", "ConvergenceWarning", "load"]
+
+
+class ConvergenceWarning(UserWarning):
+    """The GP's hyperparameter optimiser stopped without converging (as scikit-learn's
+    sklearn.exceptions.ConvergenceWarning); the model file records it too."""
 
 
 def _matrix(values, name):
@@ -136,10 +143,12 @@ class GaussianProcess(_Model):
     """Gaussian-process regression with scikit-learn's GaussianProcessRegressor semantics:
     kernel signal_variance * Matern(length_scale, nu) + WhiteKernel(noise_level), where
     signal_variance=None or noise_level=None drop that term and the values given are where
-    the optimiser starts; bounds are (lower, upper) or "fixed". The hyperparameters
+    the optimiser starts (length_scale: a number, or one per input when anisotropic);
+    bounds are (lower, upper) or "fixed". The hyperparameters
     maximise the log marginal likelihood (L-BFGS-B, n_restarts_optimizer extra random
-    starts seeded by random_state) unless optimize=False. Inputs and outputs are
-    standardised unless normalize_X / normalize_y are False."""
+    starts seeded by random_state) unless optimize=False; fit() warns with a
+    ConvergenceWarning when the optimiser stopped without converging. Inputs and outputs
+    are standardised unless normalize_X / normalize_y are False."""
 
     def __init__(self, nu=2.5, anisotropic=False, signal_variance=1.0, length_scale=1.0, noise_level=1.0,
                  signal_variance_bounds=(1e-5, 1e5), length_scale_bounds=(1e-5, 1e5), noise_level_bounds=(1e-5, 1e5),
@@ -158,11 +167,14 @@ class GaussianProcess(_Model):
         p = self._params
         self._model = _decant._ColumnModel.fit_gaussian_process(
             x, targets, inputs, outputs, nu=float(p["nu"]), anisotropic=bool(p["anisotropic"]),
-            signal_variance=p["signal_variance"], length_scale=float(p["length_scale"]),
+            signal_variance=p["signal_variance"], length_scale=_length_scale(p["length_scale"]),
             noise_level=p["noise_level"], signal_variance_bounds=p["signal_variance_bounds"],
             length_scale_bounds=p["length_scale_bounds"], noise_level_bounds=p["noise_level_bounds"],
             alpha=float(p["alpha"]), normalize_inputs=bool(p["normalize_X"]), normalize_outputs=bool(p["normalize_y"]),
             optimize=bool(p["optimize"]), restarts=int(p["n_restarts_optimizer"]), seed=int(p["random_state"] or 0))
+        warning = self._model.kernel["optimizer_warning"]
+        if warning:
+            warnings.warn(warning, ConvergenceWarning, stacklevel=2)
         return self
 
     def predict(self, X, return_std=False, std="with-noise"):
@@ -185,6 +197,19 @@ class GaussianProcess(_Model):
     @property
     def log_marginal_likelihood_value_(self):
         return self._fitted().kernel["log_marginal_likelihood"]
+
+
+def _length_scale(value):
+    """A number, or one per input (a list or 1-D array) for an anisotropic kernel."""
+    try:
+        scales = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise _decant.InputError(f"length_scale: expected a number or one number per input, got {value!r}") from None
+    if scales.ndim == 0:
+        return float(scales)
+    if scales.ndim != 1:
+        raise _decant.InputError(f"length_scale: expected a number or a 1-D sequence, got {scales.ndim} dimensions")
+    return [float(v) for v in scales]
 
 
 def load(path):

@@ -28,6 +28,31 @@ HyperparameterBounds bounds_from_python(const py::handle& value, const char* nam
   return b;
 }
 
+// A scalar, or one value per input for an anisotropic kernel (scikit-learn's length_scale).
+std::vector<double> length_scales_from_python(const py::handle& value, bool anisotropic, Eigen::Index inputs) {
+  std::vector<double> scales;
+  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) {
+    scales = {py::cast<double>(value)};
+  } else {
+    try {
+      scales = py::cast<std::vector<double>>(value);
+    } catch (const py::cast_error&) {
+      throw std::invalid_argument("length_scale: expected a number or one number per input, got " +
+                                  py::cast<std::string>(py::repr(value)));
+    }
+  }
+  for (const double l : scales)
+    if (!(l > 0) || !std::isfinite(l)) throw std::invalid_argument("length_scale: values must be positive and finite");
+  if (scales.empty()) throw std::invalid_argument("length_scale: no value given");
+  if (scales.size() > 1 && !anisotropic)
+    throw std::invalid_argument("length_scale: " + std::to_string(scales.size()) +
+                                " values need anisotropic=True (an isotropic kernel has one length scale)");
+  if (scales.size() > 1 && static_cast<Eigen::Index>(scales.size()) != inputs)
+    throw std::invalid_argument("length_scale: " + std::to_string(scales.size()) + " values for " +
+                                std::to_string(inputs) + " inputs");
+  return scales;
+}
+
 ColumnModel fitted(std::vector<std::string> inputs, std::vector<std::string> outputs, ColumnModel::Regressor&& r) {
   return ColumnModel(std::move(inputs), std::move(outputs), std::move(r));
 }
@@ -61,7 +86,7 @@ void bind_models(py::module_& m) {
           "fit_gaussian_process",
           [](const RowMatrix& x, const RowMatrix& y, std::vector<std::string> inputs,
              std::vector<std::string> outputs, double nu, bool anisotropic, std::optional<double> signal_variance,
-             double length_scale, std::optional<double> noise_level, const py::object& signal_variance_bounds,
+             const py::object& length_scale, std::optional<double> noise_level, const py::object& signal_variance_bounds,
              const py::object& length_scale_bounds, const py::object& noise_level_bounds, double alpha,
              bool normalize_inputs, bool normalize_outputs, bool optimize, int restarts, std::uint64_t seed) {
             GaussianProcessOptions o;
@@ -69,7 +94,7 @@ void bind_models(py::module_& m) {
             o.anisotropic = anisotropic;
             o.signal_variance = signal_variance.has_value();
             o.initial_signal_variance = signal_variance.value_or(1.0);
-            o.initial_length_scales = {length_scale};
+            o.initial_length_scales = length_scales_from_python(length_scale, anisotropic, x.cols());
             o.white_noise = noise_level.has_value();
             o.initial_noise_level = noise_level.value_or(1.0);
             o.signal_variance_bounds = bounds_from_python(signal_variance_bounds, "signal_variance_bounds");
@@ -121,6 +146,11 @@ void bind_models(py::module_& m) {
         d["length_scales"] = k.length_scales;
         d["noise_level"] = k.has_white_noise ? py::cast(k.noise_level) : py::none();
         d["log_marginal_likelihood"] = gp.log_marginal_likelihood_value();
+        const OptimizerReport& report = gp.optimizer_report();
+        d["optimizer_converged"] = report.recorded ? py::cast(report.converged) : py::none();
+        d["optimizer_status"] = report.status;
+        d["optimizer_projected_gradient"] = report.projected_gradient;
+        d["optimizer_warning"] = gp.optimizer_warning();
         return d;
       });
 }

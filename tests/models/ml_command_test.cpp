@@ -104,6 +104,43 @@ TEST_F(MlCommand, GaussianProcessWritesMeanThenStdColumns) {
   EXPECT_GT(test::r2_score(queries.outputs.rowwise().reverse(), noisy.leftCols(2)), 0.9);
 }
 
+// A fit the optimiser cannot finish says so: duplicated inputs with different targets and
+// no noise term make K singular, jitter then makes the likelihood jump, and the line
+// search stalls far from a stationary point. `ml fit` warns on stderr, the model file
+// records it and `ml info` shows it; a fit that converges prints no warning. One value
+// per input is accepted as the starting length scales of an anisotropic kernel.
+TEST_F(MlCommand, GaussianProcessSaysWhetherItsOptimiserConverged) {
+  test::DataSet twice = test::single_output(test::first_rows(train, 40), 0);
+  twice.inputs.conservativeResize(80, Eigen::NoChange);
+  twice.outputs.conservativeResize(80, Eigen::NoChange);
+  twice.inputs.bottomRows(40) = twice.inputs.topRows(40);
+  for (Eigen::Index r = 40; r < 80; ++r) twice.outputs(r, 0) = twice.outputs(r - 40, 0) + (r % 2 ? 0.3 : -0.3);
+  test::write_csv(dir.file("twice.csv"), twice);
+  std::string out;
+  ASSERT_EQ(decant_ml("fit --kind gaussian-process --data " + q("twice.csv") +
+                          " --inputs a,b,c --outputs y1 --no-white-noise --alpha 0 --out " + q("stuck.model"),
+                      &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("warning: gaussian process: the hyperparameter optimiser did not converge"), std::string::npos)
+      << out;
+  ASSERT_EQ(decant_ml("info " + q("stuck.model"), &out), 0);
+  EXPECT_NE(out.find("optimiser did NOT converge"), std::string::npos) << out;
+
+  ASSERT_EQ(decant_ml("fit --kind gaussian-process --data " + q("train.csv") +
+                          " --inputs a,b,c --outputs y1 --anisotropic --length-scale 0.5,1,2 --out " + q("fine.model"),
+                      &out),
+            0)
+      << out;
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+  EXPECT_NE(out.find("optimiser converged"), std::string::npos) << out;
+  EXPECT_EQ(decant_ml("fit --kind gaussian-process --data " + q("train.csv") +
+                          " --inputs a,b,c --outputs y1 --length-scale 0.5,1,2 --out " + q("bad.model"),
+                      &out),
+            2);
+  EXPECT_NE(out.find("--length-scale: 3 values need --anisotropic"), std::string::npos) << out;
+}
+
 TEST_F(MlCommand, BadInputExitsTwoNamingTheProblem) {
   std::string out;
   EXPECT_EQ(decant_ml("fit --kind random-forest --data " + q("train.csv") + " --inputs a,b,zz --outputs y1 --out " +

@@ -1,11 +1,13 @@
 """decant.models: the random forest and the Gaussian process from Python give the
 predictions of `decant ml fit` + `decant ml predict` on the same data, and share its files."""
+import warnings
+
 import numpy as np
 import pytest
 
 import decant
 from conftest import decant_command
-from decant.models import GaussianProcess, RandomForest
+from decant.models import ConvergenceWarning, GaussianProcess, RandomForest
 
 
 def data(n, seed):
@@ -95,3 +97,37 @@ def test_bad_input_and_unfitted_models(tmp_path):
     with pytest.raises(decant.InputError):
         decant.models.load(tmp_path / "bad.model")
     assert RandomForest(max_depth=None).set_params(n_estimators=5).get_params()["n_estimators"] == 5
+
+
+def test_length_scale_takes_a_number_or_one_per_input():
+    x, y = data(40, 6)
+    gp = GaussianProcess(anisotropic=True, length_scale=[0.5, 1.0, 2.0], optimize=False).fit(x, y[:, 0])
+    assert gp.kernel_["length_scales"] == [0.5, 1.0, 2.0]
+    gp = GaussianProcess(anisotropic=True, length_scale=np.array([0.5, 1.0, 2.0]), optimize=False).fit(x, y[:, 0])
+    assert gp.kernel_["length_scales"] == [0.5, 1.0, 2.0]
+    assert GaussianProcess(length_scale=0.7, optimize=False).fit(x, y[:, 0]).kernel_["length_scales"] == [0.7]
+    with pytest.raises(decant.InputError, match="2 values for 3 inputs"):
+        GaussianProcess(anisotropic=True, length_scale=[1.0, 2.0]).fit(x, y[:, 0])
+    with pytest.raises(decant.InputError, match="need anisotropic=True"):
+        GaussianProcess(length_scale=[1.0, 2.0, 3.0]).fit(x, y[:, 0])
+    with pytest.raises(decant.InputError, match="positive"):
+        GaussianProcess(anisotropic=True, length_scale=[1.0, -2.0, 3.0]).fit(x, y[:, 0])
+    with pytest.raises(decant.InputError, match="length_scale"):
+        GaussianProcess(length_scale="long").fit(x, y[:, 0])
+
+
+def test_the_optimiser_says_whether_it_converged():
+    # Duplicated inputs with different targets and no noise term: K is singular, jitter
+    # makes the likelihood jump, and the optimiser stalls far from a stationary point.
+    x, y = data(40, 7)
+    x2, y2 = np.vstack([x, x]), np.concatenate([y[:, 0], y[:, 0] + np.where(np.arange(40) % 2, 0.3, -0.3)])
+    with pytest.warns(ConvergenceWarning, match="did not converge"):
+        stuck = GaussianProcess(noise_level=None, alpha=0.0).fit(x2, y2)
+    assert stuck.kernel_["optimizer_converged"] is False
+    assert stuck.kernel_["optimizer_projected_gradient"] > 0.1
+    # A fit that converges is silent, and says so.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ConvergenceWarning)
+        fine = GaussianProcess(anisotropic=True).fit(x, y[:, 0])
+    assert fine.kernel_["optimizer_converged"] is True
+    assert fine.kernel_["optimizer_warning"] == ""

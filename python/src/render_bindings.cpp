@@ -80,7 +80,11 @@ void bind_render(py::module_& m) {
   m.def(
       "render",
       [](PySimulation& sim, const std::optional<std::string>& camera, const py::object& size,
-         const py::object& framing, bool colour_by_speed) {
+         const py::object& framing, bool colour_by_speed, const std::string& water) {
+        if (water != "spheres" && water != "surface")
+          throw std::invalid_argument("render: water: expected 'spheres' or 'surface', got '" + water + "'");
+        if (water == "surface" && colour_by_speed)
+          throw std::invalid_argument("render: colour_by_speed shades spheres; it does not apply to water='surface'");
         const auto [width, height] = image_size(size);
         const SceneDef& scene = sim.engine().model().scene();
         const std::string spec = camera ? *camera : scene.camera.empty() ? "side" : scene.camera;
@@ -90,6 +94,7 @@ void bind_render(py::module_& m) {
             render::camera_from_spec(spec, box, static_cast<float>(width) / static_cast<float>(height));
         render::Style style;
         style.colour_by_speed = colour_by_speed;
+        if (water == "surface") style.water_look = render::WaterLook::Surface;
         Image image;
         {
           EngineCall call;
@@ -100,8 +105,10 @@ void bind_render(py::module_& m) {
         return image_to_python(std::move(image));
       },
       py::arg("sim"), py::arg("camera") = py::none(), py::arg("size") = py::make_tuple(720, 720),
-      py::arg("framing") = py::none(), py::arg("colour_by_speed") = false,
+      py::arg("framing") = py::none(), py::arg("colour_by_speed") = false, py::arg("water") = "spheres",
       "The state as `decant render` draws it: an H x W x 3 uint8 RGB array (size = (W, H)).\n"
+      "water: 'spheres' (the default, as the paper's Figure 5) or 'surface' (a smoothed liquid surface, "
+      "`decant render --water surface`).\n"
       "camera: 'side', 'three-quarter' or 'ex,ey,ez,tx,ty,tz[,fov]' (default: the scene's camera, else "
       "side); framing: the world box the preset cameras fit ((xmin, ymin, zmin), (xmax, ymax, zmax)); by "
       "default decant.framing(sim), which is what `decant render` frames when it starts from this state. "

@@ -36,6 +36,19 @@ def test_other_cameras_and_bad_arguments(sim):
         decant.render(sim, size=64)
 
 
+def test_surface_mode_equals_decant_renders_surface_frames(tmp_path):
+    decant_command("render", SCENE, "--out", tmp_path, "--steps", 0, "--size", "160x120", "--water", "surface",
+                   "--quiet", check=True)
+    sim = decant.Simulation(SCENE)
+    surface = decant.render(sim, size=(160, 120), water="surface")
+    assert np.array_equal(surface, decant.read_png(tmp_path / "frame_000000.png"))
+    assert not np.array_equal(surface, decant.render(sim, size=(160, 120))), "the two modes draw the water apart"
+    with pytest.raises(decant.InputError, match="water: expected 'spheres' or 'surface', got 'mesh'"):
+        decant.render(sim, water="mesh")
+    with pytest.raises(decant.InputError, match="colour_by_speed"):
+        decant.render(sim, water="surface", colour_by_speed=True)
+
+
 def test_png_round_trip(tmp_path):
     image = np.random.default_rng(1).integers(0, 256, size=(7, 11, 3), dtype=np.uint8)
     decant.write_png(tmp_path / "x.png", image)

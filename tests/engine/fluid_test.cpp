@@ -133,6 +133,23 @@ TEST(Determinism, SameSceneTwiceAndOneVersusTwoThreadsAreBitwiseEqual) {
   EXPECT_EQ(first, run(1));
 }
 
+// Iterating to a density tolerance sums the compression in fixed chunks: the iterations
+// taken, and so the states, are the same on one and two threads (10,000 particles: three
+// chunks), and it does iterate past the fixed count.
+TEST(Determinism, ADensityToleranceGivesTheSameStateOnOneAndTwoThreads) {
+  auto run = [](int threads) {
+    SolverSettings solver = scenes::throughput_solver();
+    solver.density_tolerance = 0.001f;
+    Simulation sim(scenes::dam_break(10000, solver), threads);
+    for (int k = 0; k < 20; ++k) sim.step();
+    return std::pair(state_hash(sim.state()), sim.profile().iterations);
+  };
+  const auto [hash, iterations] = run(2);
+  const SolverSettings fixed = scenes::throughput_solver();
+  EXPECT_GT(iterations, 20LL * std::max(1, fixed.substeps) * fixed.iterations);
+  EXPECT_EQ(run(1), std::pair(hash, iterations));
+}
+
 // The dam break with cohesion and vorticity on, so every kernel branch runs.
 SceneDef determinism_dam_break() {
   SolverSettings solver = scenes::throughput_solver();

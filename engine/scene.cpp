@@ -262,9 +262,9 @@ void validate_scene(const SceneDef& scene) {
         throw SceneError(f, at, "block intersects a wall of container '" + c.name + "'");
     // Fixed Jacobi iterations carry a column's weight only as fast as they propagate it: a
     // block filling a glass deeper than that starts with a burst (scenes/README.md).
+    const std::int64_t layers = fluid_block_lattice(blk, s.particle_spacing)[2], most = deepest_filled_start(s);
     for (const ContainerDef& c : scene.containers) {
-      const std::int64_t layers = fluid_block_lattice(blk, s.particle_spacing)[2], most = deepest_filled_start(s);
-      if (block_fills_cavity(blk, c, s.particle_spacing) && layers > most)
+      if (layers > most && block_fills_cavity(blk, c, s.particle_spacing))
         throw SceneError(f, at,
                          "fills container '" + c.name + "' to its walls " + std::to_string(layers) +
                              " layers deep; with " + std::to_string(s.iterations) +

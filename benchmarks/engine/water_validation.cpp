@@ -100,33 +100,38 @@ void sloshing() {
     }
 }
 
-// The naive PBF on the same column, from the same start: its front the same way.
-double naive_dam_break(float s, float a, float width) {
+// The naive PBF on the same column, from the same start, one substep per step: its front
+// measured the same way.
+double naive_dam_break(float s, float substep, float a, float width) {
   SceneDef scene = dam_break_column(paper_fluid(s), a, width);
-  SceneDef one = scene;
-  one.solver.time_step /= static_cast<float>(scene.solver.substeps);  // its step is one substep
-  one.solver.substeps = 1;
-  const Model model(one);
+  scene.solver.time_step = substep;
+  scene.solver.substeps = 1;
+  const Model model(scene);
   bench::NaivePbf naive(model);
-  const double time_scale = std::sqrt(2 * 9.8 / a), dt = one.solver.time_step;
+  const double time_scale = std::sqrt(2 * 9.8 / a);
   std::vector<double> T{0}, Z{1};
   while (T.back() < kMartinMoyce.back().T) {
     naive.step();
-    T.push_back(T.back() + dt * time_scale);
+    T.push_back(T.back() + substep * time_scale);
     Z.push_back(surge_front(naive.positions(), s, a, width));
   }
   return compare_with_martin_moyce(T, Z).mean_relative_error;
 }
 
+// The paper's step, then the step and the spacing refined: the front converges ahead of
+// Martin & Moyce's; the naive PBF (box-clamp walls) beside each at the same substep.
 void dam_break() {
   std::printf("\n## Dam break: the front against Martin & Moyce (1952), n^2 = 2, T <= 5.7\n\n");
-  std::printf("| solver | spacing | substeps x iterations | Z(T) error at each reference T | mean |\n|---|---:|---:|---|---:|\n");
+  std::printf("| spacing | step x substeps x iterations | engine: Z(T) error at each reference T | engine mean | "
+              "naive PBF mean |\n|---:|---:|---|---:|---:|\n");
   struct Case {
-    float s;
+    float s, dt;
     int substeps, iterations;
   };
-  for (const Case& c : {Case{0.01f, 2, 4}, Case{0.005f, 2, 4}, Case{0.01f, 4, 4}, Case{0.01f, 2, 8}}) {
+  for (const Case& c : {Case{0.01f, 0.01f, 2, 4}, Case{0.01f, 0.01f, 4, 4}, Case{0.01f, 0.01f, 2, 8},
+                        Case{0.01f, 0.0025f, 2, 4}, Case{0.005f, 0.01f, 2, 4}, Case{0.005f, 0.0025f, 2, 4}}) {
     SolverSettings fluid = paper_fluid(c.s);
+    fluid.time_step = c.dt;
     fluid.substeps = c.substeps;
     fluid.iterations = c.iterations;
     const SurgeFront f = run_dam_break(fluid, 0.2f, 0.05f);
@@ -136,10 +141,12 @@ void dam_break() {
       std::snprintf(buf, sizeof buf, "%s%+.0f%%", k ? " " : "", 100 * (f.simulated[k].Z / kMartinMoyce[k].Z - 1));
       errors += buf;
     }
-    std::printf("| engine | %.3f | %d x %d | %s | %.1f%% |\n", c.s, c.substeps, c.iterations, errors.c_str(),
-                100 * f.mean_relative_error);
+    char naive[16] = "";  // the naive PBF has no iteration count of its own to vary
+    if (c.iterations == 4)
+      std::snprintf(naive, sizeof naive, "%.1f%%", 100 * naive_dam_break(c.s, c.dt / c.substeps, 0.2f, 0.05f));
+    std::printf("| %.3f | %.4g s x %d x %d | %s | %.1f%% | %s |\n", c.s, c.dt, c.substeps, c.iterations, errors.c_str(),
+                100 * f.mean_relative_error, naive);
   }
-  std::printf("| naive PBF | 0.010 | 2 x 4 | | %.1f%% |\n", 100 * naive_dam_break(0.01f, 0.2f, 0.05f));
 }
 
 void tilting() {

@@ -1,10 +1,12 @@
 #include "planners/records.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
+#include <limits>
+#include <map>
 
 #include "engine/atomic_file.hpp"
+#include "engine/input_limits.hpp"
 
 namespace decant::planning {
 
@@ -14,6 +16,36 @@ namespace {
 // JSON has no NaN: absent MDE values are written as null.
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
+
+// A whole number that fits T: nlohmann's get<int>() would narrow 4294967297 to 1.
+template <class T>
+T whole(const json& v, const std::string& name) {
+  constexpr auto most = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+  constexpr auto least = static_cast<std::int64_t>(std::numeric_limits<T>::min());
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() <= most) return static_cast<T>(v.get<std::uint64_t>());
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() >= least &&
+      (v.get<std::int64_t>() < 0 || static_cast<std::uint64_t>(v.get<std::int64_t>()) <= most))
+    return static_cast<T>(v.get<std::int64_t>());
+  throw std::runtime_error("'" + name + "' is " + v.dump() + ", not a whole number in range");
+}
+template <class T>
+T whole_at(const json& object, const char* key) {
+  return whole<T>(object.at(key), key);
+}
+template <class T>
+T whole_or(const json& object, const char* key, T absent) {
+  const auto it = object.find(key);
+  return it == object.end() ? absent : whole<T>(*it, key);
+}
+std::map<std::string, int> counts(const json& object, const char* key) {
+  std::map<std::string, int> out;
+  if (const auto it = object.find(key); it != object.end())
+    for (const auto& [skill, n] : it->items()) out[skill] = whole<int>(n, std::string(key) + "." + skill);
+  return out;
+}
+
+// Progress files hold one record per goal (a few kB each); 256 MiB is far above any run's.
+constexpr std::size_t kProgressFileBytes = 256 * limits::kMiB;
 }  // namespace
 
 json to_json(const HighLevelState& s) { return json::array({s.x, s.z, s.theta, s.w_cc, s.w_tc}); }
@@ -83,10 +115,10 @@ json to_json(const GoalRecord& r) {
 
 GoalRecord record_from_json(const json& j) {
   GoalRecord r;
-  r.round = j.at("round").get<int>();
+  r.round = whole_at<int>(j, "round");
   r.phase = j.at("phase").get<std::string>();
   r.planner = j.at("planner").get<std::string>();
-  r.index = j.at("index").get<int>();
+  r.index = whole_at<int>(j, "index");
   r.task = j.at("task").get<std::string>();
   r.goal = j.at("goal").get<std::vector<double>>();
   const json& p = j.at("plan");
@@ -96,25 +128,25 @@ GoalRecord record_from_json(const json& j) {
                             s.at("params").get<std::vector<double>>(), state_from_json(s.at("predicted")),
                             number_or_nan(s.at("deviation_mean")), number_or_nan(s.at("deviation_std")),
                             parse_simulated_from(s.value("simulated_from", ""))});
-  r.plan.expansions = p.at("expansions").get<int>();
-  r.plan.generated = p.at("generated").get<int>();
-  r.plan.refused_by_preconditions = p.at("refused_by_preconditions").get<int>();
-  r.plan.checked_by_skill = p.value("checked_by_skill", std::map<std::string, int>{});
-  r.plan.refused_by_skill = p.value("refused_by_skill", std::map<std::string, int>{});
-  r.plan.sampled_by_skill = p.value("sampled_by_skill", std::map<std::string, int>{});
-  r.plan.passed_by_skill = p.value("passed_by_skill", std::map<std::string, int>{});
+  r.plan.expansions = whole_at<int>(p, "expansions");
+  r.plan.generated = whole_at<int>(p, "generated");
+  r.plan.refused_by_preconditions = whole_at<int>(p, "refused_by_preconditions");
+  r.plan.checked_by_skill = counts(p, "checked_by_skill");
+  r.plan.refused_by_skill = counts(p, "refused_by_skill");
+  r.plan.sampled_by_skill = counts(p, "sampled_by_skill");
+  r.plan.passed_by_skill = counts(p, "passed_by_skill");
   r.plan.seconds = p.at("seconds").get<double>();
   r.plan.timed_out = p.at("timed_out").get<bool>();
   r.plan.reason = p.at("reason").get<std::string>();
   if (const auto sim = p.find("simulation"); sim != p.end()) {  // absent in files written before it
     SimulationStats& s = r.plan.simulation;
     s.available = sim->at("available").get<bool>();
-    s.lazy_edges = sim->at("lazy_edges").get<int>();
-    s.simulated_edges = sim->at("simulated_edges").get<int>();
-    s.over_budget = sim->at("over_budget").get<int>();
-    s.unrepresentable = sim->at("unrepresentable").get<int>();
-    s.reconstructions = sim->at("reconstructions").get<int>();
-    s.steps = sim->at("steps").get<std::int64_t>();
+    s.lazy_edges = whole_at<int>(*sim, "lazy_edges");
+    s.simulated_edges = whole_at<int>(*sim, "simulated_edges");
+    s.over_budget = whole_at<int>(*sim, "over_budget");
+    s.unrepresentable = whole_at<int>(*sim, "unrepresentable");
+    s.reconstructions = whole_at<int>(*sim, "reconstructions");
+    s.steps = whole_at<std::int64_t>(*sim, "steps");
     s.seconds = sim->at("seconds").get<double>();
   }
   r.executed = j.at("executed").get<bool>();
@@ -122,8 +154,8 @@ GoalRecord record_from_json(const json& j) {
   for (const json& t : e.at("transitions"))
     r.execution.transitions.push_back({t.at("skill").get<std::string>(), t.at("params").get<std::vector<double>>(),
                                        state_from_json(t.at("s")), state_from_json(t.at("s_next")),
-                                       t.at("steps").get<std::uint32_t>(), t.at("terminated").get<bool>(),
-                                       t.value("rejected_moves", 0u)});
+                                       whole_at<std::uint32_t>(t, "steps"), t.at("terminated").get<bool>(),
+                                       whole_or<decltype(Transition::rejected_moves)>(t, "rejected_moves", 0)});
   r.execution.final_state = state_from_json(e.at("final_state"));
   r.execution.success = e.at("success").get<bool>();
   r.execution.aborted = e.at("aborted").get<bool>();
@@ -134,11 +166,7 @@ GoalRecord record_from_json(const json& j) {
 
 std::string read_progress_text(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) return "";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open this progress file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return read_input_file(path.string(), input_file_limit(kProgressFileBytes), "a progress file");
 }
 
 std::vector<GoalRecord> parse_records(const std::string& text, const std::filesystem::path& path) {
@@ -148,8 +176,8 @@ std::vector<GoalRecord> parse_records(const std::string& text, const std::filesy
     const json root = json::parse(text);
     for (const json& r : root.at("records")) records.push_back(record_from_json(r));
   } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": cannot resume from this progress file (" + e.what() +
-                             "); remove it to redo the phase");
+    throw InputFileError(path.string(), std::string("cannot resume from this progress file (") + e.what() +
+                                            "); remove it to redo the phase");
   }
   return records;
 }

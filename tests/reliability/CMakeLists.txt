@@ -11,6 +11,7 @@ decant_add_test(reliability_tests
   output_lock_test.cpp
   forged_model_test.cpp
   snapshot_limits_test.cpp
+  progress_file_test.cpp
 )
 target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
 add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_tasks decant_kinematic decant_random_forest

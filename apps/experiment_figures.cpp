@@ -37,6 +37,12 @@ render::Image render_pour(const planning::ExperimentConfig& config, const plugin
     plugin::run_skill(sim, skill, steps[k].params, [&](const Simulation& s, const plugin::SkillStep&) {
       if (record) states.push_back(s.state());
     });
+    for (const planning::SkillConfig& c : config.skills)  // held still after it, as executed (hold_steps)
+      if (c.name == steps[k].skill)
+        for (int h = 0; h < c.hold_steps; ++h) {
+          sim.step();
+          if (record) states.push_back(sim.state());
+        }
   }
   for (int k = 0; k < config.execution.settle_steps; ++k) {
     sim.step();

@@ -8,6 +8,12 @@ void settle_start(Simulation& sim) {
   for (int k = 0; k < kStartSettleSteps; ++k) sim.step();
 }
 
+ExecutionSettings with_holds(ExecutionSettings settings, const std::vector<SkillConfig>& skills) {
+  for (const SkillConfig& s : skills)
+    if (s.hold_steps > 0) settings.hold_steps.emplace_back(s.name, s.hold_steps);
+  return settings;
+}
+
 Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, const std::vector<PlanStep>& plan,
                        const Task& task, const decant_scene_info& scene, const ExecutionSettings& settings,
                        const plugin::SkillStepObserver& observer) {
@@ -20,7 +26,16 @@ Execution execute_plan(Simulation& sim, const plugin::PluginRegistry& registry, 
       result.note = "the precondition of " + step.skill + " did not hold in the measured state";
       break;
     }
-    const plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, step.params, observer);
+    plugin::SkillOutcome outcome = plugin::run_skill(sim, skill, step.params, observer);
+    for (const auto& [name, hold] : settings.hold_steps) {
+      if (name != step.skill || hold <= 0) continue;
+      for (int k = 0; k < hold; ++k) {  // held still: the water settles before s' is measured
+        sim.step();
+        if (observer) observer(sim, {outcome.steps + static_cast<std::uint32_t>(k), {}, true});
+      }
+      outcome.steps += static_cast<std::uint32_t>(hold);
+      outcome.s_next = sim.high_level_state();
+    }
     result.transitions.push_back({step.skill, outcome.params, outcome.s, outcome.s_next, outcome.steps,
                                   outcome.terminated, outcome.rejected_moves});
   }

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/skill_runner.hpp"
 #include "planners/planner.hpp"
+#include "planners/skill_models.hpp"
 
 namespace decant::planning {
 
@@ -38,7 +40,14 @@ struct Execution {
 
 struct ExecutionSettings {
   DECANT_EXECUTION_SETTINGS(DECANT_SETTING_MEMBER)
+  // Per skill name, the steps the pourer is held still after that skill terminates, before
+  // its s' is measured (`skills.<name>.hold_steps`; with_holds() copies them in). The hold
+  // is part of the transition: its steps are counted, and the next skill starts after it.
+  std::vector<std::pair<std::string, int>> hold_steps{};
 };
+
+// `settings` with the skills' hold_steps (those above 0).
+ExecutionSettings with_holds(ExecutionSettings settings, const std::vector<SkillConfig>& skills);
 
 // The start state of every goal of the experiment, of `decant plan` and of the figures'
 // replays: the scene's water settled this many steps in the pourer, which is held still.

@@ -45,7 +45,8 @@ GoalRecord GoalRunner::run(const ExperimentConfig& config, const std::vector<Ski
     sim_.set_state(*start_state_);
     record.executed = true;
     try {
-      record.execution = execute_plan(sim_, registry_, record.plan.steps, task, scene_, config.execution);
+      record.execution =
+          execute_plan(sim_, registry_, record.plan.steps, task, scene_, with_holds(config.execution, config.skills));
     } catch (const InternalError&) {
       throw;
     } catch (const std::exception& e) {

@@ -22,7 +22,10 @@ namespace decant::planning {
   X(double, beta, 1.0, Field::optional, Range::closed(0, 100), "",                                      \
     "β of the precondition μ + β·σ < d_max")                                                            \
   X(double, d_max, 0.1, Field::optional, Range::above(0, 1e6), "",                                      \
-    "d_max of the precondition")
+    "d_max of the precondition")                                                                        \
+  X(int, hold_steps, 0, Field::optional, Range::closed(0, 100'000), "",                                 \
+    "steps the pourer is held still after the skill terminates, before its s' is measured (a final "    \
+    "hold; 0: s' at termination, as the authors' skills)")
 
 struct SkillConfig {
   std::string name;

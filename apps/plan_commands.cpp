@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -35,6 +36,7 @@
 #include "planners/simulator_model.hpp"
 #include "planners/study.hpp"
 #include "planners/trade_off.hpp"
+#include "planners/variants.hpp"
 
 namespace decant::cli {
 
@@ -323,7 +325,8 @@ int plan_command(int argc, char** argv) {
       if (exporter) exporter->export_frame(s.state());
     };
     const planning::Execution run = planning::execute_plan(sim, registry, result.steps, task, scene,
-                                                           config.execution, observer);
+                                                           planning::with_holds(config.execution, config.skills),
+                                                           observer);
     for (std::size_t k = 0; k < run.transitions.size(); ++k) {
       const planning::Transition& t = run.transitions[k];
       std::printf("executed %zu. %s: %u steps%s\n     measured: %s\n", k + 1, t.skill.c_str(), t.steps,
@@ -397,10 +400,56 @@ int experiment_command(int argc, char** argv) {
   return processes ? processes->finish(code) : code;
 }
 
+namespace {
+
+// `decant study --variants`: every variant file read and checked before any work, a
+// registry per variant (its configuration may name plugins), one study per variant.
+int study_variants(const ArgParser& args, const std::string& config_path, const std::string& variants_text,
+                   const std::string& seeds_text, const std::string& out_dir, int rounds, int threads, int resamples,
+                   bool allow_unfitted, const std::vector<std::string>& plugins,
+                   std::unique_ptr<CommandTeam>& processes) {
+  planning::VariantsConfig config;
+  const planning::ExperimentConfig base = experiment_config(args, config_path, rounds, threads, allow_unfitted);
+  config.variants = planning::load_variants(split_names(variants_text), base);
+  for (planning::Variant& v : config.variants) {  // the command line's settings, for every variant
+    if (rounds > 0) v.config.rounds = rounds;
+    if (threads > 0) v.config.threads = threads;
+    if (allow_unfitted) v.config.allow_unfitted = true;
+  }
+  config.seeds = planning::parse_seed_list(seeds_text);
+  config.bootstrap_resamples = resamples;
+  std::map<std::vector<std::string>, std::unique_ptr<plugin::PluginRegistry>> loaded;
+  std::vector<const plugin::PluginRegistry*> registries;
+  for (const planning::Variant& v : config.variants) {
+    std::vector<std::string> paths = v.config.plugins;
+    paths.insert(paths.end(), plugins.begin(), plugins.end());
+    auto& registry = loaded[paths];
+    if (!registry) registry = std::make_unique<plugin::PluginRegistry>(load_registry(paths));
+    registries.push_back(registry.get());
+  }
+
+  processes = std::make_unique<CommandTeam>();
+  std::optional<OutputLock> lock;
+  if (processes->is_root()) lock.emplace(out_dir);
+  const auto threads_per_rank = limit_threads(processes->team(), config.variants.front().config.threads);
+  ConsoleObserver console;
+  const planning::VariantsResults results = planning::run_variants(
+      config, out_dir, registries, processes->is_root() ? console.observer : planning::ExperimentObserver{},
+      processes->team());
+  if (!processes->is_root()) return kExitOk;
+  std::printf("\nVariants over %s (pooled goals; intervals are 95%%)\n%s",
+              planning::seeds_text(results.seeds.size()).c_str(), planning::format_variants(results).c_str());
+  std::printf("variants took %.0f s; outputs in %s (tables for a README: %s)\n", results.seconds, out_dir.c_str(),
+              (std::filesystem::path(out_dir) / "variants.md").string().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
 int study_command(int argc, char** argv) {
   std::unique_ptr<CommandTeam> processes;
   const int code = run_guarded("study", [&] {
-    std::string config_path, out_dir = "study", seeds_text = "0-9";
+    std::string config_path, out_dir = "study", seeds_text = "0-9", variants_text;
     std::vector<std::string> plugins;
     int rounds = 0, threads = 0, resamples = 10000;
     bool allow_unfitted = false;
@@ -411,7 +460,12 @@ int study_command(int argc, char** argv) {
                    "mean of per-seed rates with a bootstrap over seeds; and ours - control on the same goals\n"
                    "with Newcombe's paired 95% interval and an exact McNemar p-value.");
     args.option("seeds", "LIST", "seeds to run: ranges and lists, e.g. 0-9 or 0,3,5-7 (default 0-9)", &seeds_text)
-        .option("config", "FILE", "JSON overriding the defaults (see planners/README.md)", &config_path)
+        .option("config", "FILE", "JSON overriding the defaults (see planners/README.md); with --variants,\n"
+                                  "the base every variant is laid over", &config_path)
+        .option("variants", "FILES", "comma-separated variant files (JSON as --config takes, laid over the base\n"
+                                     "as a merge patch); each runs the study in OUT/<file stem>/, and the\n"
+                                     "first, the baseline, is compared with each other on the same goals",
+                &variants_text)
         .option("out", "DIR", "output folder (default: study); re-running with it resumes", &out_dir)
         .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds, 1,
                 planning::kMaxRounds)
@@ -425,11 +479,19 @@ int study_command(int argc, char** argv) {
                 "byte-identical for the same settings), study.md (study.json's tables in Markdown,\n"
                 "for a README), timing.json, figure4.png (the last round, with error bars) and\n"
                 "rounds.png (with --rounds > 1).\n"
+                "With --variants A.json,B.json,...: DIR/<variant>/ holds each variant's study, and\n"
+                "DIR/variants.json, variants.csv and variants.md the rates per variant, task and\n"
+                "planner and each variant minus the first on the same goals (Newcombe's interval,\n"
+                "exact McNemar p), variants.png the variants' Figure 4 side by side.\n"
                 "Under 'mpirun -n N decant study ...' the goals are spread over the N ranks and the\n"
                 "files are the same as a serial run's. Interrupt at any time: re-running with the same\n"
-                "DIR and settings continues after the last finished goal of every seed.");
+                "DIR and settings continues after the last finished goal of every seed.\n"
+                "Example: decant study --variants planners/variants/baseline.json,planners/variants/\n"
+                "simulator.json --seeds 0-9 --out variants");
     if (!args.parse(argc, argv)) return kExitOk;
     if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
+    if (args.given("variants")) return study_variants(args, config_path, variants_text, seeds_text, out_dir, rounds,
+                                                      threads, resamples, allow_unfitted, plugins, processes);
     planning::StudyConfig study;
     study.experiment = experiment_config(args, config_path, rounds, threads, allow_unfitted);
     study.seeds = planning::parse_seed_list(seeds_text);

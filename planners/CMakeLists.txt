@@ -21,5 +21,6 @@ add_library(decant_planners STATIC
   task.cpp
   team.cpp
   trade_off.cpp
+  variants.cpp
 )
 target_link_libraries(decant_planners PUBLIC decant_engine decant_plugin_host PRIVATE PNG::PNG)

@@ -23,6 +23,14 @@ plot::Figure figure4(const std::vector<Figure4Bar>& bars, const std::string& tit
 // The same, written atomically. Throws std::runtime_error when the file cannot be written.
 void write_figure4(const std::vector<Figure4Bar>& bars, const std::string& title, const std::string& subtitle,
                    const std::string& path);
+// Figure 4 of several variants side by side: a column per variant (its title above),
+// plan found in the upper row and success given a plan in the lower, on the same axes.
+struct Figure4Variant {
+  std::string name{};
+  std::vector<Figure4Bar> bars{};
+};
+plot::Figure variants_figure4(const std::vector<Figure4Variant>& variants, const std::string& title,
+                              const std::string& subtitle);
 // The rows of one round of an experiment.
 void write_figure4(const std::vector<SummaryRow>& rows, int round, const std::string& path);
 

@@ -76,6 +76,26 @@ RateEstimate estimate_rate(const std::vector<std::pair<int, int>>& per_seed, int
   return e;
 }
 
+PairedEstimate estimate_paired(const std::vector<PairedCounts>& per_seed, int resamples, std::uint64_t seed) {
+  PairedEstimate e;
+  std::vector<double> differences;
+  for (const PairedCounts& mine : per_seed) {
+    if (mine.pairs() == 0) continue;
+    differences.push_back(mine.difference());
+    e.counts.both += mine.both;
+    e.counts.first_only += mine.first_only;
+    e.counts.second_only += mine.second_only;
+    e.counts.neither += mine.neither;
+  }
+  e.difference = e.counts.difference();
+  e.newcombe = newcombe_paired_interval(e.counts);
+  e.mcnemar_p = mcnemar_exact_p(e.counts.first_only, e.counts.second_only);
+  e.seeds = static_cast<int>(differences.size());
+  e.seed_mean = mean_of(differences);
+  e.bootstrap = bootstrap_mean_interval(differences, resamples, seed);
+  return e;
+}
+
 namespace {
 
 // Counts of one seed's goals of one round, task and planner.
@@ -229,7 +249,7 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
         c.first = first;
         c.second = second;
         c.metric = metric;
-        std::vector<double> differences;
+        std::vector<PairedCounts> seeds_counts;
         for (const auto& goals : per_seed) {
           PairedCounts mine;
           for (const auto& [index, by_planner] : goals) {
@@ -247,19 +267,16 @@ StudyResults aggregate_study(const std::vector<std::uint64_t>& seeds, const std:
             }
             (a && b ? mine.both : a ? mine.first_only : b ? mine.second_only : mine.neither) += 1;
           }
-          if (mine.pairs() == 0) continue;
-          differences.push_back(mine.difference());
-          c.counts.both += mine.both;
-          c.counts.first_only += mine.first_only;
-          c.counts.second_only += mine.second_only;
-          c.counts.neither += mine.neither;
+          seeds_counts.push_back(mine);
         }
-        c.difference = c.counts.difference();
-        c.newcombe = newcombe_paired_interval(c.counts);
-        c.mcnemar_p = mcnemar_exact_p(c.counts.first_only, c.counts.second_only);
-        c.seeds = static_cast<int>(differences.size());
-        c.seed_mean = mean_of(differences);
-        c.bootstrap = bootstrap_mean_interval(differences, resamples, bootstrap_seed);
+        const PairedEstimate e = estimate_paired(seeds_counts, resamples, bootstrap_seed);
+        c.counts = e.counts;
+        c.difference = e.difference;
+        c.newcombe = e.newcombe;
+        c.mcnemar_p = e.mcnemar_p;
+        c.seeds = e.seeds;
+        c.seed_mean = e.seed_mean;
+        c.bootstrap = e.bootstrap;
         out.comparisons.push_back(c);
       }
   std::set<int> rounds;

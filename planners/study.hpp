@@ -41,6 +41,21 @@ struct RateEstimate {
 RateEstimate estimate_rate(const std::vector<std::pair<int, int>>& per_seed, int bootstrap_resamples,
                            std::uint64_t bootstrap_seed);
 
+// A paired difference pooled over seeds: the pair counts summed, the difference with
+// Newcombe's interval and the exact McNemar p, and the mean of per-seed differences with
+// its bootstrap interval over the seeds that have at least one pair.
+struct PairedEstimate {
+  PairedCounts counts{};     // first_only: only the first achieved it
+  double difference = kNaN;  // the first's rate minus the second's
+  Interval newcombe{};       // Newcombe's method 10
+  double mcnemar_p = kNaN;   // exact
+  int seeds = 0;             // seeds with at least one pair
+  double seed_mean = kNaN;   // the mean of per-seed differences
+  Interval bootstrap{};      // percentile bootstrap over seeds
+};
+PairedEstimate estimate_paired(const std::vector<PairedCounts>& per_seed, int bootstrap_resamples,
+                               std::uint64_t bootstrap_seed);
+
 // One round, task and planner over all seeds.
 struct StudyRow {
   int round = 1;

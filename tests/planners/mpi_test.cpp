@@ -151,6 +151,29 @@ TEST(Mpi, AStudyKilledUnderMpiContinuesWhenStartedAgain) {
   fs::remove_all(serial);
 }
 
+// `decant study --variants`: each variant's study and the comparison files are the serial
+// run's, byte for byte, under 2 ranks.
+TEST(Mpi, VariantsUnderTwoRanksWriteTheSerialRunsFiles) {
+  const fs::path files = testing::temporary_directory("mpi-variant-files");
+  std::ofstream(files / "baseline.json") << "{}";
+  std::ofstream(files / "beta2.json") << R"({"skills": {"move_pourer": {"beta": 2}, "pour": {"beta": 2}}})";
+  const std::string args = " study --config tests/planners/small_experiment.json --seeds 0 --bootstrap 200 --variants " +
+                           (files / "baseline.json").string() + "," + (files / "beta2.json").string() + " --out ";
+  const fs::path serial = testing::temporary_directory("mpi-variants-serial");
+  const auto one = run_command(testing::decant_binary() + args + serial.string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const fs::path dir = testing::temporary_directory("mpi-variants-ranks");
+  const auto two = run_command(mpirun(2) + testing::decant_binary() + args + dir.string() + " --threads 1");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  for (const char* file : {"variants.json", "variants.csv", "variants.md", "variants.png", "baseline/study.json",
+                           "beta2/study.json", "beta2/seed_0/results.json", "beta2/figure4.png"})
+    EXPECT_EQ(file_text(dir / file), file_text(serial / file)) << file;
+  EXPECT_EQ(two.output.find("variants took"), two.output.rfind("variants took")) << "only rank 0 reports";
+  fs::remove_all(dir);
+  fs::remove_all(serial);
+  fs::remove_all(files);
+}
+
 TEST(Mpi, APlainRunRefusesTasksStartedWithoutAnMpiPlugin) {
   // srun --mpi=none would start every task as a serial run writing the same files.
   const auto run = run_command("SLURM_STEP_NUM_TASKS=4 " + testing::decant_binary() + " study" + kOneRound + " --out " +

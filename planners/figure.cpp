@@ -68,13 +68,15 @@ plot::Figure variants_figure4(const std::vector<Figure4Variant>& variants, const
   for (const Figure4Variant& v : variants) all.insert(all.end(), v.bars.begin(), v.bars.end());
   const std::vector<std::string> planners = planners_of(all);
   const int columns = std::max<int>(1, static_cast<int>(variants.size()));
-  plot::Figure figure(std::max(1000, 430 * columns), 1000, title, columns);
+  plot::Figure figure(std::max(1000, 450 * columns), 1000, title, columns);
   figure.set_subtitle(subtitle);
   figure.set_shared_legend(true);
   for (int panel = 0; panel < 2; ++panel)
-    for (const Figure4Variant& v : variants)
-      fill_panel(figure.add_panel(v.name + (panel == 0 ? ": plan found (%)" : ": success given a plan (%)")), v.bars,
-                 planners, panel);
+    for (const Figure4Variant& v : variants) {
+      plot::Panel& p = figure.add_panel(v.name);
+      p.y.label = panel == 0 ? "plan found (%)" : "success given a plan (%)";
+      fill_panel(p, v.bars, planners, panel);
+    }
   return figure;
 }
 

@@ -2,12 +2,15 @@
 
 #include <tbb/blocked_range.h>
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "common/fork_join.hpp"
 #include "models/bounded_minimizer.hpp"
@@ -25,6 +28,24 @@ constexpr std::size_t kMostSamples = std::size_t{1} << 20;
 
 // In a model file's gp.optimize byte: the optimiser's report follows the restart values.
 constexpr std::uint8_t kOptimizerReportFlag = 2;
+
+// A fit holds two n x n matrices at once (the covariance's Cholesky factor and its inverse,
+// for the gradient); n is refused before they are allocated when they would not fit in
+// the machine's memory (40,000 samples asked for 25.6 GB and failed as "not positive
+// definite").
+void check_fit_memory(std::size_t n) {
+  const double need = 2.0 * static_cast<double>(n) * static_cast<double>(n) * sizeof(double);
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return;  // unknown: let the allocation decide
+  const double memory = static_cast<double>(pages) * static_cast<double>(page);
+  if (need <= memory) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "gaussian process: %zu training samples need %.1f GB for two %zu x %zu matrices, more than this "
+                "machine's %.1f GB of memory; fit on at most %.0f samples",
+                n, need / 1e9, n, n, memory / 1e9, std::floor(std::sqrt(memory / (2 * sizeof(double)))));
+  throw std::invalid_argument(text);
+}
 
 constexpr double kNotPositiveDefinite = std::numeric_limits<double>::quiet_NaN();
 // Columns of the covariance per task when building it or summing the gradient: a fixed
@@ -181,6 +202,7 @@ void GaussianProcessRegressor::fit(const RowMatrix& inputs, const RowMatrix& out
     throw std::invalid_argument("gaussian process: needs at least one input and one output column");
   if (static_cast<std::size_t>(inputs.rows()) > kMostSamples)
     throw std::invalid_argument("gaussian process: more than 2^20 training samples");
+  check_fit_memory(static_cast<std::size_t>(inputs.rows()));
   for (const bool in_outputs : {false, true})
     check_training_values(in_outputs ? outputs : inputs, in_outputs, kLargestTrainingValue,
                           "beyond it the fit's sums of squares could overflow", "gaussian process");

@@ -2,6 +2,7 @@
 // with scikit-learn at fixed hyperparameters, fitted likelihoods at least as high as
 // scikit-learn's, determinism, persistence and the jitter fallback.
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include "models/bounded_minimizer.hpp"
 #include "models/gaussian_process.hpp"
@@ -449,6 +450,25 @@ TEST(GaussianProcess, RejectsBadOptionsAndData) {
   RowMatrix x = d.inputs;
   x(3, 0) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(plain.fit(x, d.outputs), std::invalid_argument);
+}
+
+// The reproducer: 40,000 rows asked for 25.6 GB on a 24 GiB machine and failed as "not
+// positive definite". One sample more than two n x n matrices of this machine's memory
+// hold is refused before they are allocated, saying how many it can fit.
+TEST(GaussianProcess, MoreSamplesThanMemoryHoldsAreRefusedBeforeAllocating) {
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  ASSERT_GT(memory, 0);
+  const auto n = static_cast<Eigen::Index>(std::sqrt(memory / 16)) + 1;
+  const RowMatrix x = RowMatrix::Random(n, 1), y = RowMatrix::Random(n, 1);
+  GaussianProcessRegressor gp;
+  try {
+    gp.fit(x, y);
+    FAIL() << n << " samples were fitted";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(std::to_string(n) + " training samples need"), std::string::npos) << message;
+    EXPECT_NE(message.find("fit on at most " + std::to_string(n - 1) + " samples"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

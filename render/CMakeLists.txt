@@ -1,6 +1,8 @@
-# Off-screen renderer: OpenGL 3.3 core on OSMesa (llvmpipe), PNG (libpng) and GIF (giflib) output.
+# Off-screen renderer: OpenGL 3.3 core on OSMesa (llvmpipe), PNG (libpng), GIF (giflib) and
+# MP4/WebM (FFmpeg's libavformat, libavcodec, libswscale) output.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 find_package(PNG REQUIRED)
 find_package(GIF REQUIRED)
 
@@ -16,6 +18,7 @@ add_library(decant_render STATIC
   renderer.cpp
   rollout.cpp
   surface_mesh.cpp
+  video_writer.cpp
   visible_particles.cpp
   water_sprites.cpp
 )
@@ -24,4 +27,4 @@ add_library(decant_render STATIC
 set_source_files_properties(glass.cpp water_sprites.cpp fluid_surface.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(decant_render
   PUBLIC decant_engine decant_options
-  PRIVATE PkgConfig::OSMESA PNG::PNG GIF::GIF TBB::tbb)
+  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG GIF::GIF TBB::tbb)

@@ -13,3 +13,7 @@ add_dependencies(snapshot_tests decant decant_move_pourer)
 # them (ctest -L validation) or leave them out.
 decant_add_test(water_validation_tests water_validation_test.cpp)
 target_link_libraries(water_validation_tests PRIVATE decant_engine)
+# Every solver setting at the ends of its documented range and inside it, on the shipped
+# scene: accepted values step without an exception or a non-finite particle.
+decant_add_test(setting_range_tests setting_ranges_test.cpp)
+target_link_libraries(setting_range_tests PRIVATE decant_engine)

@@ -331,7 +331,8 @@ std::string metric_title(const std::string& metric) {
 std::string markdown_of(const json& root) {
   std::ostringstream md;
   const auto seeds = root.at("seeds").get<std::vector<std::uint64_t>>();
-  md << "**" << root.at("variants").size() << " variants over " << seeds_text(seeds.size())
+  const std::size_t n = root.at("variants").size();
+  md << "**" << n << (n == 1 ? " variant" : " variants") << " over " << seeds_text(seeds.size())
      << "**, each a study of its own folder; the baseline is `" << root.at("baseline").get<std::string>()
      << "`. Every number below is read from `variants.json`.\n\n"
      << "| variant | overrides of the base configuration |\n|---|---|\n";

@@ -1,5 +1,6 @@
 // `decant render`: renders a simulated rollout of a scene, or exported PLY frames, off-screen
-// with OSMesa: PNG frames, a Figure-5-style filmstrip and an animated GIF.
+// with OSMesa: PNG frames, a Figure-5-style filmstrip, an animated GIF and an MP4/WebM video,
+// all with one camera framing every rendered state.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -25,6 +26,10 @@ namespace {
 // A filmstrip holds its frames side by side in one image: bound its size.
 constexpr int kMaxFilmstripFrames = 64;
 constexpr double kMaxFilmstripBytes = 1024.0 * 1024 * 1024;
+// The states a rollout draws are kept from the run that frames them up to this size (positions,
+// velocities and ids: 28 bytes a particle); a longer rollout is simulated a second time instead.
+constexpr double kMaxKeptStateBytes = 1024.0 * 1024 * 1024;
+constexpr double kStateBytesPerParticle = 28;
 
 struct ImageSize {
   int width = 720, height = 720;
@@ -96,7 +101,7 @@ std::vector<std::filesystem::path> ply_frames(const std::string& directory, int 
 int render_command(int argc, char** argv) {
   return run_guarded("render", [&] {
     std::string scene_path, actions_path, frames_dir, out_dir, camera_spec = "side", size_text = "720x720",
-                water = "spheres";
+                water = "spheres", video_path;
     int steps = 200, every = 5, threads = 0, filmstrip = 0;
     bool gif = false, no_frames = false, by_speed = false, quiet = false;
     ArgParser args("render", "Renders a rollout off-screen (no GPU, no display): simulates SCENE, like 'decant simulate',\n"
@@ -118,7 +123,10 @@ int render_command(int argc, char** argv) {
         .option("filmstrip", "N", "also write DIR/filmstrip.png: N evenly chosen frames side by side", &filmstrip, 0,
                 kMaxFilmstripFrames)
         .flag("gif", "also write DIR/rollout.gif, every rendered frame (looping)", &gif)
-        .flag("no-frames", "do not write the frame PNGs (only the filmstrip and the GIF)", &no_frames)
+        .option("video", "FILE", "also write FILE, a video of every rendered frame in real time: .mp4 (H.264) or "
+                                 ".webm (VP9); needs an even width and height",
+                &video_path)
+        .flag("no-frames", "do not write the frame PNGs (only the filmstrip, the GIF and the video)", &no_frames)
         .option("water", "LOOK", "spheres (default: each particle a shaded sphere, as in the paper's Figure 5) or "
                                  "surface (a smooth liquid surface: screen-space fluid rendering)",
                 &water)
@@ -128,10 +136,10 @@ int render_command(int argc, char** argv) {
         .flag("quiet", "no progress bar", &quiet)
         .epilog("Writes DIR/frame_<step>.png for step 0, every K-th step and the last one.\n"
                 "Cameras: 'side' looks along +y (x runs left to right, z up) from slightly above;\n"
-                "'three-quarter' from the front right and above. Both frame the containers, the water\n"
-                "and the path --actions takes the controllable container along.\n"
+                "'three-quarter' from the front right and above. Both frame the containers and the water\n"
+                "of every rendered state and the path --actions takes the controllable container along.\n"
                 "Example: decant render scenes/pour_water_tall.json --actions scenes/pour_demo_actions.csv \\\n"
-                "           --out pour --filmstrip 6 --gif\n"
+                "           --out pour --filmstrip 6 --gif --video pour.mp4\n"
                 "Exit codes: 0 ok, 1 internal failure (e.g. OSMesa cannot create an OpenGL 3.3 context),\n"
                 "2 bad input (scene, actions, frames, options).");
     if (!args.parse(argc, argv)) return kExitOk;
@@ -144,6 +152,16 @@ int render_command(int argc, char** argv) {
       throw UsageError("--water '" + water + "': expected spheres or surface");
     if (water == "surface" && by_speed) throw UsageError("--colour-by-speed shades spheres; it does not apply to --water surface");
     const ImageSize size = parse_size(size_text);
+    if (!video_path.empty()) {
+      try {
+        render::video_format_of(video_path);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("--video " + std::string(e.what()));
+      }
+      if (const std::string problem = render::video_size_problem(size.width, size.height); !problem.empty())
+        throw UsageError("--video " + video_path + " at --size " + size_text + ": " + problem);
+      check_output_file(video_path, "--video");
+    }
     const double strip_bytes = 3.0 * size.width * size.height * filmstrip;
     if (strip_bytes > kMaxFilmstripBytes)
       throw UsageError("--filmstrip " + std::to_string(filmstrip) + " at " + size_text + " needs " +
@@ -161,6 +179,7 @@ int render_command(int argc, char** argv) {
     options.write_frames = !no_frames;
     options.filmstrip_frames = filmstrip;
     options.gif = gif;
+    options.video_path = video_path;
     options.style.colour_by_speed = by_speed;
     if (water == "surface") options.style.water_look = render::WaterLook::Surface;
 
@@ -169,20 +188,20 @@ int render_command(int argc, char** argv) {
       const float spacing = scene ? scene->solver.particle_spacing : default_solver_settings().particle_spacing;
       const BoundsDef bounds_def = scene ? scene->bounds : BoundsDef{};
       const Box bounds{bounds_def.min, bounds_def.max};
-      // First pass: frame the first frame's water and every frame's containers.
+      // First pass: frame every frame's water and containers.
       Box extent;
-      std::vector<double> first_times;  // of the first two frames: the GIF's frame delay
+      std::vector<double> first_times;  // of the first two frames: the GIF's frame delay, the video's rate
       for (std::size_t k = 0; k < files.size(); ++k) {
         const Frame frame = read_ply_frame(files[k].string());
         const render::RenderView view = render::make_render_view(frame, spacing, bounds);
-        if (k == 0) extent = render::view_extent(view);
-        for (const render::ContainerView& c : view.containers)
-          extent = render::box_union(extent, render::container_world_box(c));
+        extent = k == 0 ? render::view_extent(view) : render::include_view(extent, view);
         if (k < 2) first_times.push_back(frame.time);
       }
-      if (first_times.size() == 2)
-        options.gif_delay_centiseconds =
-            std::max(2, static_cast<int>(std::lround(100 * (first_times[1] - first_times[0]))));
+      if (first_times.size() == 2) {
+        const double interval = first_times[1] - first_times[0];
+        options.gif_delay_centiseconds = std::max(2, static_cast<int>(std::lround(100 * interval)));
+        if (interval > 0) options.video_fps = std::clamp(1 / interval, 0.01, 1000.0);
+      }
       options.expected_frames = static_cast<int>(files.size());
       render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
       Progress progress("render", static_cast<long long>(files.size()));
@@ -202,22 +221,53 @@ int render_command(int argc, char** argv) {
       actions = load_actions_csv(actions_path, sim.model());
       steps = steps_with_actions(steps, args.given("steps"), *actions);
     }
-    const render::RenderView initial = render::make_render_view(sim.model(), sim.state());
-    const Box extent =
-        render::rollout_extent(initial, sim.model().controllable_index(), actions ? &*actions : nullptr, steps);
+    // First pass: the rollout simulated to frame every state that will be drawn, the states
+    // kept when they fit kMaxKeptStateBytes; else a second pass from the same start draws
+    // them (the engine is deterministic: it steps through exactly the same states).
     options.expected_frames = 1 + steps / every + (steps % every != 0);
-    options.gif_delay_centiseconds =
-        std::max(2, static_cast<int>(std::lround(100.0 * every * sim.model().solver().time_step)));
-    render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
-    recorder.record(initial);
-    Progress progress("render", steps);
+    const double frame_seconds = every * sim.model().solver().time_step;
+    options.gif_delay_centiseconds = std::max(2, static_cast<int>(std::lround(100.0 * frame_seconds)));
+    options.video_fps = std::clamp(1 / frame_seconds, 0.01, 1000.0);
+    const bool keep_states = kStateBytesPerParticle * static_cast<double>(sim.state().size()) *
+                                 options.expected_frames <= kMaxKeptStateBytes;
+    const State start = sim.state();
+    std::vector<State> kept;
+    Box extent = render::rollout_extent(render::make_render_view(sim.model(), start), sim.model().controllable_index(),
+                                        actions ? &*actions : nullptr, steps);
+    extent = render::include_view(extent, render::make_render_view(sim.model(), start));
+    if (keep_states) kept.push_back(start);
     long long rejected = 0;
-    for (int k = 1; k <= steps; ++k) {
-      if (!sim.step(actions ? actions->at(k) : PoseIncrement{})) ++rejected;
-      if (k % every == 0 || k == steps) recorder.record(render::make_render_view(sim.model(), sim.state()));
-      if (!quiet) progress.update(k);
+    {
+      Progress simulating("simulate", steps);
+      for (int k = 1; k <= steps; ++k) {
+        if (!sim.step(actions ? actions->at(k) : PoseIncrement{})) ++rejected;
+        if (k % every == 0 || k == steps) {
+          extent = render::include_view(extent, render::make_render_view(sim.model(), sim.state()));
+          if (keep_states) kept.push_back(sim.state());
+        }
+        if (!quiet) simulating.update(k);
+      }
+      if (!quiet) simulating.finish();
     }
-    if (!quiet) progress.finish();
+    render::RolloutRecorder recorder(renderer, render::camera_from_spec(camera_spec, extent, aspect), options);
+    if (keep_states) {
+      Progress progress("render", static_cast<long long>(kept.size()));
+      for (std::size_t k = 0; k < kept.size(); ++k) {
+        recorder.record(render::make_render_view(sim.model(), kept[k]));
+        if (!quiet) progress.update(static_cast<long long>(k + 1));
+      }
+      if (!quiet) progress.finish();
+    } else {
+      sim.set_state(start);
+      recorder.record(render::make_render_view(sim.model(), sim.state()));
+      Progress progress("render", steps);
+      for (int k = 1; k <= steps; ++k) {
+        sim.step(actions ? actions->at(k) : PoseIncrement{});
+        if (k % every == 0 || k == steps) recorder.record(render::make_render_view(sim.model(), sim.state()));
+        if (!quiet) progress.update(k);
+      }
+      if (!quiet) progress.finish();
+    }
     print_outputs(recorder, recorder.finish(), size, camera_spec);
     std::printf("water after %d steps: %s\n", steps, format_water(sim.measure(), sim.model()).c_str());
     if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);

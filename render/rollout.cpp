@@ -27,6 +27,8 @@ RolloutRecorder::RolloutRecorder(Renderer& renderer, const Camera& camera, Recor
   if (options_.gif)
     gif_.emplace((std::filesystem::path(options_.directory) / "rollout.gif").string(), renderer.width(),
                  renderer.height(), options_.gif_delay_centiseconds);
+  if (!options_.video_path.empty())
+    video_.emplace(options_.video_path, renderer.width(), renderer.height(), options_.video_fps);
 }
 
 void RolloutRecorder::record(const RenderView& view) {
@@ -39,6 +41,7 @@ void RolloutRecorder::record(const RenderView& view) {
     written_.push_back(path);
   }
   if (gif_) gif_->add_frame(image);
+  if (video_) video_->add_frame(image);
   const auto index = static_cast<std::size_t>(recorded_++);
   if (std::find(chosen_.begin(), chosen_.end(), index) != chosen_.end()) {
     strip_frames_.push_back(std::move(image));
@@ -57,6 +60,11 @@ std::vector<std::string> RolloutRecorder::finish() {
     written_.push_back((std::filesystem::path(options_.directory) / "rollout.gif").string());
   }
   gif_.reset();
+  if (video_ && video_->frames() > 0) {
+    video_->finish();
+    written_.push_back(options_.video_path);
+  }
+  video_.reset();
   return written_;
 }
 
@@ -76,5 +84,7 @@ Box rollout_extent(const RenderView& initial, int controllable_index, const Acti
   }
   return extent;
 }
+
+Box include_view(const Box& framing, const RenderView& view) { return box_union(framing, view_extent(view)); }
 
 }  // namespace decant::render

@@ -1,5 +1,5 @@
 // Render: recording a rollout frame by frame — DIR/frame_<step>.png, the frames chosen for
-// DIR/filmstrip.png and DIR/rollout.gif — and a camera framing that follows planned moves.
+// DIR/filmstrip.png, DIR/rollout.gif and a video — and the framings that keep a rollout in view.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +13,7 @@
 #include "render/filmstrip.hpp"
 #include "render/gif_writer.hpp"
 #include "render/renderer.hpp"
+#include "render/video_writer.hpp"
 
 namespace decant::render {
 
@@ -23,6 +24,8 @@ struct RecordingOptions {
   int filmstrip_frames = 0;    // 0: no filmstrip
   bool gif = false;
   int gif_delay_centiseconds = 5;
+  std::string video_path;      // non-empty: also an MP4 or WebM video of every rendered frame
+  double video_fps = 20;
   Style style;
 };
 
@@ -31,7 +34,8 @@ class RolloutRecorder {
   // Throws std::invalid_argument if the filmstrip wants more frames than are expected.
   RolloutRecorder(Renderer& renderer, const Camera& camera, RecordingOptions options);
   void record(const RenderView& view);
-  // Writes the filmstrip and the GIF (each atomically). Returns the files written, frames first.
+  // Writes the filmstrip, the GIF and the video (each atomically). Returns the files written,
+  // frames first.
   std::vector<std::string> finish();
   int frames_recorded() const { return recorded_; }
   double seconds_rendering() const { return render_seconds_; }
@@ -44,6 +48,7 @@ class RolloutRecorder {
   std::vector<Image> strip_frames_;
   std::vector<std::string> captions_, written_;
   std::optional<GifWriter> gif_;
+  std::optional<VideoWriter> video_;
   int recorded_ = 0;
   double render_seconds_ = 0;
 };
@@ -55,5 +60,9 @@ std::string png_frame_name(std::int64_t step);  // "frame_000120.png"
 // sees the whole rollout.
 Box rollout_extent(const RenderView& initial, int controllable_index, const ActionSchedule* actions,
                    std::int64_t steps);
+
+// Grows a framing by one state of a rollout (its water and containers): a camera framing
+// the union over every rendered state keeps all of them in view.
+Box include_view(const Box& framing, const RenderView& view);
 
 }  // namespace decant::render

@@ -1,15 +1,17 @@
-// Render tests: `decant render` — the files a rollout produces, exported PLY frames rendered
-// like the simulation they came from, and the exit codes of bad input and of a missing
-// OpenGL 3.3 context.
+// Render tests: `decant render` — the files a rollout produces (the video read back with
+// FFmpeg), exported PLY frames rendered like the simulation they came from, and the exit
+// codes of bad input and of a missing OpenGL 3.3 context.
 #include <gif_lib.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "render/image.hpp"
 #include "tests/engine/test_support.hpp"
+#include "tests/render/video_reader.hpp"
 
 namespace decant::render {
 namespace {
@@ -53,6 +55,25 @@ TEST(RenderCommand, RolloutWritesFramesFilmstripAndGif) {
   EXPECT_EQ(gif->SWidth, 64);
   DGifCloseFile(gif, &error);
   EXPECT_NE(r.output.find("rendered 3 frames"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderCommand, RolloutWritesAVideoOfItsFramesInRealTime) {
+  const auto dir = temporary_directory("render-video");
+  const auto r = run_command(decant_binary() + " render scenes/pour_water_tall.json --steps 20 --every 5 --size 64x48 " +
+                             "--quiet --out " + quoted(dir / "out") + " --video " + quoted(dir / "pour.mp4"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const test::DecodedVideo video = test::decode_video((dir / "pour.mp4").string());
+  EXPECT_EQ(video.frames.size(), 5u);  // steps 0, 5, 10, 15, 20
+  EXPECT_EQ(video.width, 64);
+  EXPECT_EQ(video.height, 48);
+  EXPECT_NEAR(video.duration, 5 * 5 * 0.01, 0.011);  // five frames, each 5 steps of 0.01 s
+  EXPECT_NE(r.output.find("pour.mp4"), std::string::npos) << r.output;
+  // The video shows the frames the PNGs show (lossy: close, not equal).
+  const Image last = read_png((dir / "out" / "frame_000020.png").string());
+  double difference = 0;
+  for (std::size_t k = 0; k < last.rgb.size(); ++k) difference += std::abs(int(last.rgb[k]) - int(video.frames[4].rgb[k]));
+  EXPECT_LT(difference / static_cast<double>(last.rgb.size()), 6.0);
   std::filesystem::remove_all(dir);
 }
 
@@ -108,6 +129,9 @@ TEST(RenderCommand, BadInputExitsTwoNamingTheProblem) {
       {base, "--out DIR is required"},
       {base + " --every 0" + out, "--every"},
       {base + " --filmstrip 9" + out, "needs at least 9 rendered frames"},
+      {base + " --video " + quoted(dir / "v.gif") + out, "a video is written as .mp4 (H.264) or .webm"},
+      {base + " --size 65x48 --video " + quoted(dir / "v.mp4") + out, "needs an even width and height"},
+      {base + " --video " + quoted(dir / "missing" / "v.mp4") + out, "--video"},
       {decant_binary() + " render --frames " + quoted(dir / "missing") + out, "not a directory"},
       {decant_binary() + " render --frames " + quoted(dir) + out, "no .ply frames"},
       {decant_binary() + " render --frames " + quoted(dir / "junk") + out, "not a PLY file"},

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 
+#include "common/fnv1a.hpp"
 #include "engine/solver.hpp"
 
 namespace decant {
@@ -93,23 +94,16 @@ State make_initial_state(const Model& model) {
 }
 
 std::uint64_t state_hash(const State& state) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) {
-      h ^= p[i];
-      h *= 1099511628211ull;
-    }
-  };
+  Fnv1a64 h;
   std::vector<std::uint32_t> order(state.size());
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return state.id[a] < state.id[b]; });
   for (std::uint32_t i : order) {
     const float values[6] = {state.x[i], state.y[i], state.z[i], state.vx[i], state.vy[i], state.vz[i]};
-    mix(values, sizeof values);
+    h.add(values, sizeof values);
   }
-  for (const Pose& p : state.container_poses) mix(&p, sizeof p);
-  return h;
+  for (const Pose& p : state.container_poses) h.add(&p, sizeof p);
+  return h.value();
 }
 
 }  // namespace decant

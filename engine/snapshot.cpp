@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "common/fnv1a.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/input_limits.hpp"
 
@@ -18,15 +19,6 @@ namespace {
 constexpr std::size_t kHeaderSize = 56, kChecksumSize = 8;
 constexpr std::size_t kParticleBytes = 6 * sizeof(float) + sizeof(std::uint32_t);
 constexpr std::size_t kPoseBytes = 4 * sizeof(float);
-
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis (0xcbf29ce484222325)
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 template <class T>
 void put(std::string& out, const T& value) {

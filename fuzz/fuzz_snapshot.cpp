@@ -6,11 +6,11 @@
 #include <cstring>
 #include <string>
 
+#include "common/fnv1a.hpp"
 #include "engine/simulation.hpp"
 #include "engine/snapshot.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "fuzz/tiny_scene.hpp"
-#include "models/model_file.hpp"  // fnv1a64, the snapshot's checksum too
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace decant;

@@ -53,15 +53,6 @@ std::string_view model_file_kind_name(ModelFileKind kind) {
   return "unknown";
 }
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
 void ByteWriter::u32(std::uint32_t v) { append_little_endian(bytes_, v); }
 void ByteWriter::u64(std::uint64_t v) { append_little_endian(bytes_, v); }
 void ByteWriter::f32(float v) { append_little_endian(bytes_, std::bit_cast<std::uint32_t>(v)); }

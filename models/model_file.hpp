@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/fnv1a.hpp"  // fnv1a64, the checksum
+
 namespace decant {
 
 // A model file that cannot be used: missing, truncated, corrupted, of another kind or
@@ -38,8 +40,6 @@ inline constexpr std::uint32_t kModelFileVersion = 1;
 inline constexpr std::size_t kModelFileHeaderSize = 24, kModelFileChecksumSize = 8;
 // The largest payload read: a forged length cannot make a reader hold more.
 inline constexpr std::uint64_t kModelFileMaxBytes = std::uint64_t{4096} << 20;
-
-std::uint64_t fnv1a64(std::string_view bytes);
 
 // Appends little-endian binary values to a payload.
 class ByteWriter {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "common/fnv1a.hpp"
 #include "engine/plugin/decant_random.hpp"
 
 namespace decant::planning {
@@ -40,9 +41,7 @@ namespace {
 std::uint64_t task_code(const std::string& task) {
   if (task == "box-at-location") return 1;
   if (task == "water-in-box") return 2;
-  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
-  for (unsigned char c : task) h = (h ^ c) * 0x100000001b3ull;
-  return h | (1ull << 63);
+  return fnv1a64(task) | (1ull << 63);
 }
 }  // namespace
 

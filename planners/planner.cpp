@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/fnv1a.hpp"
 #include "planners/goal_seeds.hpp"
 
 namespace decant::planning {
@@ -41,12 +42,6 @@ double state_distance(const HighLevelState& a, const HighLevelState& b) {
   double sum = 0;
   for (std::size_t k = 0; k < x.size(); ++k) sum += (x[k] - y[k]) * (x[k] - y[k]);
   return std::sqrt(sum);
-}
-
-std::uint64_t name_hash(const std::string& name) {  // FNV-1a
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
-  return h;
 }
 
 std::vector<PlanStep> backtrack(const std::vector<Node>& nodes, int index) {
@@ -255,7 +250,7 @@ PlanResult plan(const Task& task, const HighLevelState& start, const std::vector
     for (std::size_t k = 0; k < skills.size(); ++k) {
       const std::string& name = skills[k].skill.name();
       // Seeded by the skill's name, not its position: the order of registration changes nothing.
-      const std::uint64_t seed = derive_seed(settings.seed, {static_cast<std::uint64_t>(index), name_hash(name)});
+      const std::uint64_t seed = derive_seed(settings.seed, {static_cast<std::uint64_t>(index), fnv1a64(name)});
       const int refused_before = result.refused_by_preconditions;
       std::vector<Successor> edges = successors(skills[k], models[k], s, nodes[index].exact, scene, settings, seed,
                                                 result.refused_by_preconditions, result.passed_by_skill[name]);

@@ -7,6 +7,8 @@ Water Manipulation").
     sim.step(100)                          # let the water settle
     sim.positions                          # (N, 3) float32, read-only, no copy
     decant.write_png("frame.png", decant.render(sim))
+    frames = decant.render_rollout(sim, actions)  # (F, H, W, 3), one framing for the whole rollout
+    decant.write_video("pour.mp4", frames)     # or decant.write_gif("pour.gif", frames)
 
 Submodules: decant.envs (the Gymnasium-style PourWater environment) and decant.models
 (scikit-learn-like random forest and Gaussian process). See python/README.md.
@@ -32,8 +34,11 @@ from ._decant import (  # noqa: F401  (the public API)
     plugins,
     read_png,
     render,
+    render_rollout,
     run_skill,
+    write_gif,
     write_png,
+    write_video,
 )
 from . import _decant
 from ._guard import guard_classes as _guard_classes

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "common/fnv1a.hpp"
+#include "common/portable_random.hpp"
 #include "engine/solver.hpp"
 
 namespace decant {
@@ -63,8 +63,9 @@ State make_initial_state(const Model& model) {
   State state;
   const SolverSettings& s = model.solver();
   const float d = s.particle_spacing;
-  std::mt19937_64 rng(s.seed);
-  std::uniform_real_distribution<float> jitter(-s.jitter, s.jitter);
+  // Three uniform(-jitter, jitter) floats per particle, in order, from one seeded stream.
+  portable::Engine rng(s.seed);
+  const float a = s.jitter;
   for (const FluidBlockDef& block : model.scene().fluid_blocks) {
     // Lattice points at half a spacing inside the block, so a block tiles its box.
     const auto [nx, ny, nz] = fluid_block_lattice(block, d);
@@ -74,9 +75,9 @@ State make_initial_state(const Model& model) {
     for (std::int64_t k = 0; k < nz; ++k)
       for (std::int64_t j = 0; j < ny; ++j)
         for (std::int64_t i = 0; i < nx; ++i) {
-          const float jx = s.jitter > 0 ? jitter(rng) : 0.0f;
-          const float jy = s.jitter > 0 ? jitter(rng) : 0.0f;
-          const float jz = s.jitter > 0 ? jitter(rng) : 0.0f;
+          const float jx = a > 0 ? portable::uniform(rng, -a, a) : 0.0f;
+          const float jy = a > 0 ? portable::uniform(rng, -a, a) : 0.0f;
+          const float jz = a > 0 ? portable::uniform(rng, -a, a) : 0.0f;
           state.x.push_back(start.x + i * d + jx);
           state.y.push_back(start.y + j * d + jy);
           state.z.push_back(start.z + k * d + jz);

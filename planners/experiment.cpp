@@ -11,10 +11,10 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "common/portable_random.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
 #include "engine/input_limits.hpp"
@@ -504,8 +504,8 @@ class SeedExperiment {
         if (simulator) not_fitted({round, s.name, "MDE", SimulatorModel::kName, 0, none});
       }
     for (auto& [skill, transitions] : by_skill) {
-      std::mt19937_64 rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
-      std::shuffle(transitions.begin(), transitions.end(), rng);
+      portable::Engine rng(fitting_seed(config_.seed, round, FitPurpose::MdeSplit));
+      portable::shuffle(transitions.begin(), transitions.end(), rng);
       const std::size_t held_out = static_cast<std::size_t>(std::ceil(config_.validation_fraction * transitions.size()));
       std::vector<Transition> validation(transitions.begin(), transitions.begin() + held_out);
       std::vector<Transition> train(transitions.begin() + held_out, transitions.end());

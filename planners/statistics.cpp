@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <stdexcept>
+
+#include "common/portable_random.hpp"
 
 namespace decant::planning {
 
@@ -67,7 +68,7 @@ double quantile(std::vector<double> values, double q) {
 
 Interval bootstrap_mean_interval(const std::vector<double>& values, int resamples, std::uint64_t seed, double level) {
   if (values.empty() || resamples < 1) return {};
-  std::mt19937_64 rng(seed);  // its output sequence is fixed by the standard
+  portable::Engine rng(seed);  // its output sequence is fixed by the standard; no library distribution
   const std::uint64_t n = values.size();
   std::vector<double> means;
   means.reserve(static_cast<std::size_t>(resamples));

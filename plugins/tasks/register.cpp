@@ -6,11 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include "common/portable_random.hpp"
 #include "decant_task.hpp"
 
 namespace {
@@ -72,10 +72,9 @@ class Options {
 
 // Both tasks draw a goal as the experiment always has: std::mt19937_64 seeded with the
 // goal's seed, one uniform(0, 1) per goal value, in order (so a seed gives the same goal
-// as in every earlier Decant release).
-double draw(std::mt19937_64& rng, double lower, double upper) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  return lower + (upper - lower) * unit(rng);
+// as in every earlier Decant release, with any standard library: common/portable_random.hpp).
+double draw(decant::portable::Engine& rng, double lower, double upper) {
+  return lower + (upper - lower) * decant::portable::unit_double(rng());
 }
 
 constexpr decant_param_spec kBoxGoal[] = {{"x_d", -100, 100, "m"}, {"z_d", -100, 100, "m"}};
@@ -94,7 +93,7 @@ class BoxAtLocation {
   }
 
   void sample_goal(uint64_t seed, std::span<double> out) const {
-    std::mt19937_64 rng(seed);
+    decant::portable::Engine rng(seed);
     out[0] = draw(rng, x_min_, x_max_);
     out[1] = draw(rng, z_min_, z_max_);
   }
@@ -132,7 +131,7 @@ class WaterInBox {
   }
 
   void sample_goal(uint64_t seed, std::span<double> out) const {
-    std::mt19937_64 rng(seed);
+    decant::portable::Engine rng(seed);
     out[0] = draw(rng, share_min_, share_max_);
   }
   void check_goal(Goal g) const {

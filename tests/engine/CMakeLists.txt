@@ -17,7 +17,7 @@ target_link_libraries(water_validation_tests PRIVATE decant_engine)
 # scene: accepted values step without an exception or a non-finite particle.
 decant_add_test(setting_range_tests setting_ranges_test.cpp)
 target_link_libraries(setting_range_tests PRIVATE decant_engine)
-# The one hash: its test vectors and the hashes built on it (the goal seeds' task codes
-# come from the planners).
-decant_add_test(determinism_tests hash_test.cpp)
+# The one hash and the portable random draws: pinned values, and the draws libstdc++'s
+# distributions gave (the goal seeds' task codes come from the planners).
+decant_add_test(determinism_tests hash_test.cpp portable_random_test.cpp)
 target_link_libraries(determinism_tests PRIVATE decant_planners)

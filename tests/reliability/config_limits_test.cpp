@@ -129,7 +129,7 @@ TEST(ConfigLimits, EveryOptionSurvivesTheWriterAndTheReader) {
   c.collect_mde = 20, c.validation_fraction = 0.2, c.test_goals = 5, c.mde_model = "another_mde";
   c.mde_options = R"({"nu":1.5})", c.simulator = true, c.allow_unfitted = true, c.plugins = {"extra.so"};
   SkillConfig& pour = c.skills.at(1);
-  pour.model_options = R"({"trees":7})", pour.beta = 2, pour.d_max = 0.25;
+  pour.model_options = R"({"trees":7})", pour.beta = 2, pour.d_max = 0.25, pour.hold_steps = 30;
   PlannerSettings& p = c.planner;
   p.weight = 5, p.samples_per_skill = 50, p.max_expansions = 70, p.max_depth = 4, p.timeout_seconds = 30;
   p.duplicate_distance = 0.02, p.simulated_edge_cost = 2, p.simulation_budget_steps = 700;

@@ -463,8 +463,8 @@ int study_command(int argc, char** argv) {
         .option("config", "FILE", "JSON overriding the defaults (see planners/README.md); with --variants,\n"
                                   "the base every variant is laid over", &config_path)
         .option("variants", "FILES", "comma-separated variant files (JSON as --config takes, laid over the base\n"
-                                     "as a merge patch); each runs the study in OUT/<file stem>/, and the\n"
-                                     "first, the baseline, is compared with each other on the same goals",
+                                     "as a merge patch); each runs the study in OUT/<file stem>/, and every\n"
+                                     "other is compared with the first, the baseline, on the same goals",
                 &variants_text)
         .option("out", "DIR", "output folder (default: study); re-running with it resumes", &out_dir)
         .option("rounds", "K", "rounds of data collection and refitting (default 1)", &rounds, 1,
@@ -486,8 +486,8 @@ int study_command(int argc, char** argv) {
                 "Under 'mpirun -n N decant study ...' the goals are spread over the N ranks and the\n"
                 "files are the same as a serial run's. Interrupt at any time: re-running with the same\n"
                 "DIR and settings continues after the last finished goal of every seed.\n"
-                "Example: decant study --variants planners/variants/baseline.json,planners/variants/\n"
-                "simulator.json --seeds 0-9 --out variants");
+                "Example: decant study --seeds 0-9 --out variants --variants\n"
+                "  planners/variants/baseline.json,planners/variants/simulator.json");
     if (!args.parse(argc, argv)) return kExitOk;
     if (resamples < 1) throw UsageError("--bootstrap must be at least 1");
     if (args.given("variants")) return study_variants(args, config_path, variants_text, seeds_text, out_dir, rounds,

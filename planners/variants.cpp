@@ -119,7 +119,8 @@ VariantsResults aggregate_variants(const std::vector<std::string>& names, const 
       int unmatched = 0;
       std::string why;
       if (a == mine.end() || b == baseline.end()) {
-        why = std::string(a == mine.end() ? "the variant" : "the baseline") + " did not run this planner and task";
+        why = std::string(a == mine.end() ? "the variant" : "the baseline") +
+              " did not run this round, task and planner";
       } else {
         for (std::size_t s = 0; s < out.seeds.size(); ++s) {
           static const std::map<int, GoalOutcome> none;

@@ -51,6 +51,13 @@ Variant load_variant(const std::string& path, const ExperimentConfig& base) {
   json merged = json::parse(experiment_config_to_json(base));
   merged.merge_patch(overrides);
   v.config = parse_experiment_config(merged.dump(), path);
+  // The simulator's engine edges run a skill without the hold (its model is made without
+  // the skills' settings), so its predictions would not be the executions.
+  for (const SkillConfig& s : v.config.skills)
+    if (v.config.simulator && s.hold_steps > 0)
+      throw std::invalid_argument(path + ": skills." + s.name +
+                                  ".hold_steps: the simulator planner's edges do not hold; run \"simulator\": true "
+                                  "and the hold as separate variants");
   return v;
 }
 

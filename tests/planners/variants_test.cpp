@@ -179,6 +179,10 @@ TEST(Variants, AVariantIsLaidOverTheBaseAndABadOneNamesItsFileAndField) {
   EXPECT_NE(unknown.find("wieght"), std::string::npos) << unknown;
   const std::string seed = error_of(write(dir, "seeded.json", R"({"seed": 3})").string(), base);
   EXPECT_NE(seed.find("seeded.json: seed"), std::string::npos) << seed;
+  const std::string both =
+      error_of(write(dir, "both.json", R"({"simulator": true, "skills": {"move_pourer": {"hold_steps": 5}}})").string(),
+               base);
+  EXPECT_NE(both.find("both.json: skills.move_pourer.hold_steps"), std::string::npos) << both;
   EXPECT_NE(error_of(write(dir, "list.json", "[1]").string(), base).find("list.json: expected a JSON object"),
             std::string::npos);
   EXPECT_NE(error_of((dir / "missing.json").string(), base).find("missing.json"), std::string::npos);

@@ -1,5 +1,17 @@
-decant_add_test(engine_tests geometry_test.cpp cell_grid_test.cpp fluid_test.cpp scene_test.cpp io_test.cpp)
+decant_add_test(engine_tests geometry_test.cpp cell_grid_test.cpp fluid_test.cpp scene_test.cpp io_test.cpp
+                golden_hash_test.cpp)
 target_link_libraries(engine_tests PRIVATE decant_engine)
+# The golden hashes are stored per compiler, build type and sanitizer (tests/README.md).
+if(DECANT_SANITIZE)
+  set(decant_golden_sanitizer " asan+ubsan")
+elseif(DECANT_TSAN)
+  set(decant_golden_sanitizer " tsan")
+endif()
+string(REGEX MATCH "^[0-9]+" decant_golden_compiler_major "${CMAKE_CXX_COMPILER_VERSION}")
+string(TOLOWER "${CMAKE_CXX_COMPILER_ID}" decant_golden_compiler)
+string(REPLACE "gnu" "gcc" decant_golden_compiler "${decant_golden_compiler}")
+set_source_files_properties(golden_hash_test.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DECANT_GOLDEN_BUILD=\"${decant_golden_compiler}-${decant_golden_compiler_major} ${CMAKE_BUILD_TYPE}${decant_golden_sanitizer}\"")
 add_dependencies(engine_tests decant)
 # Its own binary: it replaces the global operator new to count allocations.
 decant_add_test(engine_allocation_tests allocation_test.cpp)

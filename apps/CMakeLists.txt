@@ -1,5 +1,6 @@
 add_library(decant_cli STATIC cli.cpp)
-target_link_libraries(decant_cli PUBLIC decant_options)
+# The shared parser pins the engine's SIMD path (--simd) for every command.
+target_link_libraries(decant_cli PUBLIC decant_options decant_engine)
 
 # One source file per group of subcommands, each owned by the module it drives.
 add_executable(decant

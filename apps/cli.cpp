@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "apps/mpi_launch.hpp"
 #include "engine/assert.hpp"
+#include "engine/simd_choice.hpp"
 
 namespace decant::cli {
 
@@ -126,6 +129,7 @@ bool ArgParser::given(const std::string& name) const {
 
 bool ArgParser::parse(int argc, char** argv) {
   std::size_t next_positional = 0;
+  bool simd_given = false;
   for (int i = 0; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -139,6 +143,21 @@ bool ArgParser::parse(int argc, char** argv) {
         value = name.substr(eq + 1);
         name = name.substr(0, eq);
         inline_value = true;
+      }
+      if (name == "simd") {  // every command's: the engine's SIMD path, pinned for the process
+        if (simd_given) throw UsageError("--simd given twice");
+        simd_given = true;
+        if (!inline_value) {
+          if (i + 1 >= argc) throw UsageError("--simd needs a value (auto|baseline|x86-64-v3)");
+          value = argv[++i];
+        }
+        try {
+          // Under MPI the ranks check the path together (apps/mpi_team.cpp), naming the one that cannot run it.
+          if (const std::optional<SimdPath> path = parse_simd_choice(value)) pin_simd_path(*path, !launched_by_mpi());
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(e.what());
+        }
+        continue;
       }
       Option* o = find(name);
       if (!o) throw UsageError("unknown option --" + name);
@@ -188,6 +207,9 @@ std::string ArgParser::help() const {
     out << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << o.help
         << (o.repeatable ? " (repeatable)" : "") << "\n";
   }
+  const std::string simd = "  --simd PATH";
+  out << simd << std::string(28 - simd.size(), ' ')
+      << "the engine's SIMD path: auto (default: the best this CPU runs), baseline or x86-64-v3\n";
   const std::string help_flag = "  --help";
   out << help_flag << std::string(28 - help_flag.size(), ' ') << "show this help and exit\n";
   if (!epilog_.empty()) out << "\n" << epilog_ << (epilog_.back() == '\n' ? "" : "\n");

@@ -5,6 +5,7 @@
 
 #include "apps/cli.hpp"
 #include "apps/commands.hpp"
+#include "engine/provenance.hpp"
 
 namespace {
 
@@ -34,7 +35,7 @@ void print_help() {
     const std::string name = c.name;
     std::cout << "  " << name << std::string(14 - name.size(), ' ') << c.summary << "\n";
   }
-  std::cout << "\n'decant <command> --help' describes a command.\n";
+  std::cout << "\n'decant <command> --help' describes a command; 'decant --version' the build.\n";
 }
 
 }  // namespace
@@ -44,10 +45,11 @@ int main(int argc, char** argv) {
     print_help();
     return argc < 2 ? decant::cli::kExitBadInput : decant::cli::kExitOk;
   }
-  if (!std::strcmp(argv[1], "--version")) {
-    std::cout << "decant " << DECANT_VERSION << "\n";
+  if (!std::strcmp(argv[1], "--version")) {  // the build, for bug reports and provenance.json
+    std::cout << decant::version_text();
     return decant::cli::kExitOk;
   }
+  decant::record_command_line(argc, argv);
   for (const Command& c : kCommands)
     if (argv[1] == std::string(c.name)) return c.run(argc - 2, argv + 2);
   std::cerr << "decant: unknown command '" << argv[1] << "' (see 'decant --help')\n";

@@ -2,12 +2,16 @@
 
 #include <climits>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <list>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "apps/mpi_launch.hpp"
+#include "engine/simd_choice.hpp"
 
 #ifdef DECANT_WITH_MPI
 #include <mpi.h>
@@ -22,13 +26,6 @@ const char* environment(const char* name) {
   return v && *v ? v : nullptr;
 }
 
-// Set by mpirun/mpiexec (Open MPI, MPICH's Hydra) and by srun with --mpi=pmix or pmi2.
-bool launched_by_mpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (environment(name)) return true;
-  return false;
-}
-
 // The tasks srun started for this step (1 outside Slurm).
 long slurm_step_tasks() {
   const char* v = environment("SLURM_STEP_NUM_TASKS");
@@ -36,6 +33,52 @@ long slurm_step_tasks() {
 }
 
 #ifdef DECANT_WITH_MPI
+
+// The ranks agree on the engine's SIMD path before any work (the paths give different
+// bits, so a team mixing them would not give the files of one run): a pinned path must
+// run on every rank, else the run is refused naming the first rank that cannot and its
+// CPU; `auto` becomes the best path every rank runs, pinned on all of them.
+void agree_on_simd_path(int rank) {
+  struct Rank {
+    std::int32_t pinned;     // -1 for auto
+    std::int32_t supported;  // bit p: SimdPath p runs here
+    char cpu[120];
+  } mine{}, first{};
+  mine.pinned = simd_path_pinned() ? static_cast<std::int32_t>(best_simd_path()) : -1;
+  for (SimdPath p : supported_simd_paths()) mine.supported |= 1 << static_cast<int>(p);
+  std::strncpy(mine.cpu, cpu_model_name().c_str(), sizeof mine.cpu - 1);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  std::vector<Rank> all(static_cast<std::size_t>(size));
+  MPI_Allgather(&mine, sizeof mine, MPI_BYTE, all.data(), sizeof mine, MPI_BYTE, MPI_COMM_WORLD);
+  first = all[0];
+  int common = ~0;
+  for (const Rank& r : all) common &= r.supported;
+  auto name = [](int path) { return std::string(simd_path_name(static_cast<SimdPath>(path))); };
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Rank& r = all[k];
+    if (r.pinned != first.pinned)
+      throw std::invalid_argument("the ranks were given different --simd choices (rank 0: " +
+                                  (first.pinned < 0 ? std::string("auto") : name(first.pinned)) + ", rank " +
+                                  std::to_string(k) + ": " + (r.pinned < 0 ? std::string("auto") : name(r.pinned)) +
+                                  ")");
+    if (first.pinned >= 0 && !(r.supported & (1 << first.pinned)))
+      throw std::invalid_argument("--simd " + name(first.pinned) + ": rank " + std::to_string(k) + " (" + r.cpu +
+                                  ") cannot run it; pin a path every rank runs (--simd baseline) or leave out "
+                                  "that node");
+  }
+  if (first.pinned >= 0) return;
+  const SimdPath path = (common & (1 << static_cast<int>(SimdPath::X86_64_V3))) ? SimdPath::X86_64_V3 : SimdPath::Baseline;
+  if (path != best_simd_path() && rank == 0) {
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (!(all[k].supported & (1 << static_cast<int>(SimdPath::X86_64_V3)))) {
+        std::fprintf(stderr, "note: SIMD path baseline on every rank: rank %zu (%s) cannot run x86-64-v3\n", k,
+                     all[k].cpu);
+        break;
+      }
+  }
+  pin_simd_path(path);
+}
 
 class MpiTeam final : public planning::Team {
  public:
@@ -134,6 +177,7 @@ CommandTeam::CommandTeam() {
     if (slurm_step_tasks() > team_->size())
       throw std::invalid_argument("srun started " + std::to_string(slurm_step_tasks()) + " tasks but MPI sees " +
                                std::to_string(team_->size()) + ": run srun with --mpi=pmix");
+    agree_on_simd_path(team_->rank());
     return;
 #else
     throw std::invalid_argument("started by an MPI launcher, but this decant was built without MPI (DECANT_MPI=OFF)");

@@ -13,6 +13,8 @@
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
+#include "engine/provenance.hpp"
+#include "engine/simd_choice.hpp"
 #include "engine/simulation.hpp"
 #include "engine/snapshot.hpp"
 #include "render/surface_mesh.hpp"
@@ -89,6 +91,14 @@ int simulate_command(int argc, char** argv) {
       surfaces->maybe_export(sim.state());
     }
 
+    // DIR/provenance.json beside the frames (the build, host, path, times; frames stay
+    // byte-identical, this file does not): written at the start, rewritten at the end.
+    const std::string started = utc_now();
+    auto provenance = [&](const std::string& ended) {
+      if (!export_dir.empty()) write_provenance(export_dir, sim.threads(), 1, started, ended);
+      if (!surface_dir.empty() && surface_dir != export_dir) write_provenance(surface_dir, sim.threads(), 1, started, ended);
+    };
+    provenance("");
     Progress progress("simulate", steps, false);
     const auto start = std::chrono::steady_clock::now();
     long long rejected = 0;
@@ -102,12 +112,14 @@ int simulate_command(int argc, char** argv) {
     if (!quiet) progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!save_state.empty()) save_snapshot(save_state, sim.model(), sim.state());
+    provenance(utc_now());
 
     print_accounting(sim);
     if (rejected > 0) std::printf("  %lld moves rejected (containers would intersect or leave the bounds)\n", rejected);
     const double rate = seconds > 0 ? static_cast<double>(sim.state().size()) * steps / seconds : 0;
     std::printf("%d steps in %.2f s on %d threads (%s): %.3g particle-steps/s\n", steps, seconds, sim.threads(),
                 std::string(simd_path_name(sim.simd_path())).c_str(), rate);
+    std::printf("SIMD path: %s\n", simd_path_description().c_str());
     const StageProfile& p = sim.profile();
     std::printf("stage profile:");
     for (int s = 0; s < static_cast<int>(Stage::Count); ++s)

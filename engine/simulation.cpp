@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/fork_join.hpp"
+#include "engine/simd_choice.hpp"
 
 namespace decant {
 
@@ -15,10 +16,20 @@ struct Simulation::Arena {
   explicit Arena(int threads) : arena(threads) {}
 };
 
+namespace {
+// A path the CPU cannot run would stop on an illegal instruction: refuse it by name.
+SimdPath runnable(SimdPath simd) {
+  if (!simd_path_supported(simd))
+    throw std::invalid_argument("the SIMD path " + std::string(simd_path_name(simd)) + " does not run on this CPU (" +
+                                cpu_model_name() + "); --simd baseline runs everywhere");
+  return simd;
+}
+}  // namespace
+
 Simulation::Simulation(const SceneDef& scene, int threads, SimdPath simd)
     : model_(std::make_unique<Model>(scene)),
       state_(make_initial_state(*model_)),
-      workspace_(make_workspace(*model_, simd)),
+      workspace_(make_workspace(*model_, runnable(simd))),
       threads_(threads > 0 ? threads : scene.solver.threads),
       arena_(std::make_unique<Arena>(threads_)) {}
 

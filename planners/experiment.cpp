@@ -20,7 +20,9 @@
 #include "engine/input_limits.hpp"
 #include "engine/json_fields.hpp"
 #include "engine/output_lock.hpp"
+#include "engine/provenance.hpp"
 #include "engine/scene.hpp"
+#include "engine/simd_choice.hpp"
 #include "planners/diagnostics.hpp"
 #include "planners/figure.hpp"
 #include "planners/goal_pool.hpp"
@@ -173,6 +175,11 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     read_settings(er, c.execution);
     er.finish();
   }
+  if (const json* s = r.find("simd_path")) {  // recorded by a run (config.json), not a setting
+    if (!s->is_string() || (*s != "baseline" && *s != "x86-64-v3"))
+      r.fail("simd_path", "expected \"baseline\" or \"x86-64-v3\" (the SIMD path a run recorded)");
+    c.simd_path = s->get<std::string>();
+  }
   r.finish();
   c.source = source;
   return c;
@@ -201,6 +208,7 @@ std::string experiment_config_to_json(const ExperimentConfig& c) {
   root["planner"] = settings_json(c.planner);
   root["tasks"] = tasks;
   root["execution"] = settings_json(c.execution);
+  if (!c.simd_path.empty()) root["simd_path"] = c.simd_path;
   return root.dump(2) + "\n";
 }
 
@@ -362,6 +370,7 @@ class SeedExperiment {
     fs::create_directories(dir_ / "models");
     fs::create_directories(dir_ / "progress");
     log_.open(dir_ / "log.txt", std::ios::app);
+    config_.simd_path = std::string(simd_path_name(best_simd_path()));
     const std::string config_json = experiment_config_to_json(config_);
     const fs::path config_path = dir_ / "config.json";
     if (fs::exists(config_path)) {
@@ -374,7 +383,16 @@ class SeedExperiment {
       // Every other setting must match.
       json previous = json::parse(text.str(), nullptr, false), current = json::parse(config_json);
       const json previous_threads = previous.is_object() ? previous["threads"] : json();
-      for (const char* free : {"threads", "allow_unfitted"}) {
+      // The two SIMD paths give different bits: a run goes on only on the path it started on
+      // (a folder of a release before the path was recorded takes this run's).
+      if (previous.is_object() && previous.contains("simd_path") && previous["simd_path"] != current["simd_path"]) {
+        const std::string then = previous["simd_path"].is_string() ? previous["simd_path"].get<std::string>() : "?";
+        throw std::invalid_argument(config_path.string() + ": this experiment ran on the SIMD path " + then +
+                                    ", this run would use " + config_.simd_path +
+                                    " (the paths give different numbers); resume it with --simd " + then +
+                                    " on a CPU that runs " + then + ", or use another --out");
+      }
+      for (const char* free : {"threads", "allow_unfitted", "simd_path"}) {
         if (previous.is_object()) previous.erase(free);
         current.erase(free);
       }
@@ -459,6 +477,12 @@ class SeedExperiment {
   }
 
   void use_initial_models() { models_.use_initial_models(); }
+
+  // DIR/provenance.json: the build, command line, host, path, threads and ranks, the
+  // times (never among the byte-identical files).
+  void write_provenance(int ranks, const std::string& started, const std::string& ended) const {
+    if (writes_) decant::write_provenance(dir_.string(), config_.threads, ranks, started, ended);
+  }
 
   // Wall-clock seconds of a step of this seed's run, for timing.json.
   void record_time(int round, const std::string& step, double seconds) {
@@ -647,7 +671,8 @@ class SeedExperiment {
                        {"mde_validation", validation},
                        {"unfitted", unfitted},
                        {"unused_skills", unused},
-                       {"start_state", start.as_array()}};
+                       {"start_state", start.as_array()},
+                       {"simd_path", config_.simd_path}};
     write_file_atomically((dir_ / "results.json").string(), root.dump(2) + "\n");
     write_file_atomically((dir_ / "results.csv").string(), text.str());
     write_file_atomically((dir_ / "mde_validation.json").string(), validation.dump(2) + "\n");
@@ -735,8 +760,13 @@ class Protocol {
   std::vector<ExperimentResults> run() {
     const auto t0 = std::chrono::steady_clock::now();
     GoalRunner runner(config_, registry_);  // makes the tasks: bad options fail before the folder is touched
+    const std::string started = utc_now();
     if (team_.is_root())
-      for (auto& s : seeds_) s->prepare_directory();
+      for (auto& s : seeds_) {
+        s->prepare_directory();
+        s->log("SIMD path: " + simd_path_description());
+        s->write_provenance(team_.size(), started, "");
+      }
     // One simulator for every seed and goal: its cache of settled water is kept, and
     // what it predicts does not depend on what it predicted before.
     if (config_.simulator)
@@ -775,6 +805,7 @@ class Protocol {
       s->results().target_rim_z = target_rim(runner.scene());
       s->results().seconds = seconds;
       s->log("done in " + std::to_string(seconds) + " s");
+      s->write_provenance(team_.size(), started, utc_now());
       out.push_back(s->results());
     }
     return out;

@@ -64,6 +64,9 @@ struct ExperimentConfig {
   PlannerSettings planner;
   TaskSettings tasks;
   ExecutionSettings execution;
+  // The engine's SIMD path the run used ("baseline", "x86-64-v3"): recorded in the
+  // folder's config.json (not a setting: `--simd` pins the path); "" before the run.
+  std::string simd_path;
   // Where the configuration came from, for messages (not part of it).
   std::string source = "the experiment configuration";
 

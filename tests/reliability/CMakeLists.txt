@@ -12,8 +12,12 @@ decant_add_test(reliability_tests
   forged_model_test.cpp
   snapshot_limits_test.cpp
   progress_file_test.cpp
+  simd_path_test.cpp
 )
 target_link_libraries(reliability_tests PRIVATE decant_planners decant_models nlohmann_json::nlohmann_json)
+if(DECANT_MPI)  # the SIMD path agreed by MPI ranks (simd_path_test.cpp)
+  target_compile_definitions(reliability_tests PRIVATE DECANT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(reliability_tests decant decant_move_pourer decant_pour decant_tasks decant_kinematic decant_random_forest
                  decant_gaussian_process)
 

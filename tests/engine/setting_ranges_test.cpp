@@ -56,7 +56,7 @@ struct Outcome {
 
 // The scene with one setting changed, checked, then stepped.
 Outcome run(SceneDef scene, const std::string& key, double value) {
-  Outcome o{key, value};
+  Outcome o{key, value, Outcome::survived, ""};
   try {
     validate_scene(scene);
   } catch (const SceneError& e) {

@@ -392,13 +392,26 @@ class SeedExperiment {
                                     " (the paths give different numbers); resume it with --simd " + then +
                                     " on a CPU that runs " + then + ", or use another --out");
       }
+      // Read back as this release reads it, so that a key added since (a folder of an
+      // earlier release lacks it) takes its default rather than counting as a change.
+      try {
+        previous = json::parse(experiment_config_to_json(parse_experiment_config(text.str(), config_path.string())));
+      } catch (const std::exception&) {
+        // compared as written
+      }
       for (const char* free : {"threads", "allow_unfitted", "simd_path"}) {
         if (previous.is_object()) previous.erase(free);
         current.erase(free);
       }
-      if (previous != current)
-        throw std::invalid_argument((dir_ / "config.json").string() +
-                                    ": this directory holds an experiment with other settings; use another --out");
+      std::vector<std::string> changes;
+      scene_changes(previous, current, "", changes);
+      if (!changes.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < changes.size() && i < 5; ++i) list.append(i ? "; " : "").append(changes[i]);
+        if (changes.size() > 5) list.append("; and " + std::to_string(changes.size() - 5) + " more");
+        throw std::invalid_argument(config_path.string() + ": this directory holds an experiment with other settings (" +
+                                    list + "); use another --out");
+      }
       if (text.str() != config_json) write_file_atomically(config_path.string(), config_json);
       log("resuming in " + dir_.string());
       if (previous_threads != json(config_.threads))
@@ -440,7 +453,8 @@ class SeedExperiment {
     return text.str();
   }
 
-  // The JSON paths where `now` differs from `then`, each "path: then -> now".
+  // The JSON paths where `now` differs from `then` (a scene's or a configuration's), each
+  // "path: X then, Y now".
   static void scene_changes(const json& then, const json& now, const std::string& path,
                             std::vector<std::string>& out) {
     if (then.is_object() && now.is_object()) {

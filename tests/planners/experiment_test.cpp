@@ -134,9 +134,26 @@ TEST(Experiment, ShortRunWritesEveryOutputAndResumesToTheSameResults) {
   EXPECT_EQ(file_text(resumed / "results.json"), file_text(whole / "results.json"));
   EXPECT_EQ(nlohmann::json::parse(file_text(progress))["records"].size(), 4u);
   // Another configuration in the same folder is refused rather than mixed in.
+  // The message names what differs.
   ExperimentConfig other = config;
   other.seed = 99;
-  EXPECT_THROW(run_experiment(other, resumed.string(), testing::built_plugins()), std::invalid_argument);
+  try {
+    run_experiment(other, resumed.string(), testing::built_plugins());
+    ADD_FAILURE() << "another seed was resumed in the folder";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("seed: " + std::to_string(config.seed) + " then, 99 now"), std::string::npos)
+        << e.what();
+  }
+  // A folder of an earlier release, whose config.json lacks a key added since (each
+  // skill's hold_steps), resumes: the key takes its default.
+  nlohmann::json written = nlohmann::json::parse(file_text(resumed / "config.json"));
+  int erased = 0;
+  for (auto& [name, skill] : written["skills"].items()) erased += static_cast<int>(skill.erase("hold_steps"));
+  ASSERT_GT(erased, 0);
+  std::ofstream(resumed / "config.json") << written.dump(2);
+  fs::remove(resumed / "results.json");
+  run_experiment(config, resumed.string(), testing::built_plugins());
+  EXPECT_EQ(file_text(resumed / "results.json"), file_text(whole / "results.json"));
   fs::remove_all(whole);
   fs::remove_all(resumed);
 }

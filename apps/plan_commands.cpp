@@ -27,6 +27,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
+#include "engine/simd_choice.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/simulation.hpp"
@@ -244,6 +245,7 @@ int plan_command(int argc, char** argv) {
       throw UsageError("--simulator needs model preconditions: the control plans every edge with its cheap model");
     if (fit_simulator_mde && (!use_simulator || models_dir.empty()))
       throw UsageError("--fit-simulator-mde needs --simulator and --models");
+    std::printf("SIMD path: %s\n", simd_path_description().c_str());  // the path decides the bits
     // --fit-simulator-mde writes into DIR/models: not while another command (a trade-off on
     // it, or on the study it belongs to) holds the folder, checked before any work.
     std::optional<OutputLock> models_lock, study_lock;
@@ -542,6 +544,7 @@ int trade_off_command(int argc, char** argv) {
                 "the goals are spread over the ranks (every rank reads DIR's models).\n"
                 "Example: decant trade-off study --betas 0,1,3 --d-max-scales 1");
     if (!args.parse(argc, argv)) return kExitOk;
+    std::printf("SIMD path: %s\n", simd_path_description().c_str());  // the path decides the bits
     planning::TradeOffConfig config;
     config.betas.clear();
     for (const std::string& b : split_names(betas_text)) {

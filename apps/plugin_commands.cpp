@@ -17,6 +17,7 @@
 #include "apps/plugin_options.hpp"
 #include "apps/scene_input.hpp"
 #include "engine/frames.hpp"
+#include "engine/simd_choice.hpp"
 #include "engine/plugin/registry.hpp"
 #include "engine/plugin/scene_info.hpp"
 #include "engine/plugin/skill_runner.hpp"
@@ -305,6 +306,7 @@ int run_skill_command(int argc, char** argv) {
     if (exporter) out["exported_frames"] = exporter->frames_written();
     if (!from_state.empty()) out["from_state"] = from_state;
     if (!save_state.empty()) out["saved_state"] = save_state;
+    out["simd_path"] = std::string(simd_path_name(best_simd_path()));  // the path decides the bits
     std::cout << out.dump(2) << "\n";
     return kExitOk;
   }, is_bad_input);

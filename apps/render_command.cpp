@@ -16,6 +16,7 @@
 #include "engine/actions.hpp"
 #include "engine/csv.hpp"
 #include "engine/frames.hpp"
+#include "engine/simd_choice.hpp"
 #include "engine/simulation.hpp"
 #include "render/rollout.hpp"
 
@@ -145,6 +146,8 @@ int render_command(int argc, char** argv) {
     if (!args.parse(argc, argv)) return kExitOk;
     if (out_dir.empty()) throw UsageError("--out DIR is required");
     if (frames_dir.empty() && scene_path.empty()) throw UsageError("give a SCENE to simulate or --frames DIR");
+    if (frames_dir.empty())  // it steps the engine: the path decides the bits
+      std::printf("SIMD path: %s\n", simd_path_description().c_str());
     if (!frames_dir.empty() && (!actions_path.empty() || args.given("steps")))
       throw UsageError("--actions and --steps simulate a SCENE; they do not apply to --frames");
     if (!frames_dir.empty() && !args.given("every")) every = 1;

@@ -15,6 +15,8 @@
 #include <tuple>
 
 #include "engine/atomic_file.hpp"
+#include "engine/provenance.hpp"
+#include "engine/simd_choice.hpp"
 #include "planners/figure.hpp"
 #include "planners/plot.hpp"
 
@@ -538,6 +540,7 @@ StudyResults run_study(const StudyConfig& config, const std::string& out_dir, co
                        const ExperimentObserver& observer, Team& team) {
   if (config.seeds.empty()) throw std::invalid_argument("a study needs at least one seed");
   const auto t0 = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
   if (team.is_root()) fs::create_directories(out_dir);
   // N members run N seeds at a time: enough goals per stage for all, and finished seeds early.
   const std::size_t group = static_cast<std::size_t>(config.seeds_at_once > 0 ? config.seeds_at_once : team.size());
@@ -563,7 +566,12 @@ StudyResults run_study(const StudyConfig& config, const std::string& out_dir, co
   }
   StudyResults results = aggregate_study(config.seeds, experiments, config.bootstrap_resamples, config.bootstrap_seed);
   results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (team.is_root()) write_study_files(config, results, out_dir);
+  if (team.is_root()) {
+    StudyConfig recorded = config;  // the path is part of what decided the numbers
+    recorded.experiment.simd_path = std::string(simd_path_name(best_simd_path()));
+    write_study_files(recorded, results, out_dir);
+    write_provenance(out_dir, config.experiment.threads, team.size(), started, utc_now());
+  }
   return results;
 }
 

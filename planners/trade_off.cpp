@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "engine/atomic_file.hpp"
+#include "engine/simd_choice.hpp"
 #include "planners/goal_pool.hpp"
 #include "planners/goal_runner.hpp"
 #include "planners/model_set.hpp"
@@ -213,6 +214,12 @@ TradeOffResults run_trade_off(const std::string& dir_text, const TradeOffConfig&
       continue;
     }
     if (config.threads > 0) e.config.threads = config.threads;
+    // Its re-planned executions extend the experiment's numbers: on its SIMD path only.
+    if (const std::string here(simd_path_name(best_simd_path())); !e.config.simd_path.empty() && e.config.simd_path != here)
+      throw std::invalid_argument((folder / "config.json").string() + ": this experiment ran on the SIMD path " +
+                                  e.config.simd_path + ", this run would use " + here +
+                                  " (the paths give different numbers); run it with --simd " + e.config.simd_path +
+                                  " on a CPU that runs " + e.config.simd_path);
     if (!experiments.empty() && shared_settings(e.config) != shared_settings(experiments.front().config))
       throw std::invalid_argument((folder / "config.json").string() + ": other settings than " +
                                   (experiments.front().dir / "config.json").string() + "; one curve needs one set");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/plugin/registry.hpp"
+#include "engine/simd_path.hpp"
 #include "planners/records.hpp"
 #include "planners/study.hpp"
 #include "planners/trade_off.hpp"
@@ -359,6 +360,24 @@ TEST(Study, TheFilesDoNotDependOnHowManySeedsRunAtOnceAndTheTradeOffReplansTheTe
   run_trade_off(one.string(), grid, testing::built_plugins(), count);
   EXPECT_EQ(planned, 0);
   EXPECT_EQ(file_text(one / "trade_off.json"), before);
+
+  // The SIMD path decides the bits: study.json records it, provenance.json sits beside it,
+  // and a trade-off over a seed that ran on another path is refused, naming both.
+  const std::string here(simd_path_name(best_simd_path()));
+  EXPECT_EQ(nlohmann::json::parse(file_text(one / "study.json"))["settings"]["simd_path"], here);
+  EXPECT_TRUE(fs::exists(one / "provenance.json"));
+  const std::string other = here == "baseline" ? "x86-64-v3" : "baseline";
+  nlohmann::json seed_config = nlohmann::json::parse(file_text(one / "seed_1" / "config.json"));
+  seed_config["simd_path"] = other;
+  std::ofstream(one / "seed_1" / "config.json") << seed_config.dump(2);
+  try {
+    run_trade_off(one.string(), grid, testing::built_plugins());
+    ADD_FAILURE() << "a seed of another SIMD path was re-planned";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ran on the SIMD path " + other + ", this run would use " + here),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(one);
   fs::remove_all(two);
 }

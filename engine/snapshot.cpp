@@ -8,6 +8,7 @@
 
 #include "common/fnv1a.hpp"
 #include "engine/atomic_file.hpp"
+#include "engine/geometry.hpp"
 #include "engine/input_limits.hpp"
 
 namespace decant {
@@ -122,6 +123,10 @@ State decode_snapshot(const Model& model, std::string_view bytes, const std::str
   if (n > static_cast<std::uint64_t>(model.scene().solver.max_particles))
     fail("particles", std::to_string(n) + " particles, more than the scene's solver.max_particles (" +
                           std::to_string(model.scene().solver.max_particles) + ")");
+  // No step makes or destroys water: a state of this scene holds the particles it seeds.
+  if (const auto seeded = static_cast<std::uint64_t>(particle_budget(model.scene()).fluid); n != seeded)
+    fail("particles", std::to_string(n) + " particles, the scene seeds " + std::to_string(seeded) +
+                          " (no step makes or destroys water)");
   if (containers != model.containers().size())
     fail("containers", std::to_string(containers) + " container poses, the scene has " +
                            std::to_string(model.containers().size()));
@@ -170,6 +175,14 @@ State decode_snapshot(const Model& model, std::string_view bytes, const std::str
     if (!(std::abs(p.theta) <= limits::kSnapshotAngle))
       fail("pose[" + std::to_string(c) + "]", "the angle must be within +-100 rad");
   }
+  // The engine refuses every move that would make two glasses intersect.
+  for (std::size_t c = 0; c < containers; ++c)
+    for (std::size_t d = 0; d < c; ++d)
+      if (posed_boxes_overlap(model.containers()[c].outer_box(), state.container_poses[c],
+                              model.containers()[d].outer_box(), state.container_poses[d]))
+        fail("pose[" + std::to_string(c) + "]", "container '" + model.scene().containers[c].name +
+                                                    "' overlaps container '" + model.scene().containers[d].name +
+                                                    "' (no step reaches such a pose)");
   return state;
 }
 

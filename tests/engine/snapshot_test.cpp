@@ -89,10 +89,14 @@ TEST(Snapshot, FileRoundTripIsExactAndTheThreadCountDoesNotChangeTheFingerprint)
   std::filesystem::remove_all(dir);
 }
 
-// A state with no water left (every particle gone) is a valid snapshot; decoding its empty
-// arrays once passed NULL to memcpy (found by fuzz_snapshot; the sanitizer run checks it).
+// A state of a scene without water is a valid snapshot; decoding its empty arrays once
+// passed NULL to memcpy (found by fuzz_snapshot; the sanitizer run checks it). (A state
+// without water for a scene that seeds some is refused: tests/reliability.)
 TEST(Snapshot, AStateWithoutParticlesRoundTrips) {
-  const Simulation sim(load_scene_file(kScene), 1);
+  SceneDef dry = load_scene_file(kScene);
+  dry.fluid_blocks.clear();
+  const Simulation sim(dry, 1);
+  ASSERT_EQ(sim.state().size(), 0u);
   State empty = sim.state();
   for (std::vector<float>* a : {&empty.x, &empty.y, &empty.z, &empty.vx, &empty.vy, &empty.vz}) a->clear();
   empty.id.clear();

@@ -3,6 +3,8 @@
 // which would carry the solver and Embree far outside the world, and a file may be endless.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <fstream>
 
 #include <cstring>
@@ -58,6 +60,37 @@ TEST(SnapshotLimits, ValuesNoStepProducesAreRefusedNamingTheField) {
   EXPECT_NE(refusal(sim.model(), forged(good, 48, -1.0)).find("time"), std::string::npos);
   // A particle count beyond the bytes is refused before anything is allocated.
   EXPECT_NE(refusal(sim.model(), forged(good, 24, std::uint64_t{1} << 62)).find("length"), std::string::npos);
+}
+
+// The reproducers: a snapshot with 0 or 2,000,000 particles for a scene that seeds far
+// fewer, or with the pourer inside the target, was accepted (checksum recomputed).
+TEST(SnapshotLimits, StatesNoRunOfTheSceneReachesAreRefused) {
+  Simulation sim(load_scene_file(kScene), 1);
+  for (int k = 0; k < 3; ++k) sim.step({0.0f, 0.004f, 0.01f});
+  const State& good = sim.state();
+  const std::size_t n = good.size();
+  const std::string seeds = "the scene seeds " + std::to_string(n);
+  State fewer = good;  // the particle of the highest id dropped, so the ids stay 0 .. N-2
+  const std::size_t last = static_cast<std::size_t>(std::find(good.id.begin(), good.id.end(), n - 1) - good.id.begin());
+  for (auto* v : {&fewer.x, &fewer.y, &fewer.z, &fewer.vx, &fewer.vy, &fewer.vz})
+    v->erase(v->begin() + static_cast<std::ptrdiff_t>(last));
+  fewer.id.erase(fewer.id.begin() + static_cast<std::ptrdiff_t>(last));
+  EXPECT_NE(refusal(sim.model(), encode_snapshot(sim.model(), fewer))
+                .find("particles: " + std::to_string(n - 1) + " particles, " + seeds),
+            std::string::npos)
+      << refusal(sim.model(), encode_snapshot(sim.model(), fewer));
+  State none = good;
+  for (auto* v : {&none.x, &none.y, &none.z, &none.vx, &none.vy, &none.vz}) v->clear();
+  none.id.clear();
+  EXPECT_NE(refusal(sim.model(), encode_snapshot(sim.model(), none)).find("particles: 0 particles, " + seeds),
+            std::string::npos);
+  // The pourer moved onto the target: every step refuses such a move.
+  ASSERT_EQ(good.container_poses.size(), 2u);
+  State inside = good;
+  inside.container_poses[0] = good.container_poses[1];
+  EXPECT_NE(refusal(sim.model(), encode_snapshot(sim.model(), inside)).find("overlaps container"), std::string::npos)
+      << refusal(sim.model(), encode_snapshot(sim.model(), inside));
+  EXPECT_EQ(refusal(sim.model(), encode_snapshot(sim.model(), good)), "");
 }
 
 TEST(SnapshotLimits, CommandsExitTwoNamingTheFile) {

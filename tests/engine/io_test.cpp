@@ -108,7 +108,9 @@ TEST(SimulateCommand, ExportWritesFramesAndMeasurementsAndHonoursActions) {
 // on the lattice), more than a list keeps: the summary says so.
 TEST(SimulateCommand, TheSummaryReportsNeighbourListsOverTheirCap) {
   const auto dir = testing::temporary_directory("overflow");
-  const SceneDef scene;  // no containers, no water: it all comes from the snapshot
+  SceneDef scene;  // no containers; a block of the 8 x 8 x 8 particles the snapshot crowds
+  const float s = scene.solver.particle_spacing;
+  scene.fluid_blocks.push_back({{0, 0, 0.1f}, {8 * s, 8 * s, 0.1f + 8 * s}});
   const std::string path = write_file(dir / "empty.json", scene_to_json(scene));
   const Model model(parse_scene_json(scene_to_json(scene), path));
   const float a = scene.solver.particle_spacing / 2;
